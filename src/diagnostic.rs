@@ -1,0 +1,288 @@
+//! Diagnostics shared by every stage: a byte [`Span`] into a source, an [`Error`] with a kind,
+//! a primary label, secondary labels and help lines, and rendering through miette.
+//!
+//! Stages never print; they return `Vec<Error>`. The CLI (or a test) pairs the errors with
+//! their source text in a [`Diagnostics`] and renders them, so the same error renders the same
+//! way everywhere (file:line:column, a label on the span, a help line).
+
+use std::fmt;
+use std::sync::Arc;
+
+use miette::{LabeledSpan, NamedSource, SourceSpan};
+use serde::{Deserialize, Serialize};
+
+/// A byte range `start..end` into one source text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub struct Span {
+    pub start: usize,
+    pub end: usize,
+}
+
+impl Span {
+    pub fn new(start: usize, end: usize) -> Span {
+        Span { start, end }
+    }
+    /// The smallest span covering both.
+    pub fn to(self, other: Span) -> Span {
+        Span::new(self.start.min(other.start), self.end.max(other.end))
+    }
+    pub fn len(self) -> usize {
+        self.end.saturating_sub(self.start)
+    }
+    pub fn is_empty(self) -> bool {
+        self.len() == 0
+    }
+    /// Shift by `offset` bytes (used when a part of a file is parsed on its own).
+    pub fn shift(self, offset: usize) -> Span {
+        Span::new(self.start + offset, self.end + offset)
+    }
+}
+
+/// What class of mistake an error is; rendered as the diagnostic code `softbot::<kind>`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum ErrorKind {
+    /// The text does not follow the grammar.
+    Syntax,
+    /// An unknown, duplicate or misplaced name.
+    Name,
+    /// An unknown unit, or a number without the unit its place needs.
+    Unit,
+    /// Quantities of different dimensions combined or assigned.
+    Dimension,
+    /// A value out of its allowed range (a zero length, min > max, NaN, overflow ...).
+    Value,
+    /// Definitions that depend on each other in a circle.
+    Cycle,
+    /// A mirror copy that would overlap its original.
+    Symmetry,
+    /// A constraint that cannot hold (a void larger than its parent, ...).
+    Constraint,
+    /// Input beyond what the compiler accepts (file size, nesting depth).
+    Limit,
+    /// Bad command-line input (`-D`, `--target`).
+    Input,
+}
+
+impl ErrorKind {
+    fn code(self) -> &'static str {
+        match self {
+            ErrorKind::Syntax => "softbot::syntax",
+            ErrorKind::Name => "softbot::name",
+            ErrorKind::Unit => "softbot::unit",
+            ErrorKind::Dimension => "softbot::dimension",
+            ErrorKind::Value => "softbot::value",
+            ErrorKind::Cycle => "softbot::cycle",
+            ErrorKind::Symmetry => "softbot::symmetry",
+            ErrorKind::Constraint => "softbot::constraint",
+            ErrorKind::Limit => "softbot::limit",
+            ErrorKind::Input => "softbot::input",
+        }
+    }
+}
+
+/// How bad a diagnostic is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Severity {
+    Error,
+    Warning,
+}
+
+/// One diagnostic: `message` with a `label` on `span`, more labels, and help lines.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Error {
+    pub kind: ErrorKind,
+    pub severity: Severity,
+    pub message: String,
+    pub span: Span,
+    pub label: String,
+    /// Secondary labels (e.g. "first defined here").
+    pub related: Vec<(Span, String)>,
+    pub hints: Vec<String>,
+}
+
+impl Error {
+    pub fn new(kind: ErrorKind, span: Span, message: impl Into<String>) -> Error {
+        Error {
+            kind,
+            severity: Severity::Error,
+            message: message.into(),
+            span,
+            label: String::new(),
+            related: Vec::new(),
+            hints: Vec::new(),
+        }
+    }
+    pub fn label(mut self, label: impl Into<String>) -> Error {
+        self.label = label.into();
+        self
+    }
+    pub fn hint(mut self, hint: impl Into<String>) -> Error {
+        self.hints.push(hint.into());
+        self
+    }
+    pub fn related(mut self, span: Span, label: impl Into<String>) -> Error {
+        self.related.push((span, label.into()));
+        self
+    }
+    pub fn warning(mut self) -> Error {
+        self.severity = Severity::Warning;
+        self
+    }
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+}
+
+/// Errors paired with the source they point into, ready to render.
+#[derive(Debug, Clone)]
+pub struct Diagnostics {
+    source: Arc<NamedSource<String>>,
+    pub errors: Vec<Error>,
+}
+
+impl Diagnostics {
+    pub fn new(name: impl AsRef<str>, text: impl Into<String>, errors: Vec<Error>) -> Diagnostics {
+        Diagnostics {
+            source: Arc::new(NamedSource::new(name, text.into())),
+            errors,
+        }
+    }
+
+    pub fn has_errors(&self) -> bool {
+        self.errors.iter().any(Error::is_error)
+    }
+
+    /// Render every diagnostic; `color` selects ANSI colours (a terminal) or plain text.
+    pub fn render(&self, color: bool) -> String {
+        let theme = if color {
+            miette::GraphicalTheme::unicode()
+        } else {
+            miette::GraphicalTheme::unicode_nocolor()
+        };
+        let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(100);
+        let mut out = String::new();
+        for error in &self.errors {
+            let report = Rendered {
+                error,
+                source: &self.source,
+            };
+            // Writing into a String cannot fail.
+            let _ = handler.render_report(&mut out, &report);
+        }
+        out
+    }
+}
+
+/// A borrowed view of one error with its source, for miette.
+struct Rendered<'a> {
+    error: &'a Error,
+    source: &'a NamedSource<String>,
+}
+
+impl fmt::Debug for Rendered<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.error.message)
+    }
+}
+
+impl fmt::Display for Rendered<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.error.message)
+    }
+}
+
+impl std::error::Error for Rendered<'_> {}
+
+fn clamp(span: Span, len: usize) -> SourceSpan {
+    let start = span.start.min(len);
+    let end = span.end.clamp(start, len);
+    SourceSpan::new(start.into(), end - start)
+}
+
+impl miette::Diagnostic for Rendered<'_> {
+    fn code<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        Some(Box::new(self.error.kind.code()))
+    }
+    fn severity(&self) -> Option<miette::Severity> {
+        Some(match self.error.severity {
+            Severity::Error => miette::Severity::Error,
+            Severity::Warning => miette::Severity::Warning,
+        })
+    }
+    fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        if self.error.hints.is_empty() {
+            None
+        } else {
+            Some(Box::new(self.error.hints.join("\n")))
+        }
+    }
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        Some(self.source)
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        let len = self.source.inner().len();
+        let primary = LabeledSpan::new_primary_with_span(
+            (!self.error.label.is_empty()).then(|| self.error.label.clone()),
+            clamp(self.error.span, len),
+        );
+        let rest = self
+            .error
+            .related
+            .iter()
+            .map(move |(s, l)| LabeledSpan::new_with_span(Some(l.clone()), clamp(*s, len)));
+        Some(Box::new(std::iter::once(primary).chain(rest)))
+    }
+}
+
+/// The closest of `candidates` to `name` by edit distance, if close enough to be a typo.
+pub fn did_you_mean<'a>(
+    name: &str,
+    candidates: impl IntoIterator<Item = &'a str>,
+) -> Option<&'a str> {
+    let limit = (name.chars().count() / 3).max(1) + usize::from(name.len() > 5);
+    candidates
+        .into_iter()
+        .filter(|c| *c != name)
+        .map(|c| (edit_distance(&name.to_lowercase(), &c.to_lowercase()), c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, c)| (*d, c.to_string()))
+        .map(|(_, c)| c)
+}
+
+/// Levenshtein distance over chars.
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = if ca == *cb {
+                prev
+            } else {
+                1 + prev.min(row[j]).min(row[j + 1])
+            };
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn edit_distance_counts_edits() {
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(edit_distance("", "abc"), 3);
+        assert_eq!(edit_distance("body", "body"), 0);
+    }
+
+    #[test]
+    fn suggestions_pick_the_nearest_name() {
+        assert_eq!(did_you_mean("bdy", ["body", "hitch", "foot"]), Some("body"));
+        assert_eq!(did_you_mean("xyzzy", ["body", "hitch"]), None);
+    }
+}

@@ -1,0 +1,20 @@
+//! softbot — a compiler from a declarative soft-robot design spec to a manufacturable body,
+//! after McHugh, Saunders & Rife, "Dynamics-based design of a soft robot" (IMECE 2009).
+//!
+//! The compiler is a pipeline; data flows one way, each stage a module:
+//!
+//! ```text
+//! grammar/softbot.pest
+//!   → syntax    text → AST with spans (and the canonical formatter)
+//!   → semantic  names, units, expressions, symmetry, checks → model::Model (SI, plain data)
+//! ```
+//!
+//! Every stage reports problems as [`diagnostic::Error`]s; none of them prints or panics on
+//! user input.
+
+pub mod diagnostic;
+pub mod emit;
+pub mod frontend;
+pub mod model;
+pub mod semantic;
+pub mod syntax;

@@ -1,0 +1,347 @@
+//! The typed model: what a spec means, in SI units, as plain serializable data.
+//!
+//! The semantic stage produces it; the solver, the physics and the geometry consume it. It
+//! holds no parser types: a prism's dimensions are [`Expr`]s over one vector of free design
+//! variables per segment (fixed parts already evaluated and folded to constants), mirror
+//! copies are explicit prisms sharing their original's variables, and every constraint is
+//! `lhs >= rhs` or `lhs == rhs`.
+
+mod dim;
+mod expr;
+
+pub use dim::Dim;
+pub use expr::{Expr, Scalar};
+
+use serde::{Deserialize, Serialize};
+
+use crate::diagnostic::Span;
+
+/// A whole spec after analysis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Model {
+    pub materials: Vec<Material>,
+    pub parameters: Vec<Parameter>,
+    pub segments: Vec<Segment>,
+    pub bodies: Vec<Body>,
+}
+
+/// A cast material.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Material {
+    pub name: String,
+    /// kg/m^3
+    pub density: f64,
+    /// Pa
+    pub youngs_modulus: f64,
+    /// dimensionless; 0.49 unless the spec says otherwise
+    pub poisson: f64,
+    pub span: Span,
+}
+
+/// A top-level parameter, after any `-D` override.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Parameter {
+    pub name: String,
+    /// SI value
+    pub value: f64,
+    pub dim: Dim,
+    /// Set from the command line (`-D NAME=VALUE`).
+    pub overridden: bool,
+    pub span: Span,
+}
+
+/// Mirror planes a segment is symmetric about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Symmetry {
+    /// Mirror across the y-z plane: x → −x.
+    pub fore_aft: bool,
+    /// Mirror across the x-y plane: z → −z.
+    pub bilateral: bool,
+}
+
+/// One body segment: signed prisms over free variables, with constraints and targets.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Segment {
+    pub name: String,
+    pub material: Material,
+    /// m, along x
+    pub length: f64,
+    pub symmetry: Symmetry,
+    pub variables: Vec<Variable>,
+    /// Declared prisms, each followed by its mirror copies.
+    pub prisms: Vec<Prism>,
+    pub constraints: Vec<Constraint>,
+    pub targets: Vec<Target>,
+    pub span: Span,
+}
+
+/// A free design variable `x[i]` with its bounds, in SI.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Variable {
+    /// `prism.field` or a `let` name.
+    pub name: String,
+    pub min: f64,
+    pub max: f64,
+    pub start: f64,
+    pub dim: Dim,
+    pub span: Span,
+}
+
+/// Which mirror images of a declared prism a prism is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Mirror {
+    /// Mirrored x → −x.
+    pub x: bool,
+    /// Mirrored z → −z.
+    pub z: bool,
+}
+
+/// A rectangular prism: `sign` +1 adds material, −1 cuts a void from `parent`.
+/// h along y, w along z, l along x; (xc, yc, zc) its centre; y = 0 is the ground.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Prism {
+    pub name: String,
+    pub sign: i8,
+    pub foot: bool,
+    /// For a void: the index of the prism it is cut from.
+    pub parent: Option<usize>,
+    /// A void open along x runs the full length of its parent.
+    pub open_x: bool,
+    /// For a mirror copy: the index of the declared prism, and which mirror.
+    pub mirror_of: Option<usize>,
+    pub mirror: Mirror,
+    pub h: Expr,
+    pub w: Expr,
+    pub l: Expr,
+    pub xc: Expr,
+    pub yc: Expr,
+    pub zc: Expr,
+    pub span: Span,
+}
+
+/// Numeric values of a prism at one design point.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PrismValues<T = f64> {
+    pub sign: f64,
+    pub foot: bool,
+    pub h: T,
+    pub w: T,
+    pub l: T,
+    pub xc: T,
+    pub yc: T,
+    pub zc: T,
+}
+
+impl Prism {
+    /// Evaluate the six dimensions at design point `x`.
+    pub fn values<T: Scalar>(&self, x: &[T]) -> PrismValues<T> {
+        PrismValues {
+            sign: f64::from(self.sign),
+            foot: self.foot,
+            h: self.h.eval(x),
+            w: self.w.eval(x),
+            l: self.l.eval(x),
+            xc: self.xc.eval(x),
+            yc: self.yc.eval(x),
+            zc: self.zc.eval(x),
+        }
+    }
+}
+
+impl Segment {
+    /// The start point of the free variables.
+    pub fn start(&self) -> Vec<f64> {
+        self.variables.iter().map(|v| v.start).collect()
+    }
+    /// All prisms evaluated at `x`.
+    pub fn prism_values<T: Scalar>(&self, x: &[T]) -> Vec<PrismValues<T>> {
+        self.prisms.iter().map(|p| p.values(x)).collect()
+    }
+}
+
+/// Where a constraint comes from.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ConstraintKind {
+    /// A wall of `void` (an index into the prisms) on one side, at least a thickness.
+    Wall { void: usize, side: WallSide },
+    /// A mirror copy must not overlap its original.
+    Mirror { prism: usize },
+    /// A derived dimension must stay positive.
+    Positive { prism: usize },
+    /// `a.f >= b.f` between two prisms' fields.
+    Ordering,
+    /// Any other constraint the spec states.
+    User,
+}
+
+/// The six walls of a void, in the segment frame.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum WallSide {
+    /// +y
+    Top,
+    /// −y
+    Bottom,
+    /// +z
+    Left,
+    /// −z
+    Right,
+    /// +x
+    Front,
+    /// −x
+    Back,
+}
+
+impl WallSide {
+    pub const ALL: [WallSide; 6] = [
+        WallSide::Top,
+        WallSide::Bottom,
+        WallSide::Left,
+        WallSide::Right,
+        WallSide::Front,
+        WallSide::Back,
+    ];
+    pub fn name(self) -> &'static str {
+        match self {
+            WallSide::Top => "top",
+            WallSide::Bottom => "bottom",
+            WallSide::Left => "left",
+            WallSide::Right => "right",
+            WallSide::Front => "front",
+            WallSide::Back => "back",
+        }
+    }
+}
+
+/// `lhs >= rhs` or `lhs == rhs`, both of dimension `dim`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Constraint {
+    /// A readable name: `wall cavity top`, `hitch.h <= body.h`, ...
+    pub name: String,
+    pub kind: ConstraintKind,
+    pub relation: Relation,
+    pub lhs: Expr,
+    pub rhs: Expr,
+    pub dim: Dim,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Relation {
+    /// lhs >= rhs
+    Ge,
+    /// lhs == rhs
+    Eq,
+}
+
+impl Constraint {
+    /// `lhs − rhs` at `x`: ≥ 0 (or = 0) when the constraint holds.
+    pub fn slack<T: Scalar>(&self, x: &[T]) -> T {
+        self.lhs.eval(x) - self.rhs.eval(x)
+    }
+}
+
+/// A dynamical quantity of a segment that a target can name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum Quantity {
+    #[serde(rename = "mass")]
+    Mass,
+    #[serde(rename = "com_x")]
+    ComX,
+    #[serde(rename = "com_y")]
+    ComY,
+    #[serde(rename = "com_z")]
+    ComZ,
+    #[serde(rename = "k_axial")]
+    KAxial,
+    #[serde(rename = "k_bend_y")]
+    KBendY,
+    #[serde(rename = "k_bend_z")]
+    KBendZ,
+    Ixx,
+    Iyy,
+    Izz,
+}
+
+impl Quantity {
+    pub const ALL: [Quantity; 10] = [
+        Quantity::Mass,
+        Quantity::ComX,
+        Quantity::ComY,
+        Quantity::ComZ,
+        Quantity::KAxial,
+        Quantity::KBendY,
+        Quantity::KBendZ,
+        Quantity::Ixx,
+        Quantity::Iyy,
+        Quantity::Izz,
+    ];
+
+    /// The report's name (`com_y`); the language also accepts `com.y`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Quantity::Mass => "mass",
+            Quantity::ComX => "com_x",
+            Quantity::ComY => "com_y",
+            Quantity::ComZ => "com_z",
+            Quantity::KAxial => "k_axial",
+            Quantity::KBendY => "k_bend_y",
+            Quantity::KBendZ => "k_bend_z",
+            Quantity::Ixx => "Ixx",
+            Quantity::Iyy => "Iyy",
+            Quantity::Izz => "Izz",
+        }
+    }
+
+    /// Look a quantity up by its report name or its dotted spec name.
+    pub fn from_name(name: &str) -> Option<Quantity> {
+        let name = name.replace('.', "_");
+        Quantity::ALL.into_iter().find(|q| q.name() == name)
+    }
+
+    pub fn dim(self) -> Dim {
+        match self {
+            Quantity::Mass => Dim::MASS,
+            Quantity::ComX | Quantity::ComY | Quantity::ComZ => Dim::LENGTH,
+            Quantity::KAxial => Dim::STIFFNESS,
+            Quantity::KBendY | Quantity::KBendZ => Dim::BENDING_STIFFNESS,
+            Quantity::Ixx | Quantity::Iyy | Quantity::Izz => Dim::INERTIA,
+        }
+    }
+}
+
+/// How close a quantity must come to its target to count as met.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Tolerance {
+    /// |achieved − target| ≤ r·|target|
+    Relative(f64),
+    /// |achieved − target| ≤ a (SI)
+    Absolute(f64),
+}
+
+/// The relative tolerance a target gets when the spec gives none.
+pub const DEFAULT_TOLERANCE: f64 = 1e-3;
+
+/// A dynamical target of a segment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Target {
+    pub quantity: Quantity,
+    /// SI
+    pub value: f64,
+    pub weight: f64,
+    pub tolerance: Tolerance,
+    pub span: Span,
+}
+
+/// `count` copies of a segment joined end to end along x.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Body {
+    pub name: String,
+    /// Index into [`Model::segments`].
+    pub segment: usize,
+    pub count: u32,
+    pub span: Span,
+}

@@ -1,0 +1,679 @@
+//! Stage 2 — semantic analysis: AST → [`Model`].
+//!
+//! Resolves names (with "did you mean" for unknown ones), checks units and dimensions,
+//! detects definition cycles, evaluates fixed expressions, applies `-D` overrides, creates
+//! the free variables, makes the mirror copies the symmetry asks for and generates the
+//! implied constraints (walls, mirror non-overlap, positive dimensions). Every error in the
+//! file is reported; a model is produced only when there is none.
+
+mod expr;
+mod segment;
+mod units;
+
+use std::collections::HashMap;
+
+use crate::diagnostic::{did_you_mean, Error, ErrorKind, Span};
+use crate::model::{Body, Dim, Material, Model, Parameter};
+use crate::syntax::ast;
+
+pub use units::UNITS;
+
+/// A `-D NAME=VALUE` override of a top-level parameter. Spans point into `text`.
+#[derive(Debug, Clone)]
+pub struct Override {
+    pub text: String,
+    pub name: String,
+    pub name_span: Span,
+    pub value: ast::Expr,
+}
+
+/// Parse the text of one `-D` argument, `NAME=VALUE`.
+pub fn parse_override(text: &str) -> Result<Override, Vec<Error>> {
+    let Some(eq) = text.find('=') else {
+        return Err(vec![Error::new(
+            ErrorKind::Input,
+            Span::new(0, text.len()),
+            "expected NAME=VALUE",
+        )
+        .label("no `=` here")
+        .hint("for example: -D Lga=20mm")]);
+    };
+    let raw = &text[..eq];
+    let name = raw.trim();
+    let lead = raw.len() - raw.trim_start().len();
+    let name_span = Span::new(lead, lead + name.len());
+    let valid = name
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    if !valid {
+        return Err(vec![Error::new(
+            ErrorKind::Input,
+            name_span,
+            "expected a parameter name before `=`",
+        )
+        .label("not a name")
+        .hint("for example: -D Lga=20mm")]);
+    }
+    let value_text = &text[eq + 1..];
+    let offset = eq + 1;
+    match crate::syntax::parse_expr(value_text) {
+        Ok(mut value) => {
+            shift_expr(&mut value, offset);
+            Ok(Override {
+                text: text.to_string(),
+                name: name.to_string(),
+                name_span,
+                value,
+            })
+        }
+        Err(errors) => Err(errors
+            .into_iter()
+            .map(|mut e| {
+                e.span = e.span.shift(offset);
+                e.kind = ErrorKind::Input;
+                e
+            })
+            .collect()),
+    }
+}
+
+fn shift_expr(e: &mut ast::Expr, offset: usize) {
+    e.span = e.span.shift(offset);
+    match &mut e.kind {
+        ast::ExprKind::Number { unit, .. } => {
+            if let Some(u) = unit {
+                u.span = u.span.shift(offset);
+                for f in &mut u.factors {
+                    f.name.span = f.name.span.shift(offset);
+                }
+            }
+        }
+        ast::ExprKind::Path(parts) => parts.iter_mut().for_each(|p| p.span = p.span.shift(offset)),
+        ast::ExprKind::Call { func, args } => {
+            func.span = func.span.shift(offset);
+            args.iter_mut().for_each(|a| shift_expr(a, offset));
+        }
+        ast::ExprKind::Neg(a) => shift_expr(a, offset),
+        ast::ExprKind::Binary(_, a, b) => {
+            shift_expr(a, offset);
+            shift_expr(b, offset);
+        }
+    }
+}
+
+/// The outcome of analysis: a model when there is no error, and every diagnostic.
+#[derive(Debug, Clone)]
+pub struct Analysis {
+    pub model: Option<Model>,
+    /// Diagnostics pointing into the spec (errors and warnings).
+    pub errors: Vec<Error>,
+    /// Diagnostics pointing into the text of an override: (index into the overrides, error).
+    pub override_errors: Vec<(usize, Error)>,
+}
+
+/// Analyze a parsed spec with the given `-D` overrides.
+pub fn analyze(file: &ast::File, overrides: &[Override]) -> Analysis {
+    let mut ck = Checker::new(file, overrides);
+    let model = ck.run();
+    let failed = ck.errors.iter().any(Error::is_error) || !ck.override_errors.is_empty();
+    Analysis {
+        model: if failed { None } else { Some(model) },
+        errors: ck.errors,
+        override_errors: ck.override_errors,
+    }
+}
+
+/// Resolution state of a definition (parameters, lets, prism fields).
+#[derive(Debug, Clone)]
+enum State<T> {
+    Todo,
+    Busy,
+    Done(T),
+    Failed,
+}
+
+/// A lowered expression and its dimension.
+#[derive(Debug, Clone)]
+struct Typed {
+    expr: crate::model::Expr,
+    dim: Dim,
+    /// A number written without a unit (for the "add a unit" hint).
+    bare: bool,
+}
+
+/// Definitions may refer to definitions this deep, at most.
+const MAX_DEFINITION_DEPTH: usize = 200;
+
+struct ParamSlot<'a> {
+    ast: &'a ast::Param,
+    state: State<Typed>,
+    overridden_by: Option<usize>,
+}
+
+/// Where errors go while lowering: the spec, or the text of override `i`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Sink {
+    Spec,
+    Override(usize),
+}
+
+struct Checker<'a> {
+    file: &'a ast::File,
+    overrides: &'a [Override],
+    errors: Vec<Error>,
+    override_errors: Vec<(usize, Error)>,
+    sink: Sink,
+    params: Vec<ParamSlot<'a>>,
+    param_index: HashMap<&'a str, usize>,
+    /// Names of top-level items and where they are defined.
+    top_names: HashMap<&'a str, Span>,
+    materials: Vec<Material>,
+    /// Prism name → segment name, over every segment (to explain cross-segment references).
+    prism_owner: HashMap<&'a str, &'a str>,
+    /// The definition chain being resolved (for cycle messages).
+    stack: Vec<(String, Span)>,
+    /// The segment being analyzed.
+    seg: Option<segment::SegCtx<'a>>,
+}
+
+impl<'a> Checker<'a> {
+    fn new(file: &'a ast::File, overrides: &'a [Override]) -> Checker<'a> {
+        Checker {
+            file,
+            overrides,
+            errors: Vec::new(),
+            override_errors: Vec::new(),
+            sink: Sink::Spec,
+            params: Vec::new(),
+            param_index: HashMap::new(),
+            top_names: HashMap::new(),
+            materials: Vec::new(),
+            prism_owner: HashMap::new(),
+            stack: Vec::new(),
+            seg: None,
+        }
+    }
+
+    fn err(&mut self, e: Error) {
+        match self.sink {
+            Sink::Spec => self.errors.push(e),
+            Sink::Override(i) => self.override_errors.push((i, e)),
+        }
+    }
+
+    fn run(&mut self) -> Model {
+        self.collect_names();
+        self.bind_overrides();
+        let file = self.file;
+        let mut parameters = Vec::new();
+        for i in 0..self.params.len() {
+            let p = self.params[i].ast;
+            if let Some(t) = self.resolve_param(i, p.name.span) {
+                let overridden = self.params[i].overridden_by.is_some();
+                match t.expr.as_const() {
+                    Some(value) => parameters.push(Parameter {
+                        name: p.name.name.clone(),
+                        value,
+                        dim: t.dim,
+                        overridden,
+                        span: p.span,
+                    }),
+                    None => unreachable!("parameters cannot depend on free variables"),
+                }
+            }
+        }
+        for item in &file.items {
+            if let ast::Item::Material(block) = item {
+                if let Some(m) = self.material(block) {
+                    self.materials.push(m);
+                }
+            }
+        }
+        let mut segments = Vec::new();
+        for item in &file.items {
+            if let ast::Item::Segment(s) = item {
+                if let Some(seg) = self.segment(s) {
+                    segments.push(seg);
+                }
+            }
+        }
+        let mut bodies = Vec::new();
+        for item in &file.items {
+            if let ast::Item::Body(block) = item {
+                if let Some(b) = self.body(block, &segments) {
+                    bodies.push(b);
+                }
+            }
+        }
+        if file.items.is_empty() && self.errors.is_empty() {
+            self.err(
+                Error::new(ErrorKind::Syntax, Span::new(0, 0), "this spec is empty")
+                    .label("nothing here")
+                    .hint("a spec declares a `material`, `param`s and at least one `segment`; see docs/language.md"),
+            );
+        } else if segments.is_empty()
+            && !file
+                .items
+                .iter()
+                .any(|i| matches!(i, ast::Item::Segment(_)))
+        {
+            let span = file.items.first().map_or(Span::default(), |i| i.span());
+            self.err(
+                Error::new(
+                    ErrorKind::Name,
+                    Span::new(span.start, span.start),
+                    "this spec declares no segment",
+                )
+                .hint("add `segment NAME { material = ...; length = ...; prism ... }`"),
+            );
+        }
+        Model {
+            materials: self.materials.clone(),
+            parameters,
+            segments,
+            bodies,
+        }
+    }
+
+    /// Register top-level names; report duplicates.
+    fn collect_names(&mut self) {
+        let file = self.file;
+        for item in &file.items {
+            let name = match item {
+                ast::Item::Material(b) | ast::Item::Body(b) => &b.name,
+                ast::Item::Param(p) => &p.name,
+                ast::Item::Segment(s) => &s.name,
+            };
+            if let Some(first) = self.top_names.get(name.name.as_str()) {
+                let first = *first;
+                self.err(
+                    Error::new(
+                        ErrorKind::Name,
+                        name.span,
+                        format!("`{}` is defined twice", name.name),
+                    )
+                    .label("defined again here")
+                    .related(first, "first defined here")
+                    .hint("give each material, parameter, segment and body its own name"),
+                );
+                continue;
+            }
+            self.top_names.insert(&name.name, name.span);
+            if let ast::Item::Param(p) = item {
+                self.param_index.insert(&p.name.name, self.params.len());
+                self.params.push(ParamSlot {
+                    ast: p,
+                    state: State::Todo,
+                    overridden_by: None,
+                });
+            }
+            if let ast::Item::Segment(s) = item {
+                for st in &s.statements {
+                    if let ast::Statement::Prism(p) = st {
+                        self.prism_owner.entry(&p.name.name).or_insert(&s.name.name);
+                    }
+                }
+            }
+        }
+    }
+
+    fn bind_overrides(&mut self) {
+        let overrides = self.overrides;
+        for (i, o) in overrides.iter().enumerate() {
+            if let Some(j) = overrides[..i].iter().position(|p| p.name == o.name) {
+                let _ = j;
+                self.override_errors.push((
+                    i,
+                    Error::new(
+                        ErrorKind::Input,
+                        o.name_span,
+                        format!("`{}` is set twice with -D", o.name),
+                    )
+                    .label("set again here"),
+                ));
+                continue;
+            }
+            match self.param_index.get(o.name.as_str()) {
+                Some(&p) => self.params[p].overridden_by = Some(i),
+                None => {
+                    let names: Vec<&str> = self
+                        .params
+                        .iter()
+                        .map(|p| p.ast.name.name.as_str())
+                        .collect();
+                    let mut e = Error::new(
+                        ErrorKind::Input,
+                        o.name_span,
+                        format!("the spec has no parameter `{}`", o.name),
+                    )
+                    .label("unknown parameter");
+                    if let Some(s) = did_you_mean(&o.name, names.iter().copied()) {
+                        e = e.hint(format!("did you mean `{s}`?"));
+                    } else if !names.is_empty() {
+                        e = e.hint(format!("its parameters are: {}", names.join(", ")));
+                    } else {
+                        e = e.hint(
+                            "-D sets a top-level `param` of the spec, and this spec has none",
+                        );
+                    }
+                    self.override_errors.push((i, e));
+                }
+            }
+        }
+    }
+
+    /// Resolve parameter `i` (lazily, with cycle detection), applying its override.
+    fn resolve_param(&mut self, i: usize, use_span: Span) -> Option<Typed> {
+        match &self.params[i].state {
+            State::Done(t) => return Some(t.clone()),
+            State::Failed => return None,
+            State::Busy => {
+                let name = self.params[i].ast.name.name.clone();
+                self.cycle_error(&name, use_span);
+                return None;
+            }
+            State::Todo => {}
+        }
+        if self.stack.len() >= MAX_DEFINITION_DEPTH {
+            self.err(
+                Error::new(
+                    ErrorKind::Limit,
+                    use_span,
+                    "definitions refer to each other too deeply",
+                )
+                .label(format!("more than {MAX_DEFINITION_DEPTH} levels")),
+            );
+            return None;
+        }
+        let p = self.params[i].ast;
+        self.params[i].state = State::Busy;
+        self.stack.push((p.name.name.clone(), p.name.span));
+        let saved_seg = self.seg.take();
+        let declared = self.lower(&p.value);
+        let result = match (declared, self.params[i].overridden_by) {
+            (Some(decl), Some(o)) => {
+                let saved = self.sink;
+                self.sink = Sink::Override(o);
+                let over = self.lower(&self.overrides[o].value);
+                let out = over.and_then(|t| {
+                    if t.dim == decl.dim {
+                        Some(t)
+                    } else {
+                        let mut e = Error::new(
+                            ErrorKind::Input,
+                            self.overrides[o].value.span,
+                            format!(
+                                "`{}` is {}, but this value is {}",
+                                p.name.name,
+                                decl.dim.describe(),
+                                t.dim.describe()
+                            ),
+                        )
+                        .label(format!("expected {}", decl.dim.describe()));
+                        if t.bare && !decl.dim.is_none() {
+                            e = e.hint(format!(
+                                "add a unit, e.g. `{}={} {}`",
+                                p.name.name,
+                                text_of(&self.overrides[o]),
+                                decl.dim.example_unit()
+                            ));
+                        }
+                        self.err(e);
+                        None
+                    }
+                });
+                self.sink = saved;
+                out
+            }
+            (declared, _) => declared,
+        };
+        self.seg = saved_seg;
+        self.stack.pop();
+        self.params[i].state = match &result {
+            Some(t) => State::Done(t.clone()),
+            None => State::Failed,
+        };
+        result
+    }
+
+    fn cycle_error(&mut self, name: &str, use_span: Span) {
+        let Some(pos) = self.stack.iter().position(|(n, _)| n == name) else {
+            return;
+        };
+        let chain: Vec<String> = self.stack[pos..]
+            .iter()
+            .map(|(n, _)| format!("`{n}`"))
+            .collect();
+        let def = self.stack[pos].1;
+        let mut e = Error::new(
+            ErrorKind::Cycle,
+            def,
+            format!(
+                "`{name}` is defined in terms of itself: {} → `{name}`",
+                chain.join(" → ")
+            ),
+        )
+        .label("defined here")
+        .related(use_span, "which needs it again here")
+        .hint("break the circle: give one of these a value that does not depend on the others");
+        e.related.dedup();
+        self.err(e);
+    }
+
+    fn material(&mut self, block: &ast::Block) -> Option<Material> {
+        let mut density = None;
+        let mut youngs = None;
+        let mut poisson = None;
+        let mut ok = true;
+        let mut seen: HashMap<&str, Span> = HashMap::new();
+        for s in &block.settings {
+            let key = s.key.name.as_str();
+            if let Some(first) = seen.insert(key, s.key.span) {
+                self.err(
+                    Error::new(ErrorKind::Name, s.key.span, format!("`{key}` is set twice"))
+                        .label("set again here")
+                        .related(first, "first set here"),
+                );
+                ok = false;
+                continue;
+            }
+            let (slot, dim) = match key {
+                "density" => (&mut density, Dim::DENSITY),
+                "youngs_modulus" => (&mut youngs, Dim::PRESSURE),
+                "poisson" => (&mut poisson, Dim::NONE),
+                _ => {
+                    let mut e = Error::new(
+                        ErrorKind::Name,
+                        s.key.span,
+                        format!("a material has no property `{key}`"),
+                    )
+                    .label("unknown property");
+                    e = match did_you_mean(key, ["density", "youngs_modulus", "poisson"]) {
+                        Some(m) => e.hint(format!("did you mean `{m}`?")),
+                        None => e.hint(
+                            "a material has `density`, `youngs_modulus` and optionally `poisson`",
+                        ),
+                    };
+                    self.err(e);
+                    ok = false;
+                    continue;
+                }
+            };
+            match self.lower_const(&s.value, dim, key) {
+                Some(v) => *slot = Some((v, s.value.span)),
+                None => ok = false,
+            }
+        }
+        for (name, slot) in [("density", &density), ("youngs_modulus", &youngs)] {
+            match slot {
+                None if ok => {
+                    let unit = if name == "density" {
+                        "1070 kg/m^3"
+                    } else {
+                        "0.26 MPa"
+                    };
+                    self.err(
+                        Error::new(
+                            ErrorKind::Name,
+                            block.name.span,
+                            format!("material `{}` has no `{name}`", block.name.name),
+                        )
+                        .label(format!("`{name}` missing"))
+                        .hint(format!("add `{name} = {unit};`")),
+                    );
+                    ok = false;
+                }
+                Some((v, span)) if *v <= 0.0 => {
+                    self.err(
+                        Error::new(
+                            ErrorKind::Value,
+                            *span,
+                            format!("`{name}` must be positive"),
+                        )
+                        .label("not positive"),
+                    );
+                    ok = false;
+                }
+                _ => {}
+            }
+        }
+        if let Some((nu, span)) = poisson {
+            if !(-1.0 < nu && nu < 0.5) {
+                self.err(
+                    Error::new(
+                        ErrorKind::Value,
+                        span,
+                        "Poisson's ratio must lie between -1 and 0.5",
+                    )
+                    .label(format!("{nu}"))
+                    .hint("silicone rubbers are nearly incompressible: 0.45 to 0.499"),
+                );
+                ok = false;
+            }
+        }
+        if !ok {
+            return None;
+        }
+        Some(Material {
+            name: block.name.name.clone(),
+            density: density?.0,
+            youngs_modulus: youngs?.0,
+            poisson: poisson.map_or(0.49, |p| p.0),
+            span: block.span,
+        })
+    }
+
+    fn body(&mut self, block: &ast::Block, segments: &[crate::model::Segment]) -> Option<Body> {
+        let mut segment = None;
+        let mut count = None;
+        let mut ok = true;
+        for s in &block.settings {
+            match s.key.name.as_str() {
+                "segment" => match &s.value.kind {
+                    ast::ExprKind::Path(parts) if parts.len() == 1 => {
+                        let name = &parts[0];
+                        match segments.iter().position(|g| g.name == name.name) {
+                            Some(i) => segment = Some(i),
+                            None => {
+                                let declared = self.file.items.iter().any(
+                                    |i| matches!(i, ast::Item::Segment(g) if g.name.name == name.name),
+                                );
+                                if !declared {
+                                    let names: Vec<&str> = self
+                                        .file
+                                        .items
+                                        .iter()
+                                        .filter_map(|i| match i {
+                                            ast::Item::Segment(g) => Some(g.name.name.as_str()),
+                                            _ => None,
+                                        })
+                                        .collect();
+                                    let mut e = Error::new(
+                                        ErrorKind::Name,
+                                        name.span,
+                                        format!("no segment is named `{}`", name.name),
+                                    )
+                                    .label("unknown segment");
+                                    if let Some(m) = did_you_mean(&name.name, names) {
+                                        e = e.hint(format!("did you mean `{m}`?"));
+                                    }
+                                    self.err(e);
+                                }
+                                ok = false;
+                            }
+                        }
+                    }
+                    _ => {
+                        self.err(
+                            Error::new(
+                                ErrorKind::Name,
+                                s.value.span,
+                                "expected the name of a segment",
+                            )
+                            .label("not a segment name")
+                            .hint("write `segment = NAME;`"),
+                        );
+                        ok = false;
+                    }
+                },
+                "count" => match self.lower_const(&s.value, Dim::NONE, "count") {
+                    Some(n) if n.fract() == 0.0 && (1.0..=1000.0).contains(&n) => {
+                        count = Some(n as u32)
+                    }
+                    Some(n) => {
+                        self.err(
+                            Error::new(
+                                ErrorKind::Value,
+                                s.value.span,
+                                "a body's `count` is a whole number from 1 to 1000",
+                            )
+                            .label(format!("{n}")),
+                        );
+                        ok = false;
+                    }
+                    None => ok = false,
+                },
+                key => {
+                    let mut e = Error::new(
+                        ErrorKind::Name,
+                        s.key.span,
+                        format!("a body has no setting `{key}`"),
+                    )
+                    .label("unknown setting");
+                    e = match did_you_mean(key, ["segment", "count"]) {
+                        Some(m) => e.hint(format!("did you mean `{m}`?")),
+                        None => e.hint("a body has `segment = NAME;` and `count = N;`"),
+                    };
+                    self.err(e);
+                    ok = false;
+                }
+            }
+        }
+        if ok && segment.is_none() {
+            self.err(
+                Error::new(
+                    ErrorKind::Name,
+                    block.name.span,
+                    format!("body `{}` names no segment", block.name.name),
+                )
+                .label("`segment` missing")
+                .hint("add `segment = NAME;`"),
+            );
+        }
+        if !ok {
+            return None;
+        }
+        Some(Body {
+            name: block.name.name.clone(),
+            segment: segment?,
+            count: count.unwrap_or(1),
+            span: block.span,
+        })
+    }
+}
+
+fn text_of(o: &Override) -> &str {
+    o.text[o.name_span.end..].trim_start_matches(|c: char| c == '=' || c.is_whitespace())
+}

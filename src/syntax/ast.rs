@@ -1,0 +1,268 @@
+//! The abstract syntax tree of a `.softbot` spec. Every node keeps its [`Span`] so later
+//! stages can point at the exact text; nothing here is checked beyond the grammar.
+
+use serde::Serialize;
+
+use crate::diagnostic::Span;
+
+/// A parsed spec: its items in source order, and the comments (for `softbot fmt`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct File {
+    pub items: Vec<Item>,
+    pub comments: Vec<Comment>,
+}
+
+/// A `// ...` comment; `text` includes the slashes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Comment {
+    pub text: String,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Ident {
+    pub name: String,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Item {
+    Material(Block),
+    Param(Param),
+    Segment(Segment),
+    Body(Block),
+}
+
+impl Item {
+    pub fn span(&self) -> Span {
+        match self {
+            Item::Material(b) | Item::Body(b) => b.span,
+            Item::Param(p) => p.span,
+            Item::Segment(s) => s.span,
+        }
+    }
+}
+
+/// `material NAME { key = expr; ... }` and `body NAME { key = expr; ... }`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Block {
+    pub name: Ident,
+    pub settings: Vec<Setting>,
+    pub span: Span,
+}
+
+/// `key = expr;`
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Setting {
+    pub key: Ident,
+    pub value: Expr,
+    pub span: Span,
+}
+
+/// `param NAME = expr;`
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Param {
+    pub name: Ident,
+    pub value: Expr,
+    pub span: Span,
+}
+
+/// `segment NAME { statements }`
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Segment {
+    pub name: Ident,
+    pub statements: Vec<Statement>,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Statement {
+    /// `material = NAME;`, `length = expr;`, ...
+    Setting(Setting),
+    /// `symmetry fore_aft, bilateral;`
+    Symmetry {
+        planes: Vec<Ident>,
+        span: Span,
+    },
+    /// `let NAME = value;`
+    Let(Let),
+    Prism(Prism),
+    Wall(Wall),
+    Constraint(Constraint),
+    Target(Target),
+}
+
+impl Statement {
+    pub fn span(&self) -> Span {
+        match self {
+            Statement::Setting(s) => s.span,
+            Statement::Symmetry { span, .. } => *span,
+            Statement::Let(l) => l.span,
+            Statement::Prism(p) => p.span,
+            Statement::Wall(w) => w.span,
+            Statement::Constraint(c) => c.span,
+            Statement::Target(t) => t.span,
+        }
+    }
+}
+
+/// A fixed expression, or a free design variable `free MIN..MAX [start S]`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum Value {
+    Fixed(Expr),
+    Free(Free),
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Free {
+    pub min: Expr,
+    pub max: Expr,
+    pub start: Option<Expr>,
+    pub span: Span,
+}
+
+/// `let NAME = value;` (a segment-local named value or design variable)
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Let {
+    pub name: Ident,
+    pub value: Value,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Sign {
+    Plus,
+    Minus,
+}
+
+/// `prism NAME (+|-) [in PARENT] [open AXIS] [foot] { field = value; ... }`
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Prism {
+    pub name: Ident,
+    pub sign: Sign,
+    pub sign_span: Span,
+    pub parent: Option<Ident>,
+    pub open: Option<Ident>,
+    pub foot: Option<Span>,
+    pub fields: Vec<Field>,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Field {
+    pub key: Ident,
+    pub value: Value,
+    pub span: Span,
+}
+
+/// `wall VOID >= expr [, SIDE >= expr]... ;`
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Wall {
+    pub void: Ident,
+    pub min: Expr,
+    pub sides: Vec<WallSide>,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WallSide {
+    pub side: Ident,
+    pub min: Expr,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Relation {
+    Ge,
+    Le,
+    Eq,
+}
+
+impl Relation {
+    pub fn symbol(self) -> &'static str {
+        match self {
+            Relation::Ge => ">=",
+            Relation::Le => "<=",
+            Relation::Eq => "==",
+        }
+    }
+}
+
+/// `constraint expr (>=|<=|==) expr;`
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Constraint {
+    pub lhs: Expr,
+    pub relation: Relation,
+    pub rhs: Expr,
+    pub span: Span,
+}
+
+/// `target QUANTITY = expr [weight expr] [tolerance expr];`
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Target {
+    pub quantity: Ident,
+    pub value: Expr,
+    pub weight: Option<Expr>,
+    pub tolerance: Option<Expr>,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Expr {
+    pub kind: ExprKind,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Pow,
+}
+
+impl BinOp {
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinOp::Add => "+",
+            BinOp::Sub => "-",
+            BinOp::Mul => "*",
+            BinOp::Div => "/",
+            BinOp::Pow => "^",
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub enum ExprKind {
+    /// A number as written, with its unit if any.
+    Number {
+        text: String,
+        unit: Option<Unit>,
+    },
+    /// `name` or `prism.field`.
+    Path(Vec<Ident>),
+    Call {
+        func: Ident,
+        args: Vec<Expr>,
+    },
+    Neg(Box<Expr>),
+    Binary(BinOp, Box<Expr>, Box<Expr>),
+}
+
+/// A unit as written: factors with exponents, e.g. `kg/m^3` = [kg^1, m^-3].
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Unit {
+    pub factors: Vec<UnitFactor>,
+    pub span: Span,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct UnitFactor {
+    pub name: Ident,
+    /// The exponent as written (`m^3` → 3), before a `/` applies.
+    pub power: i32,
+    /// Written after a `/`.
+    pub divide: bool,
+}

@@ -1,0 +1,831 @@
+//! Text → AST. Runs the pest grammar (`grammar/softbot.pest`), turns pest's pairs into the
+//! [`ast`](super::ast) with spans, and turns pest's errors into diagnostics in a user's words.
+//!
+//! Guards against hostile input come first: a size limit and a nesting-depth limit are
+//! checked before pest runs, so no input can exhaust the stack. After a syntax error the
+//! parser resumes at the next top-level item, so one run reports every broken item.
+
+use std::collections::BTreeSet;
+use std::sync::LazyLock;
+
+use pest::error::InputLocation;
+use pest::iterators::{Pair, Pairs};
+use pest::pratt_parser::{Assoc, Op, PrattParser};
+use pest::Parser;
+
+use super::ast::*;
+use crate::diagnostic::{Error, ErrorKind, Span};
+
+#[derive(pest_derive::Parser)]
+#[grammar = "../grammar/softbot.pest"]
+struct Grammar;
+
+/// The largest spec accepted, in bytes.
+pub const MAX_SOURCE_BYTES: usize = 8 * 1024 * 1024;
+/// The deepest nesting of `(` and `{` accepted.
+pub const MAX_NESTING: usize = 64;
+/// The most operators accepted in one expression.
+pub const MAX_OPERATORS: usize = 512;
+/// The deepest expression tree accepted (operators and parentheses together).
+pub const MAX_EXPR_DEPTH: usize = 200;
+/// Syntax errors reported before giving up on a file.
+const MAX_SYNTAX_ERRORS: usize = 50;
+
+static PRATT: LazyLock<PrattParser<Rule>> = LazyLock::new(|| {
+    PrattParser::new()
+        .op(Op::infix(Rule::add, Assoc::Left) | Op::infix(Rule::sub, Assoc::Left))
+        .op(Op::infix(Rule::mul, Assoc::Left) | Op::infix(Rule::div, Assoc::Left))
+        .op(Op::prefix(Rule::neg))
+        .op(Op::infix(Rule::pow, Assoc::Right))
+});
+
+/// Parse a whole spec. Returns the items that parsed and every error found.
+pub fn parse(source: &str) -> (File, Vec<Error>) {
+    let comments = scan_comments(source);
+    let mut errors = Vec::new();
+    if source.len() > MAX_SOURCE_BYTES {
+        errors.push(
+            Error::new(
+                ErrorKind::Limit,
+                Span::new(0, 0),
+                format!(
+                    "this spec is {} bytes; softbot reads specs of at most {} bytes",
+                    source.len(),
+                    MAX_SOURCE_BYTES
+                ),
+            )
+            .label("file too large")
+            .hint("a spec describes a few segments: split generated data into smaller files"),
+        );
+        return (
+            File {
+                items: vec![],
+                comments,
+            },
+            errors,
+        );
+    }
+    if let Some(error) = check_nesting(source) {
+        return (
+            File {
+                items: vec![],
+                comments,
+            },
+            vec![error],
+        );
+    }
+    pest::set_error_detail(true);
+    let boundaries = item_boundaries(source);
+    let mut items = Vec::new();
+    parse_range(
+        source,
+        0,
+        source.len(),
+        &boundaries,
+        &mut items,
+        &mut errors,
+    );
+    items.sort_by_key(|i: &Item| i.span().start);
+    (File { items, comments }, errors)
+}
+
+/// Parse a lone expression (a `-D` value or a `--target` value).
+pub fn parse_expr(source: &str) -> Result<Expr, Vec<Error>> {
+    if source.len() > 4096 {
+        return Err(vec![Error::new(
+            ErrorKind::Limit,
+            Span::new(0, 0),
+            "value too long",
+        )]);
+    }
+    if let Some(error) = check_nesting(source) {
+        return Err(vec![error]);
+    }
+    pest::set_error_detail(true);
+    match Grammar::parse(Rule::expr_only, source) {
+        Ok(mut pairs) => {
+            let top = pairs.next().expect("expr_only has one pair");
+            let expr = top.into_inner().next().expect("expr_only holds an expr");
+            let mut b = Builder {
+                offset: 0,
+                errors: Vec::new(),
+            };
+            let e = b.expr(expr);
+            if b.errors.is_empty() {
+                Ok(e)
+            } else {
+                Err(b.errors)
+            }
+        }
+        Err(e) => Err(vec![syntax_error(source, 0, &e)]),
+    }
+}
+
+fn parse_range(
+    source: &str,
+    start: usize,
+    end: usize,
+    boundaries: &[usize],
+    items: &mut Vec<Item>,
+    errors: &mut Vec<Error>,
+) {
+    if start >= end || source[start..end].trim().is_empty() || errors.len() >= MAX_SYNTAX_ERRORS {
+        return;
+    }
+    match Grammar::parse(Rule::file, &source[start..end]) {
+        Ok(mut pairs) => {
+            let file = pairs.next().expect("file rule yields one pair");
+            let mut b = Builder {
+                offset: start,
+                errors: Vec::new(),
+            };
+            for pair in file.into_inner() {
+                if pair.as_rule() != Rule::EOI {
+                    items.push(b.item(pair));
+                }
+            }
+            errors.append(&mut b.errors);
+        }
+        Err(e) => {
+            let error = syntax_error(source, start, &e);
+            let at = error.span.start;
+            errors.push(error);
+            // Resume: what precedes the broken item, then what follows it.
+            let before = boundaries
+                .iter()
+                .rev()
+                .find(|b| **b > start && **b <= at)
+                .copied();
+            let after = boundaries.iter().find(|b| **b > at && **b < end).copied();
+            if let Some(b0) = before {
+                parse_range(source, start, b0, boundaries, items, errors);
+            }
+            if let Some(b1) = after {
+                parse_range(source, b1, end, boundaries, items, errors);
+            }
+        }
+    }
+}
+
+/// Byte offsets of lines that start a top-level item (`material`, `param`, `segment`, `body`).
+fn item_boundaries(source: &str) -> Vec<usize> {
+    let mut out = Vec::new();
+    let mut line_start = 0;
+    for line in source.split_inclusive('\n') {
+        let trimmed = line.trim_start();
+        let indent = line.len() - trimmed.len();
+        for kw in ["material", "param", "segment", "body"] {
+            if let Some(rest) = trimmed.strip_prefix(kw) {
+                if rest.starts_with([' ', '\t']) {
+                    out.push(line_start + indent);
+                }
+            }
+        }
+        line_start += line.len();
+    }
+    out
+}
+
+/// Reject nesting deeper than [`MAX_NESTING`] before pest recurses into it.
+fn check_nesting(source: &str) -> Option<Error> {
+    let mut depth = 0usize;
+    let mut in_comment = false;
+    for (i, b) in source.bytes().enumerate() {
+        match b {
+            b'\n' => in_comment = false,
+            _ if in_comment => {}
+            b'/' if source.as_bytes().get(i + 1) == Some(&b'/') => in_comment = true,
+            b'(' | b'{' => {
+                depth += 1;
+                if depth > MAX_NESTING {
+                    return Some(
+                        Error::new(
+                            ErrorKind::Limit,
+                            Span::new(i, i + 1),
+                            format!("brackets nested more than {MAX_NESTING} deep"),
+                        )
+                        .label("too deep")
+                        .hint("name a part of the expression with `param` or `let`"),
+                    );
+                }
+            }
+            b')' | b'}' => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    None
+}
+
+/// Every `//` comment, in order (the language has no strings, so `//` always starts one).
+pub fn scan_comments(source: &str) -> Vec<Comment> {
+    let mut out = Vec::new();
+    let mut offset = 0;
+    for line in source.split_inclusive('\n') {
+        if let Some(i) = line.find("//") {
+            let text = line[i..].trim_end_matches(['\n', '\r']).trim_end();
+            out.push(Comment {
+                text: text.to_string(),
+                span: Span::new(offset + i, offset + i + text.len()),
+            });
+        }
+        offset += line.len();
+    }
+    out
+}
+
+// ---- syntax errors in words -----------------------------------------------------------------
+
+fn rule_words(rule: Rule) -> Option<&'static str> {
+    Some(match rule {
+        Rule::EOI => "end of file",
+        Rule::item | Rule::material | Rule::param | Rule::segment | Rule::body => {
+            "`material`, `param`, `segment` or `body`"
+        }
+        Rule::kw_material => "`material`",
+        Rule::kw_param => "`param`",
+        Rule::kw_segment => "`segment`",
+        Rule::kw_body => "`body`",
+        Rule::ident | Rule::quantity => "a name",
+        Rule::setting => "a setting (`name = value;`)",
+        Rule::statement
+        | Rule::symmetry
+        | Rule::let_stmt
+        | Rule::prism
+        | Rule::wall
+        | Rule::constraint
+        | Rule::target
+        | Rule::kw_symmetry
+        | Rule::kw_let
+        | Rule::kw_prism
+        | Rule::kw_wall
+        | Rule::kw_constraint
+        | Rule::kw_target => "a statement (`prism`, `let`, `wall`, `constraint`, `target`, ...)",
+        Rule::field => "a prism field (`h = ...;`)",
+        Rule::sign => "the prism's sign, `+` (material) or `-` (void)",
+        Rule::parent | Rule::kw_in => "`in PARENT`",
+        Rule::open | Rule::kw_open => "`open x`",
+        Rule::foot | Rule::kw_foot => "`foot`",
+        Rule::wall_side => "a wall side (`top >= 3mm`)",
+        Rule::relation => "`>=`, `<=` or `==`",
+        Rule::weight | Rule::kw_weight => "`weight`",
+        Rule::tolerance | Rule::kw_tolerance => "`tolerance`",
+        Rule::free | Rule::kw_free => "`free MIN..MAX`",
+        Rule::kw_start => "`start`",
+        Rule::expr
+        | Rule::expr_only
+        | Rule::primary
+        | Rule::group
+        | Rule::call
+        | Rule::path
+        | Rule::quantity_literal
+        | Rule::number
+        | Rule::neg
+        | Rule::prefix => "an expression",
+        Rule::infix | Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::pow => "an operator",
+        Rule::unit | Rule::unit_first | Rule::unit_next | Rule::unit_atom | Rule::known_unit => {
+            "a unit"
+        }
+        Rule::unit_exp | Rule::unit_int => "an integer exponent",
+        _ => return None,
+    })
+}
+
+fn describe_found(source: &str, at: usize) -> String {
+    let rest = &source[at.min(source.len())..];
+    let Some(c) = rest.chars().next() else {
+        return "the end of the file".to_string();
+    };
+    if c.is_alphanumeric() || c == '_' {
+        let word: String = rest
+            .chars()
+            .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '.')
+            .collect();
+        format!("`{word}`")
+    } else if c.is_control() {
+        format!("the character {:?}", c)
+    } else {
+        format!("`{c}`")
+    }
+}
+
+fn syntax_error(source: &str, offset: usize, e: &pest::error::Error<Rule>) -> Error {
+    let local = match e.location {
+        InputLocation::Pos(p) => p,
+        InputLocation::Span((s, _)) => s,
+    };
+    let at = offset + local;
+    let mut expected: BTreeSet<String> = BTreeSet::new();
+    if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
+        expected.extend(
+            positives
+                .iter()
+                .filter_map(|r| rule_words(*r))
+                .map(str::to_string),
+        );
+    }
+    if let Some(attempts) = e.parse_attempts() {
+        for token in attempts.expected_tokens() {
+            // Literal tokens display as themselves; rule-based ones are named above.
+            let token = token.to_string();
+            if !token.trim().is_empty()
+                && !token.contains("..")
+                && token != "BUILTIN_RULE"
+                && !token.chars().all(|c| c.is_alphabetic())
+            {
+                expected.insert(format!("`{token}`"));
+            }
+        }
+    }
+    // Operator tokens are noise next to "an operator"/"an expression"; keep what a user needs.
+    if expected.contains("an expression") || expected.contains("an operator") {
+        expected.retain(|t| {
+            !matches!(
+                t.as_str(),
+                "`+`" | "`-`" | "`*`" | "`/`" | "`^`" | "`(`" | "`.`" | "`%`"
+            )
+        });
+    }
+    let list: Vec<String> = expected.into_iter().collect();
+    let wanted = match list.len() {
+        0 => "something else".to_string(),
+        1 => list[0].clone(),
+        n => format!("{} or {}", list[..n - 1].join(", "), list[n - 1]),
+    };
+    let found = describe_found(source, at);
+    let char_len = source[at.min(source.len())..]
+        .chars()
+        .next()
+        .map_or(0, char::len_utf8);
+    let mut error = Error::new(
+        ErrorKind::Syntax,
+        Span::new(at, at + char_len),
+        format!("expected {wanted}, found {found}"),
+    )
+    .label(format!("expected {wanted}"));
+    if wanted.contains("`;`") {
+        error = error.hint("every setting, field and statement ends with `;`");
+    }
+    error
+}
+
+// ---- pairs → AST ----------------------------------------------------------------------
+
+struct Builder {
+    offset: usize,
+    errors: Vec<Error>,
+}
+
+impl Builder {
+    fn span(&self, pair: &Pair<Rule>) -> Span {
+        let s = pair.as_span();
+        Span::new(s.start() + self.offset, s.end() + self.offset)
+    }
+
+    fn ident(&self, pair: Pair<Rule>) -> Ident {
+        debug_assert_eq!(pair.as_rule(), Rule::ident);
+        Ident {
+            name: pair.as_str().to_string(),
+            span: self.span(&pair),
+        }
+    }
+
+    fn item(&mut self, pair: Pair<Rule>) -> Item {
+        let span = self.span(&pair);
+        let rule = pair.as_rule();
+        let mut inner = skip_keywords(pair.into_inner());
+        match rule {
+            Rule::material | Rule::body => {
+                let name = self.ident(inner.next().expect("block name"));
+                let settings = inner.map(|p| self.setting(p)).collect();
+                let block = Block {
+                    name,
+                    settings,
+                    span,
+                };
+                if rule == Rule::material {
+                    Item::Material(block)
+                } else {
+                    Item::Body(block)
+                }
+            }
+            Rule::param => {
+                let name = self.ident(inner.next().expect("param name"));
+                let value = self.expr(inner.next().expect("param value"));
+                Item::Param(Param { name, value, span })
+            }
+            Rule::segment => {
+                let name = self.ident(inner.next().expect("segment name"));
+                let statements = inner.map(|p| self.statement(p)).collect();
+                Item::Segment(Segment {
+                    name,
+                    statements,
+                    span,
+                })
+            }
+            other => unreachable!("not an item: {other:?}"),
+        }
+    }
+
+    fn setting(&mut self, pair: Pair<Rule>) -> Setting {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let key = self.ident(inner.next().expect("setting key"));
+        let value = self.expr(inner.next().expect("setting value"));
+        Setting { key, value, span }
+    }
+
+    fn statement(&mut self, pair: Pair<Rule>) -> Statement {
+        let span = self.span(&pair);
+        match pair.as_rule() {
+            Rule::setting => Statement::Setting(self.setting(pair)),
+            Rule::symmetry => {
+                let planes = skip_keywords(pair.into_inner())
+                    .map(|p| self.ident(p))
+                    .collect();
+                Statement::Symmetry { planes, span }
+            }
+            Rule::let_stmt => {
+                let mut inner = skip_keywords(pair.into_inner());
+                let name = self.ident(inner.next().expect("let name"));
+                let value = self.value(inner.next().expect("let value"));
+                Statement::Let(Let { name, value, span })
+            }
+            Rule::prism => Statement::Prism(self.prism(pair)),
+            Rule::wall => {
+                let mut inner = skip_keywords(pair.into_inner());
+                let void = self.ident(inner.next().expect("wall void"));
+                let min = self.expr(inner.next().expect("wall min"));
+                let sides = inner
+                    .map(|p| {
+                        let span = self.span(&p);
+                        let mut i = p.into_inner();
+                        let side = self.ident(i.next().expect("side"));
+                        let min = self.expr(i.next().expect("side min"));
+                        WallSide { side, min, span }
+                    })
+                    .collect();
+                Statement::Wall(Wall {
+                    void,
+                    min,
+                    sides,
+                    span,
+                })
+            }
+            Rule::constraint => {
+                let mut inner = skip_keywords(pair.into_inner());
+                let lhs = self.expr(inner.next().expect("lhs"));
+                let relation = match inner.next().expect("relation").as_str() {
+                    ">=" => Relation::Ge,
+                    "<=" => Relation::Le,
+                    _ => Relation::Eq,
+                };
+                let rhs = self.expr(inner.next().expect("rhs"));
+                Statement::Constraint(Constraint {
+                    lhs,
+                    relation,
+                    rhs,
+                    span,
+                })
+            }
+            Rule::target => {
+                let mut inner = skip_keywords(pair.into_inner());
+                let q = inner.next().expect("quantity");
+                let quantity = Ident {
+                    name: q.as_str().to_string(),
+                    span: self.span(&q),
+                };
+                let value = self.expr(inner.next().expect("target value"));
+                let mut target = Target {
+                    quantity,
+                    value,
+                    weight: None,
+                    tolerance: None,
+                    span,
+                };
+                for option in inner {
+                    let rule = option.as_rule();
+                    let e = self.expr(
+                        skip_keywords(option.into_inner())
+                            .next()
+                            .expect("option value"),
+                    );
+                    let slot = if rule == Rule::weight {
+                        &mut target.weight
+                    } else {
+                        &mut target.tolerance
+                    };
+                    if slot.is_some() {
+                        self.errors.push(
+                            Error::new(ErrorKind::Syntax, e.span, "this option is given twice")
+                                .label("second value")
+                                .hint("give `weight` and `tolerance` at most once each"),
+                        );
+                    }
+                    *slot = Some(e);
+                }
+                Statement::Target(target)
+            }
+            other => unreachable!("not a statement: {other:?}"),
+        }
+    }
+
+    fn prism(&mut self, pair: Pair<Rule>) -> Prism {
+        let span = self.span(&pair);
+        let mut inner = skip_keywords(pair.into_inner());
+        let name = self.ident(inner.next().expect("prism name"));
+        let sign_pair = inner.next().expect("sign");
+        let sign = if sign_pair.as_str() == "+" {
+            Sign::Plus
+        } else {
+            Sign::Minus
+        };
+        let sign_span = self.span(&sign_pair);
+        let mut prism = Prism {
+            name,
+            sign,
+            sign_span,
+            parent: None,
+            open: None,
+            foot: None,
+            fields: vec![],
+            span,
+        };
+        for p in inner {
+            let pspan = self.span(&p);
+            match p.as_rule() {
+                Rule::parent => {
+                    let id = self.ident(skip_keywords(p.into_inner()).next().expect("parent"));
+                    if prism.parent.replace(id).is_some() {
+                        self.dup_modifier(pspan, "in");
+                    }
+                }
+                Rule::open => {
+                    let id = self.ident(skip_keywords(p.into_inner()).next().expect("axis"));
+                    if prism.open.replace(id).is_some() {
+                        self.dup_modifier(pspan, "open");
+                    }
+                }
+                Rule::foot => {
+                    if prism.foot.replace(pspan).is_some() {
+                        self.dup_modifier(pspan, "foot");
+                    }
+                }
+                Rule::field => {
+                    let mut i = p.into_inner();
+                    let key = self.ident(i.next().expect("field key"));
+                    let value = self.value(i.next().expect("field value"));
+                    prism.fields.push(Field {
+                        key,
+                        value,
+                        span: pspan,
+                    });
+                }
+                other => unreachable!("not in a prism: {other:?}"),
+            }
+        }
+        prism
+    }
+
+    fn dup_modifier(&mut self, span: Span, what: &str) {
+        self.errors.push(
+            Error::new(
+                ErrorKind::Syntax,
+                span,
+                format!("`{what}` is given twice for this prism"),
+            )
+            .label("again here"),
+        );
+    }
+
+    fn value(&mut self, pair: Pair<Rule>) -> Value {
+        if pair.as_rule() == Rule::free {
+            let span = self.span(&pair);
+            let mut inner = skip_keywords(pair.into_inner());
+            let min = self.expr(inner.next().expect("min"));
+            let max = self.expr(inner.next().expect("max"));
+            let start = inner.next().map(|p| self.expr(p));
+            Value::Free(Free {
+                min,
+                max,
+                start,
+                span,
+            })
+        } else {
+            Value::Fixed(self.expr(pair))
+        }
+    }
+
+    fn expr(&mut self, pair: Pair<Rule>) -> Expr {
+        debug_assert_eq!(pair.as_rule(), Rule::expr);
+        let span = self.span(&pair);
+        let operators = pair
+            .clone()
+            .into_inner()
+            .filter(|p| {
+                matches!(
+                    p.as_rule(),
+                    Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::pow | Rule::neg
+                )
+            })
+            .count();
+        if operators > MAX_OPERATORS {
+            self.errors.push(
+                Error::new(
+                    ErrorKind::Limit,
+                    span,
+                    format!(
+                        "this expression has {operators} operators; the limit is {MAX_OPERATORS}"
+                    ),
+                )
+                .label("too long")
+                .hint("name parts of it with `param` or `let`"),
+            );
+            return Expr {
+                kind: ExprKind::Number {
+                    text: "0".into(),
+                    unit: None,
+                },
+                span,
+            };
+        }
+        let expr = self.pratt(pair.into_inner());
+        if depth(&expr) > MAX_EXPR_DEPTH {
+            self.errors.push(
+                Error::new(
+                    ErrorKind::Limit,
+                    span,
+                    format!("this expression is nested more than {MAX_EXPR_DEPTH} deep"),
+                )
+                .label("too deep")
+                .hint("name parts of it with `param` or `let`"),
+            );
+            return Expr {
+                kind: ExprKind::Number {
+                    text: "0".into(),
+                    unit: None,
+                },
+                span,
+            };
+        }
+        expr
+    }
+
+    fn pratt(&mut self, pairs: Pairs<Rule>) -> Expr {
+        let offset = self.offset;
+        // The closures need the builder mutably for nested expressions; collect their errors.
+        let errors = std::cell::RefCell::new(Vec::new());
+        let result = PRATT
+            .map_primary(|p| {
+                let mut sub = Builder {
+                    offset,
+                    errors: Vec::new(),
+                };
+                let e = sub.primary(p);
+                errors.borrow_mut().append(&mut sub.errors);
+                e
+            })
+            .map_prefix(|op, rhs| {
+                let span = Span::new(op.as_span().start() + offset, rhs.span.end);
+                Expr {
+                    kind: ExprKind::Neg(Box::new(rhs)),
+                    span,
+                }
+            })
+            .map_infix(|lhs, op, rhs| {
+                let op = match op.as_rule() {
+                    Rule::add => BinOp::Add,
+                    Rule::sub => BinOp::Sub,
+                    Rule::mul => BinOp::Mul,
+                    Rule::div => BinOp::Div,
+                    _ => BinOp::Pow,
+                };
+                let span = lhs.span.to(rhs.span);
+                Expr {
+                    kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
+                    span,
+                }
+            })
+            .parse(pairs);
+        self.errors.append(&mut errors.into_inner());
+        result
+    }
+
+    fn primary(&mut self, pair: Pair<Rule>) -> Expr {
+        let span = self.span(&pair);
+        match pair.as_rule() {
+            Rule::group => {
+                let inner = pair.into_inner().next().expect("group holds an expr");
+                let mut e = self.expr(inner);
+                e.span = span;
+                e
+            }
+            Rule::call => {
+                let mut inner = pair.into_inner();
+                let func = self.ident(inner.next().expect("function name"));
+                let args = inner.map(|p| self.expr(p)).collect();
+                Expr {
+                    kind: ExprKind::Call { func, args },
+                    span,
+                }
+            }
+            Rule::path => {
+                let parts = pair.into_inner().map(|p| self.ident(p)).collect();
+                Expr {
+                    kind: ExprKind::Path(parts),
+                    span,
+                }
+            }
+            Rule::quantity_literal => {
+                let mut inner = pair.into_inner();
+                let number = inner.next().expect("number");
+                let unit = inner.next().map(|u| self.unit(u));
+                Expr {
+                    kind: ExprKind::Number {
+                        text: number.as_str().to_string(),
+                        unit,
+                    },
+                    span,
+                }
+            }
+            other => unreachable!("not a primary: {other:?}"),
+        }
+    }
+
+    fn unit(&mut self, pair: Pair<Rule>) -> Unit {
+        let span = self.span(&pair);
+        let mut factors = Vec::new();
+        let mut divide = false;
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::unit_op => divide = p.as_str().contains('/'),
+                Rule::unit_first | Rule::unit_next => {
+                    let mut i = p.into_inner();
+                    let atom = i.next().expect("unit atom");
+                    let name = Ident {
+                        name: atom.as_str().to_string(),
+                        span: self.span(&atom),
+                    };
+                    let power = match i.next() {
+                        Some(exp) => {
+                            let text = exp.into_inner().next().expect("exponent").as_str();
+                            text.parse::<i32>().unwrap_or(i32::MAX).clamp(-99, 99)
+                        }
+                        None => 1,
+                    };
+                    factors.push(UnitFactor {
+                        name,
+                        power,
+                        divide,
+                    });
+                }
+                other => unreachable!("not in a unit: {other:?}"),
+            }
+        }
+        Unit { factors, span }
+    }
+}
+
+/// Keyword pairs carry no information beyond their position in the rule.
+fn skip_keywords(pairs: Pairs<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>> {
+    pairs.filter(|p| {
+        !matches!(
+            p.as_rule(),
+            Rule::kw_material
+                | Rule::kw_param
+                | Rule::kw_segment
+                | Rule::kw_body
+                | Rule::kw_symmetry
+                | Rule::kw_let
+                | Rule::kw_prism
+                | Rule::kw_wall
+                | Rule::kw_constraint
+                | Rule::kw_target
+                | Rule::kw_free
+                | Rule::kw_start
+                | Rule::kw_in
+                | Rule::kw_open
+                | Rule::kw_foot
+                | Rule::kw_weight
+                | Rule::kw_tolerance
+        )
+    })
+}
+
+/// Depth of an expression tree, walking iteratively (the tree is not yet known to be shallow).
+fn depth(expr: &Expr) -> usize {
+    let mut max = 0;
+    let mut stack = vec![(expr, 1usize)];
+    while let Some((e, d)) = stack.pop() {
+        max = max.max(d);
+        match &e.kind {
+            ExprKind::Number { .. } | ExprKind::Path(_) => {}
+            ExprKind::Neg(a) => stack.push((a, d + 1)),
+            ExprKind::Binary(_, a, b) => {
+                stack.push((a, d + 1));
+                stack.push((b, d + 1));
+            }
+            ExprKind::Call { args, .. } => stack.extend(args.iter().map(|a| (a, d + 1))),
+        }
+    }
+    max
+}
