@@ -142,10 +142,7 @@ pub struct Diagnostics {
 
 impl Diagnostics {
     pub fn new(name: impl AsRef<str>, text: impl Into<String>, errors: Vec<Error>) -> Diagnostics {
-        Diagnostics {
-            source: Arc::new(NamedSource::new(name, text.into())),
-            errors,
-        }
+        Diagnostics { source: Arc::new(NamedSource::new(name, text.into())), errors }
     }
 
     pub fn has_errors(&self) -> bool {
@@ -154,18 +151,11 @@ impl Diagnostics {
 
     /// Render every diagnostic; `color` selects ANSI colours (a terminal) or plain text.
     pub fn render(&self, color: bool) -> String {
-        let theme = if color {
-            miette::GraphicalTheme::unicode()
-        } else {
-            miette::GraphicalTheme::unicode_nocolor()
-        };
+        let theme = if color { miette::GraphicalTheme::unicode() } else { miette::GraphicalTheme::unicode_nocolor() };
         let handler = miette::GraphicalReportHandler::new_themed(theme).with_width(100);
         let mut out = String::new();
         for error in &self.errors {
-            let report = Rendered {
-                error,
-                source: &self.source,
-            };
+            let report = Rendered { error, source: &self.source };
             // Writing into a String cannot fail.
             let _ = handler.render_report(&mut out, &report);
         }
@@ -225,20 +215,14 @@ impl miette::Diagnostic for Rendered<'_> {
             (!self.error.label.is_empty()).then(|| self.error.label.clone()),
             clamp(self.error.span, len),
         );
-        let rest = self
-            .error
-            .related
-            .iter()
-            .map(move |(s, l)| LabeledSpan::new_with_span(Some(l.clone()), clamp(*s, len)));
+        let rest =
+            self.error.related.iter().map(move |(s, l)| LabeledSpan::new_with_span(Some(l.clone()), clamp(*s, len)));
         Some(Box::new(std::iter::once(primary).chain(rest)))
     }
 }
 
 /// The closest of `candidates` to `name` by edit distance, if close enough to be a typo.
-pub fn did_you_mean<'a>(
-    name: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<&'a str> {
+pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let limit = (name.chars().count() / 3).max(1) + usize::from(name.len() > 5);
     candidates
         .into_iter()
@@ -258,11 +242,7 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
         row[0] = i + 1;
         for (j, cb) in b.iter().enumerate() {
             let cur = row[j + 1];
-            row[j + 1] = if ca == *cb {
-                prev
-            } else {
-                1 + prev.min(row[j]).min(row[j + 1])
-            };
+            row[j + 1] = if ca == *cb { prev } else { 1 + prev.min(row[j]).min(row[j + 1]) };
             prev = cur;
         }
     }

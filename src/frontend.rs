@@ -32,13 +32,9 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<String, Diagnostics> {
             let at = e.valid_up_to();
             let lossy = String::from_utf8_lossy(bytes).into_owned();
             let len = lossy[at..].chars().next().map_or(0, char::len_utf8);
-            let error = Error::new(
-                ErrorKind::Syntax,
-                Span::new(at, at + len),
-                "this file is not UTF-8 text",
-            )
-            .label(format!("invalid byte at offset {at}"))
-            .hint("a .softbot spec is a UTF-8 text file; is this the right file?");
+            let error = Error::new(ErrorKind::Syntax, Span::new(at, at + len), "this file is not UTF-8 text")
+                .label(format!("invalid byte at offset {at}"))
+                .hint("a .softbot spec is a UTF-8 text file; is this the right file?");
             Err(Diagnostics::new(name, lossy, vec![error]))
         }
     }
@@ -69,16 +65,8 @@ pub fn check(name: &str, text: &str, defines: &[String]) -> Checked {
     }
     for (i, e) in analysis.override_errors {
         let o: &Override = &overrides[i];
-        diagnostics.push(Diagnostics::new(
-            format!("-D {}", o.text),
-            o.text.clone(),
-            vec![e],
-        ));
+        diagnostics.push(Diagnostics::new(format!("-D {}", o.text), o.text.clone(), vec![e]));
     }
-    let model = if syntax_failed || bad_override {
-        None
-    } else {
-        analysis.model
-    };
+    let model = if syntax_failed || bad_override { None } else { analysis.model };
     Checked { model, diagnostics }
 }

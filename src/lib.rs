@@ -7,6 +7,7 @@
 //! grammar/softbot.pest
 //!   → syntax    text → AST with spans (and the canonical formatter)
 //!   → semantic  names, units, expressions, symmetry, checks → model::Model (SI, plain data)
+//!   → physics   closed-form mass properties, inertia and stiffness
 //! ```
 //!
 //! Every stage reports problems as [`diagnostic::Error`]s; none of them prints or panics on
@@ -16,5 +17,6 @@ pub mod diagnostic;
 pub mod emit;
 pub mod frontend;
 pub mod model;
+pub mod physics;
 pub mod semantic;
 pub mod syntax;

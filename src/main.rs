@@ -12,11 +12,7 @@ use clap::{Parser, Subcommand};
 use softbot::frontend;
 
 #[derive(Parser)]
-#[command(
-    name = "softbot",
-    version,
-    about = "Compile a soft-robot design spec (.softbot) into a manufacturable body"
-)]
+#[command(name = "softbot", version, about = "Compile a soft-robot design spec (.softbot) into a manufacturable body")]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -84,10 +80,7 @@ fn check(path: &Path, define: &[String], json: bool) -> ExitCode {
     match &checked.model {
         Some(model) if !checked.has_errors() => {
             if json {
-                println!(
-                    "{}",
-                    serde_json::to_string_pretty(model).expect("the model serializes")
-                );
+                println!("{}", serde_json::to_string_pretty(model).expect("the model serializes"));
             } else {
                 print!("{}", softbot::emit::summary::summary(model, &name));
             }
@@ -113,11 +106,7 @@ fn fmt(path: &Path, check: bool, write: bool) -> ExitCode {
         if formatted == text {
             return ExitCode::SUCCESS;
         }
-        eprintln!(
-            "{} is not in canonical form (run `softbot fmt --write {}`)",
-            path.display(),
-            path.display()
-        );
+        eprintln!("{} is not in canonical form (run `softbot fmt --write {}`)", path.display(), path.display());
         return ExitCode::from(1);
     }
     if write {

@@ -52,11 +52,7 @@ pub fn summary(model: &Model, spec_name: &str) -> String {
         if seg.symmetry.bilateral {
             sym.push("bilateral");
         }
-        let sym = if sym.is_empty() {
-            "none".to_string()
-        } else {
-            sym.join(" + ")
-        };
+        let sym = if sym.is_empty() { "none".to_string() } else { sym.join(" + ") };
         let _ = writeln!(
             s,
             "\nsegment {}: material {}, length {}, symmetry {}",
@@ -66,12 +62,7 @@ pub fn summary(model: &Model, spec_name: &str) -> String {
             sym
         );
         let copies = seg.prisms.iter().filter(|p| p.mirror_of.is_some()).count();
-        let _ = writeln!(
-            s,
-            "  prisms ({}, {} of them mirror copies):",
-            seg.prisms.len(),
-            copies
-        );
+        let _ = writeln!(s, "  prisms ({}, {} of them mirror copies):", seg.prisms.len(), copies);
         let start = seg.start();
         for p in &seg.prisms {
             let v = p.values(&start);
@@ -88,11 +79,7 @@ pub fn summary(model: &Model, spec_name: &str) -> String {
             if let Some(o) = p.mirror_of {
                 tags.push(format!("mirror of {}", seg.prisms[o].name));
             }
-            let tags = if tags.is_empty() {
-                String::new()
-            } else {
-                format!("  [{}]", tags.join(", "))
-            };
+            let tags = if tags.is_empty() { String::new() } else { format!("  [{}]", tags.join(", ")) };
             let sign = if p.sign > 0 { '+' } else { '-' };
             let _ = writeln!(
                 s,
@@ -120,9 +107,7 @@ pub fn summary(model: &Model, spec_name: &str) -> String {
                 si(v.start, v.dim)
             );
         }
-        let count = |f: &dyn Fn(&ConstraintKind) -> bool| {
-            seg.constraints.iter().filter(|c| f(&c.kind)).count()
-        };
+        let count = |f: &dyn Fn(&ConstraintKind) -> bool| seg.constraints.iter().filter(|c| f(&c.kind)).count();
         let _ = writeln!(
             s,
             "  constraints ({}): {} wall, {} mirror, {} positive-size, {} ordering, {} other",
@@ -134,25 +119,13 @@ pub fn summary(model: &Model, spec_name: &str) -> String {
             count(&|k| matches!(k, ConstraintKind::User)),
         );
         for c in &seg.constraints {
-            let rel = if c.relation == Relation::Eq {
-                "=="
-            } else {
-                ">="
-            };
+            let rel = if c.relation == Relation::Eq { "==" } else { ">=" };
             let bound = c.rhs.as_const().map(|b| si(b, c.dim));
             let text = match (&c.kind, bound) {
                 (ConstraintKind::Wall { .. }, Some(b)) => format!("{} >= {b}", c.name),
                 _ => c.name.clone(),
             };
-            let _ = writeln!(
-                s,
-                "    {text}{}",
-                if rel == "==" && !c.name.contains("==") {
-                    " (equality)"
-                } else {
-                    ""
-                }
-            );
+            let _ = writeln!(s, "    {text}{}", if rel == "==" && !c.name.contains("==") { " (equality)" } else { "" });
         }
         let _ = writeln!(s, "  targets ({}):", seg.targets.len());
         for t in &seg.targets {

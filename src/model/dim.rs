@@ -12,6 +12,8 @@ pub struct Dim {
     pub time: i8,
 }
 
+// Checked arithmetic on exponents returns Option, so the operator traits do not fit.
+#[allow(clippy::should_implement_trait)]
 impl Dim {
     pub const NONE: Dim = Dim::new(0, 0, 0);
     pub const LENGTH: Dim = Dim::new(1, 0, 0);

@@ -88,6 +88,8 @@ macro_rules! folding_binary {
     };
 }
 
+// Folding constructors, not the operator traits: they build trees, and fold constants.
+#[allow(clippy::should_implement_trait)]
 impl Expr {
     folding_binary!(add, Add, |x: f64, y: f64| x + y);
     folding_binary!(sub, Sub, |x: f64, y: f64| x - y);

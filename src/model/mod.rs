@@ -194,14 +194,8 @@ pub enum WallSide {
 }
 
 impl WallSide {
-    pub const ALL: [WallSide; 6] = [
-        WallSide::Top,
-        WallSide::Bottom,
-        WallSide::Left,
-        WallSide::Right,
-        WallSide::Front,
-        WallSide::Back,
-    ];
+    pub const ALL: [WallSide; 6] =
+        [WallSide::Top, WallSide::Bottom, WallSide::Left, WallSide::Right, WallSide::Front, WallSide::Back];
     pub fn name(self) -> &'static str {
         match self {
             WallSide::Top => "top",

@@ -18,13 +18,9 @@ impl<'a> Checker<'a> {
             Some(v) => Some(v),
             None => {
                 self.err(
-                    Error::new(
-                        ErrorKind::Value,
-                        e.span,
-                        format!("`{what}` must be a fixed value"),
-                    )
-                    .label("depends on a free variable")
-                    .hint("only prism dimensions and `let`s can be free; this one is fixed"),
+                    Error::new(ErrorKind::Value, e.span, format!("`{what}` must be a fixed value"))
+                        .label("depends on a free variable")
+                        .hint("only prism dimensions and `let`s can be free; this one is fixed"),
                 );
                 None
             }
@@ -39,20 +35,12 @@ impl<'a> Checker<'a> {
         let mut e = Error::new(
             ErrorKind::Dimension,
             span,
-            format!(
-                "`{what}` must be {}, but this is {}",
-                want.describe(),
-                t.dim.describe()
-            ),
+            format!("`{what}` must be {}, but this is {}", want.describe(), t.dim.describe()),
         )
         .label(format!("this is {}", t.dim.describe()));
         if t.bare && !want.is_none() {
             e.kind = ErrorKind::Unit;
-            e = e.hint(format!(
-                "add a unit: `{} {}`",
-                number_text(t),
-                want.example_unit()
-            ));
+            e = e.hint(format!("add a unit: `{} {}`", number_text(t), want.example_unit()));
         } else if !want.is_none() {
             e = e.hint(format!(
                 "{} is written with a unit such as `{}`",
@@ -72,11 +60,7 @@ impl<'a> Checker<'a> {
             ExprKind::Call { func, args } => self.call(func, args, e.span),
             ExprKind::Neg(a) => {
                 let t = self.lower(a)?;
-                Some(Typed {
-                    expr: Expr::neg(t.expr),
-                    dim: t.dim,
-                    bare: t.bare,
-                })
+                Some(Typed { expr: Expr::neg(t.expr), dim: t.dim, bare: t.bare })
             }
             ExprKind::Binary(op, a, b) => {
                 let (ta, tb) = (self.lower(a), self.lower(b));
@@ -91,23 +75,15 @@ impl<'a> Checker<'a> {
             Ok(v) if v.is_finite() => v,
             _ => {
                 self.err(
-                    Error::new(
-                        ErrorKind::Value,
-                        span,
-                        format!("the number {text} is out of range"),
-                    )
-                    .label("too large for a 64-bit float")
-                    .hint("numbers must lie within ±1.8e308"),
+                    Error::new(ErrorKind::Value, span, format!("the number {text} is out of range"))
+                        .label("too large for a 64-bit float")
+                        .hint("numbers must lie within ±1.8e308"),
                 );
                 return None;
             }
         };
         let Some(unit) = unit else {
-            return Some(Typed {
-                expr: Expr::Const(value),
-                dim: Dim::NONE,
-                bare: true,
-            });
+            return Some(Typed { expr: Expr::Const(value), dim: Dim::NONE, bare: true });
         };
         let mut scale = 1.0;
         let mut dim = Dim::NONE;
@@ -119,12 +95,8 @@ impl<'a> Checker<'a> {
             let power = if f.divide { -f.power } else { f.power };
             let Some(dp) = d.powi(i64::from(power)).and_then(|dp| dim.mul(dp)) else {
                 self.err(
-                    Error::new(
-                        ErrorKind::Unit,
-                        unit.span,
-                        "this unit's exponents are too large",
-                    )
-                    .label("exponent overflow"),
+                    Error::new(ErrorKind::Unit, unit.span, "this unit's exponents are too large")
+                        .label("exponent overflow"),
                 );
                 return None;
             };
@@ -134,40 +106,20 @@ impl<'a> Checker<'a> {
         let v = value * scale;
         if !v.is_finite() {
             self.err(
-                Error::new(
-                    ErrorKind::Value,
-                    span,
-                    "this quantity is out of range in SI units",
-                )
-                .label("overflows"),
+                Error::new(ErrorKind::Value, span, "this quantity is out of range in SI units").label("overflows"),
             );
             return None;
         }
-        Some(Typed {
-            expr: Expr::Const(v),
-            dim,
-            bare: false,
-        })
+        Some(Typed { expr: Expr::Const(v), dim, bare: false })
     }
 
     fn unknown_unit(&mut self, name: &ast::Ident) {
         let names = units::UNITS.iter().map(|(n, _, _)| *n);
-        let mut e = Error::new(
-            ErrorKind::Unit,
-            name.span,
-            format!("unknown unit `{}`", name.name),
-        )
-        .label("not a unit");
+        let mut e = Error::new(ErrorKind::Unit, name.span, format!("unknown unit `{}`", name.name)).label("not a unit");
         let is_value = self.param_index.contains_key(name.name.as_str())
-            || self
-                .seg
-                .as_ref()
-                .is_some_and(|s| s.has_value_name(&name.name));
+            || self.seg.as_ref().is_some_and(|s| s.has_value_name(&name.name));
         if is_value {
-            e = e.hint(format!(
-                "to multiply by `{}`, write `* {}`",
-                name.name, name.name
-            ));
+            e = e.hint(format!("to multiply by `{}`, write `* {}`", name.name, name.name));
         } else if let Some(m) = did_you_mean(&name.name, names) {
             e = e.hint(format!("did you mean `{m}`?"));
         } else {
@@ -177,15 +129,7 @@ impl<'a> Checker<'a> {
         self.err(e);
     }
 
-    fn binary(
-        &mut self,
-        op: BinOp,
-        a: Typed,
-        b: Typed,
-        ea: &ast::Expr,
-        eb: &ast::Expr,
-        span: Span,
-    ) -> Option<Typed> {
+    fn binary(&mut self, op: BinOp, a: Typed, b: Typed, ea: &ast::Expr, eb: &ast::Expr, span: Span) -> Option<Typed> {
         let bare = a.bare && b.bare;
         let (expr, dim) = match op {
             BinOp::Add | BinOp::Sub => {
@@ -194,56 +138,30 @@ impl<'a> Checker<'a> {
                     let mut e = Error::new(
                         ErrorKind::Dimension,
                         span,
-                        format!(
-                            "cannot {verb} {} and {}",
-                            a.dim.describe(),
-                            b.dim.describe()
-                        ),
+                        format!("cannot {verb} {} and {}", a.dim.describe(), b.dim.describe()),
                     )
                     .label("mismatched dimensions")
-                    .related(
-                        ea.span,
-                        format!("{} ({})", a.dim.describe(), a.dim.example_unit()),
-                    )
-                    .related(
-                        eb.span,
-                        format!("{} ({})", b.dim.describe(), b.dim.example_unit()),
-                    );
+                    .related(ea.span, format!("{} ({})", a.dim.describe(), a.dim.example_unit()))
+                    .related(eb.span, format!("{} ({})", b.dim.describe(), b.dim.example_unit()));
                     if a.bare || b.bare {
                         let want = if a.bare { b.dim } else { a.dim };
-                        e = e.hint(format!(
-                            "did you forget a unit? e.g. `{}`",
-                            want.example_unit()
-                        ));
+                        e = e.hint(format!("did you forget a unit? e.g. `{}`", want.example_unit()));
                     }
                     self.err(e);
                     return None;
                 }
-                let expr = if op == BinOp::Add {
-                    Expr::add(a.expr, b.expr)
-                } else {
-                    Expr::sub(a.expr, b.expr)
-                };
+                let expr = if op == BinOp::Add { Expr::add(a.expr, b.expr) } else { Expr::sub(a.expr, b.expr) };
                 (expr, a.dim)
             }
-            BinOp::Mul => (
-                Expr::mul(a.expr, b.expr),
-                self.dim_op(a.dim.mul(b.dim), span)?,
-            ),
-            BinOp::Div => (
-                Expr::div(a.expr, b.expr),
-                self.dim_op(a.dim.div(b.dim), span)?,
-            ),
+            BinOp::Mul => (Expr::mul(a.expr, b.expr), self.dim_op(a.dim.mul(b.dim), span)?),
+            BinOp::Div => (Expr::div(a.expr, b.expr), self.dim_op(a.dim.div(b.dim), span)?),
             BinOp::Pow => {
                 if !b.dim.is_none() {
                     self.err(
                         Error::new(
                             ErrorKind::Dimension,
                             eb.span,
-                            format!(
-                                "an exponent must be a plain number, not {}",
-                                b.dim.describe()
-                            ),
+                            format!("an exponent must be a plain number, not {}", b.dim.describe()),
                         )
                         .label("has a unit"),
                     );
@@ -253,17 +171,12 @@ impl<'a> Checker<'a> {
                     Dim::NONE
                 } else {
                     match b.expr.as_const() {
-                        Some(n) if n.fract() == 0.0 && n.abs() <= 16.0 => {
-                            self.dim_op(a.dim.powi(n as i64), span)?
-                        }
+                        Some(n) if n.fract() == 0.0 && n.abs() <= 16.0 => self.dim_op(a.dim.powi(n as i64), span)?,
                         _ => {
                             let mut e = Error::new(
                                 ErrorKind::Dimension,
                                 eb.span,
-                                format!(
-                                    "{} can only be raised to a fixed whole power",
-                                    a.dim.describe()
-                                ),
+                                format!("{} can only be raised to a fixed whole power", a.dim.describe()),
                             )
                             .label("not a fixed whole number");
                             if b.expr.as_const() == Some(0.5) {
@@ -283,12 +196,8 @@ impl<'a> Checker<'a> {
     fn dim_op(&mut self, d: Option<Dim>, span: Span) -> Option<Dim> {
         if d.is_none() {
             self.err(
-                Error::new(
-                    ErrorKind::Dimension,
-                    span,
-                    "the dimension of this expression overflows",
-                )
-                .label("exponents too large"),
+                Error::new(ErrorKind::Dimension, span, "the dimension of this expression overflows")
+                    .label("exponents too large"),
             );
         }
         d
@@ -298,11 +207,7 @@ impl<'a> Checker<'a> {
     fn finite(&mut self, t: Typed, span: Span) -> Option<Typed> {
         if let Some(v) = t.expr.as_const() {
             if !v.is_finite() {
-                let what = if v.is_nan() {
-                    "is not a number (NaN)"
-                } else {
-                    "is infinite"
-                };
+                let what = if v.is_nan() { "is not a number (NaN)" } else { "is infinite" };
                 self.err(
                     Error::new(ErrorKind::Value, span, format!("this expression {what}"))
                         .label(format!("evaluates to {v}"))
@@ -321,12 +226,8 @@ impl<'a> Checker<'a> {
             "min" | "max" => args.len() >= 2,
             "lengths" => !args.is_empty(),
             _ => {
-                let mut e = Error::new(
-                    ErrorKind::Name,
-                    func.span,
-                    format!("unknown function `{name}`"),
-                )
-                .label("not a function");
+                let mut e = Error::new(ErrorKind::Name, func.span, format!("unknown function `{name}`"))
+                    .label("not a function");
                 e = match did_you_mean(name, FUNCTIONS) {
                     Some(m) => e.hint(format!("did you mean `{m}`?")),
                     None => e.hint(format!("the functions are: {}", FUNCTIONS.join(", "))),
@@ -366,19 +267,11 @@ impl<'a> Checker<'a> {
                     );
                     return None;
                 };
-                Typed {
-                    expr: Expr::sqrt(a.expr),
-                    dim,
-                    bare: a.bare,
-                }
+                Typed { expr: Expr::sqrt(a.expr), dim, bare: a.bare }
             }
             "abs" => {
                 let a = lowered.into_iter().next()?;
-                Typed {
-                    expr: Expr::abs(a.expr),
-                    dim: a.dim,
-                    bare: a.bare,
-                }
+                Typed { expr: Expr::abs(a.expr), dim: a.dim, bare: a.bare }
             }
             _ => {
                 let dim = lowered[0].dim;
@@ -388,11 +281,7 @@ impl<'a> Checker<'a> {
                             Error::new(
                                 ErrorKind::Dimension,
                                 e.span,
-                                format!(
-                                    "`{name}` compares {} with {}",
-                                    lowered[0].dim.describe(),
-                                    t.dim.describe()
-                                ),
+                                format!("`{name}` compares {} with {}", lowered[0].dim.describe(), t.dim.describe()),
                             )
                             .label("different dimension")
                             .related(args[0].span, lowered[0].dim.describe()),
@@ -403,13 +292,16 @@ impl<'a> Checker<'a> {
                 let bare = lowered.iter().all(|t| t.bare);
                 let mut it = lowered.into_iter();
                 let first = it.next()?.expr;
-                let expr = it.fold(first, |acc, t| {
-                    if name == "min" {
-                        Expr::min(acc, t.expr)
-                    } else {
-                        Expr::max(acc, t.expr)
-                    }
-                });
+                let expr = it.fold(
+                    first,
+                    |acc, t| {
+                        if name == "min" {
+                            Expr::min(acc, t.expr)
+                        } else {
+                            Expr::max(acc, t.expr)
+                        }
+                    },
+                );
                 Typed { expr, dim, bare }
             }
         };
@@ -439,9 +331,7 @@ impl<'a> Checker<'a> {
                 let here = self.seg.as_ref().map(|s| s.name.clone());
                 let msg = match here {
                     Some(h) => format!("prism `{name}` belongs to segment `{owner}`, not to `{h}`"),
-                    None => format!(
-                        "prism `{name}` belongs to segment `{owner}`; only that segment can use it"
-                    ),
+                    None => format!("prism `{name}` belongs to segment `{owner}`; only that segment can use it"),
                 };
                 self.err(
                     Error::new(ErrorKind::Name, first.span, msg)
@@ -451,11 +341,7 @@ impl<'a> Checker<'a> {
                 return;
             }
         }
-        let mut candidates: Vec<String> = self
-            .params
-            .iter()
-            .map(|p| p.ast.name.name.clone())
-            .collect();
+        let mut candidates: Vec<String> = self.params.iter().map(|p| p.ast.name.name.clone()).collect();
         if let Some(seg) = &self.seg {
             candidates.extend(seg.value_names());
         }

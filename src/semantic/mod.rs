@@ -30,43 +30,27 @@ pub struct Override {
 /// Parse the text of one `-D` argument, `NAME=VALUE`.
 pub fn parse_override(text: &str) -> Result<Override, Vec<Error>> {
     let Some(eq) = text.find('=') else {
-        return Err(vec![Error::new(
-            ErrorKind::Input,
-            Span::new(0, text.len()),
-            "expected NAME=VALUE",
-        )
-        .label("no `=` here")
-        .hint("for example: -D Lga=20mm")]);
+        return Err(vec![Error::new(ErrorKind::Input, Span::new(0, text.len()), "expected NAME=VALUE")
+            .label("no `=` here")
+            .hint("for example: -D Lga=20mm")]);
     };
     let raw = &text[..eq];
     let name = raw.trim();
     let lead = raw.len() - raw.trim_start().len();
     let name_span = Span::new(lead, lead + name.len());
-    let valid = name
-        .chars()
-        .next()
-        .is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+    let valid = name.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
         && name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
     if !valid {
-        return Err(vec![Error::new(
-            ErrorKind::Input,
-            name_span,
-            "expected a parameter name before `=`",
-        )
-        .label("not a name")
-        .hint("for example: -D Lga=20mm")]);
+        return Err(vec![Error::new(ErrorKind::Input, name_span, "expected a parameter name before `=`")
+            .label("not a name")
+            .hint("for example: -D Lga=20mm")]);
     }
     let value_text = &text[eq + 1..];
     let offset = eq + 1;
     match crate::syntax::parse_expr(value_text) {
         Ok(mut value) => {
             shift_expr(&mut value, offset);
-            Ok(Override {
-                text: text.to_string(),
-                name: name.to_string(),
-                name_span,
-                value,
-            })
+            Ok(Override { text: text.to_string(), name: name.to_string(), name_span, value })
         }
         Err(errors) => Err(errors
             .into_iter()
@@ -118,11 +102,7 @@ pub fn analyze(file: &ast::File, overrides: &[Override]) -> Analysis {
     let mut ck = Checker::new(file, overrides);
     let model = ck.run();
     let failed = ck.errors.iter().any(Error::is_error) || !ck.override_errors.is_empty();
-    Analysis {
-        model: if failed { None } else { Some(model) },
-        errors: ck.errors,
-        override_errors: ck.override_errors,
-    }
+    Analysis { model: if failed { None } else { Some(model) }, errors: ck.errors, override_errors: ck.override_errors }
 }
 
 /// Resolution state of a definition (parameters, lets, prism fields).
@@ -247,34 +227,22 @@ impl<'a> Checker<'a> {
                 }
             }
         }
-        if file.items.is_empty() && self.errors.is_empty() {
+        if !file.complete {
+            // Syntax errors dropped text: what seems missing may be in it.
+        } else if file.items.is_empty() {
             self.err(
                 Error::new(ErrorKind::Syntax, Span::new(0, 0), "this spec is empty")
                     .label("nothing here")
                     .hint("a spec declares a `material`, `param`s and at least one `segment`; see docs/language.md"),
             );
-        } else if segments.is_empty()
-            && !file
-                .items
-                .iter()
-                .any(|i| matches!(i, ast::Item::Segment(_)))
-        {
+        } else if segments.is_empty() && !file.items.iter().any(|i| matches!(i, ast::Item::Segment(_))) {
             let span = file.items.first().map_or(Span::default(), |i| i.span());
             self.err(
-                Error::new(
-                    ErrorKind::Name,
-                    Span::new(span.start, span.start),
-                    "this spec declares no segment",
-                )
-                .hint("add `segment NAME { material = ...; length = ...; prism ... }`"),
+                Error::new(ErrorKind::Name, Span::new(span.start, span.start), "this spec declares no segment")
+                    .hint("add `segment NAME { material = ...; length = ...; prism ... }`"),
             );
         }
-        Model {
-            materials: self.materials.clone(),
-            parameters,
-            segments,
-            bodies,
-        }
+        Model { materials: self.materials.clone(), parameters, segments, bodies }
     }
 
     /// Register top-level names; report duplicates.
@@ -289,25 +257,17 @@ impl<'a> Checker<'a> {
             if let Some(first) = self.top_names.get(name.name.as_str()) {
                 let first = *first;
                 self.err(
-                    Error::new(
-                        ErrorKind::Name,
-                        name.span,
-                        format!("`{}` is defined twice", name.name),
-                    )
-                    .label("defined again here")
-                    .related(first, "first defined here")
-                    .hint("give each material, parameter, segment and body its own name"),
+                    Error::new(ErrorKind::Name, name.span, format!("`{}` is defined twice", name.name))
+                        .label("defined again here")
+                        .related(first, "first defined here")
+                        .hint("give each material, parameter, segment and body its own name"),
                 );
                 continue;
             }
             self.top_names.insert(&name.name, name.span);
             if let ast::Item::Param(p) = item {
                 self.param_index.insert(&p.name.name, self.params.len());
-                self.params.push(ParamSlot {
-                    ast: p,
-                    state: State::Todo,
-                    overridden_by: None,
-                });
+                self.params.push(ParamSlot { ast: p, state: State::Todo, overridden_by: None });
             }
             if let ast::Item::Segment(s) = item {
                 for st in &s.statements {
@@ -326,37 +286,24 @@ impl<'a> Checker<'a> {
                 let _ = j;
                 self.override_errors.push((
                     i,
-                    Error::new(
-                        ErrorKind::Input,
-                        o.name_span,
-                        format!("`{}` is set twice with -D", o.name),
-                    )
-                    .label("set again here"),
+                    Error::new(ErrorKind::Input, o.name_span, format!("`{}` is set twice with -D", o.name))
+                        .label("set again here"),
                 ));
                 continue;
             }
             match self.param_index.get(o.name.as_str()) {
                 Some(&p) => self.params[p].overridden_by = Some(i),
                 None => {
-                    let names: Vec<&str> = self
-                        .params
-                        .iter()
-                        .map(|p| p.ast.name.name.as_str())
-                        .collect();
-                    let mut e = Error::new(
-                        ErrorKind::Input,
-                        o.name_span,
-                        format!("the spec has no parameter `{}`", o.name),
-                    )
-                    .label("unknown parameter");
+                    let names: Vec<&str> = self.params.iter().map(|p| p.ast.name.name.as_str()).collect();
+                    let mut e =
+                        Error::new(ErrorKind::Input, o.name_span, format!("the spec has no parameter `{}`", o.name))
+                            .label("unknown parameter");
                     if let Some(s) = did_you_mean(&o.name, names.iter().copied()) {
                         e = e.hint(format!("did you mean `{s}`?"));
                     } else if !names.is_empty() {
                         e = e.hint(format!("its parameters are: {}", names.join(", ")));
                     } else {
-                        e = e.hint(
-                            "-D sets a top-level `param` of the spec, and this spec has none",
-                        );
+                        e = e.hint("-D sets a top-level `param` of the spec, and this spec has none");
                     }
                     self.override_errors.push((i, e));
                 }
@@ -378,12 +325,8 @@ impl<'a> Checker<'a> {
         }
         if self.stack.len() >= MAX_DEFINITION_DEPTH {
             self.err(
-                Error::new(
-                    ErrorKind::Limit,
-                    use_span,
-                    "definitions refer to each other too deeply",
-                )
-                .label(format!("more than {MAX_DEFINITION_DEPTH} levels")),
+                Error::new(ErrorKind::Limit, use_span, "definitions refer to each other too deeply")
+                    .label(format!("more than {MAX_DEFINITION_DEPTH} levels")),
             );
             return None;
         }
@@ -442,18 +385,12 @@ impl<'a> Checker<'a> {
         let Some(pos) = self.stack.iter().position(|(n, _)| n == name) else {
             return;
         };
-        let chain: Vec<String> = self.stack[pos..]
-            .iter()
-            .map(|(n, _)| format!("`{n}`"))
-            .collect();
+        let chain: Vec<String> = self.stack[pos..].iter().map(|(n, _)| format!("`{n}`")).collect();
         let def = self.stack[pos].1;
         let mut e = Error::new(
             ErrorKind::Cycle,
             def,
-            format!(
-                "`{name}` is defined in terms of itself: {} → `{name}`",
-                chain.join(" → ")
-            ),
+            format!("`{name}` is defined in terms of itself: {} → `{name}`", chain.join(" → ")),
         )
         .label("defined here")
         .related(use_span, "which needs it again here")
@@ -484,17 +421,11 @@ impl<'a> Checker<'a> {
                 "youngs_modulus" => (&mut youngs, Dim::PRESSURE),
                 "poisson" => (&mut poisson, Dim::NONE),
                 _ => {
-                    let mut e = Error::new(
-                        ErrorKind::Name,
-                        s.key.span,
-                        format!("a material has no property `{key}`"),
-                    )
-                    .label("unknown property");
+                    let mut e = Error::new(ErrorKind::Name, s.key.span, format!("a material has no property `{key}`"))
+                        .label("unknown property");
                     e = match did_you_mean(key, ["density", "youngs_modulus", "poisson"]) {
                         Some(m) => e.hint(format!("did you mean `{m}`?")),
-                        None => e.hint(
-                            "a material has `density`, `youngs_modulus` and optionally `poisson`",
-                        ),
+                        None => e.hint("a material has `density`, `youngs_modulus` and optionally `poisson`"),
                     };
                     self.err(e);
                     ok = false;
@@ -509,11 +440,7 @@ impl<'a> Checker<'a> {
         for (name, slot) in [("density", &density), ("youngs_modulus", &youngs)] {
             match slot {
                 None if ok => {
-                    let unit = if name == "density" {
-                        "1070 kg/m^3"
-                    } else {
-                        "0.26 MPa"
-                    };
+                    let unit = if name == "density" { "1070 kg/m^3" } else { "0.26 MPa" };
                     self.err(
                         Error::new(
                             ErrorKind::Name,
@@ -527,12 +454,7 @@ impl<'a> Checker<'a> {
                 }
                 Some((v, span)) if *v <= 0.0 => {
                     self.err(
-                        Error::new(
-                            ErrorKind::Value,
-                            *span,
-                            format!("`{name}` must be positive"),
-                        )
-                        .label("not positive"),
+                        Error::new(ErrorKind::Value, *span, format!("`{name}` must be positive")).label("not positive"),
                     );
                     ok = false;
                 }
@@ -542,13 +464,9 @@ impl<'a> Checker<'a> {
         if let Some((nu, span)) = poisson {
             if !(-1.0 < nu && nu < 0.5) {
                 self.err(
-                    Error::new(
-                        ErrorKind::Value,
-                        span,
-                        "Poisson's ratio must lie between -1 and 0.5",
-                    )
-                    .label(format!("{nu}"))
-                    .hint("silicone rubbers are nearly incompressible: 0.45 to 0.499"),
+                    Error::new(ErrorKind::Value, span, "Poisson's ratio must lie between -1 and 0.5")
+                        .label(format!("{nu}"))
+                        .hint("silicone rubbers are nearly incompressible: 0.45 to 0.499"),
                 );
                 ok = false;
             }
@@ -577,9 +495,11 @@ impl<'a> Checker<'a> {
                         match segments.iter().position(|g| g.name == name.name) {
                             Some(i) => segment = Some(i),
                             None => {
-                                let declared = self.file.items.iter().any(
-                                    |i| matches!(i, ast::Item::Segment(g) if g.name.name == name.name),
-                                );
+                                let declared = self
+                                    .file
+                                    .items
+                                    .iter()
+                                    .any(|i| matches!(i, ast::Item::Segment(g) if g.name.name == name.name));
                                 if !declared {
                                     let names: Vec<&str> = self
                                         .file
@@ -607,21 +527,15 @@ impl<'a> Checker<'a> {
                     }
                     _ => {
                         self.err(
-                            Error::new(
-                                ErrorKind::Name,
-                                s.value.span,
-                                "expected the name of a segment",
-                            )
-                            .label("not a segment name")
-                            .hint("write `segment = NAME;`"),
+                            Error::new(ErrorKind::Name, s.value.span, "expected the name of a segment")
+                                .label("not a segment name")
+                                .hint("write `segment = NAME;`"),
                         );
                         ok = false;
                     }
                 },
                 "count" => match self.lower_const(&s.value, Dim::NONE, "count") {
-                    Some(n) if n.fract() == 0.0 && (1.0..=1000.0).contains(&n) => {
-                        count = Some(n as u32)
-                    }
+                    Some(n) if n.fract() == 0.0 && (1.0..=1000.0).contains(&n) => count = Some(n as u32),
                     Some(n) => {
                         self.err(
                             Error::new(
@@ -636,12 +550,8 @@ impl<'a> Checker<'a> {
                     None => ok = false,
                 },
                 key => {
-                    let mut e = Error::new(
-                        ErrorKind::Name,
-                        s.key.span,
-                        format!("a body has no setting `{key}`"),
-                    )
-                    .label("unknown setting");
+                    let mut e = Error::new(ErrorKind::Name, s.key.span, format!("a body has no setting `{key}`"))
+                        .label("unknown setting");
                     e = match did_you_mean(key, ["segment", "count"]) {
                         Some(m) => e.hint(format!("did you mean `{m}`?")),
                         None => e.hint("a body has `segment = NAME;` and `count = N;`"),
@@ -653,24 +563,15 @@ impl<'a> Checker<'a> {
         }
         if ok && segment.is_none() {
             self.err(
-                Error::new(
-                    ErrorKind::Name,
-                    block.name.span,
-                    format!("body `{}` names no segment", block.name.name),
-                )
-                .label("`segment` missing")
-                .hint("add `segment = NAME;`"),
+                Error::new(ErrorKind::Name, block.name.span, format!("body `{}` names no segment", block.name.name))
+                    .label("`segment` missing")
+                    .hint("add `segment = NAME;`"),
             );
         }
         if !ok {
             return None;
         }
-        Some(Body {
-            name: block.name.name.clone(),
-            segment: segment?,
-            count: count.unwrap_or(1),
-            span: block.span,
-        })
+        Some(Body { name: block.name.name.clone(), segment: segment?, count: count.unwrap_or(1), span: block.span })
     }
 }
 

@@ -6,8 +6,8 @@ use std::collections::HashMap;
 use super::{Checker, State, Typed, MAX_DEFINITION_DEPTH};
 use crate::diagnostic::{did_you_mean, Error, ErrorKind, Span};
 use crate::model::{
-    self, ConstraintKind, Dim, Expr, Mirror, Quantity, Relation, Symmetry, Tolerance, Variable,
-    WallSide, DEFAULT_TOLERANCE,
+    self, ConstraintKind, Dim, Expr, Mirror, Quantity, Relation, Symmetry, Tolerance, Variable, WallSide,
+    DEFAULT_TOLERANCE,
 };
 use crate::syntax::ast;
 
@@ -21,6 +21,9 @@ const ZC: usize = 5;
 
 /// The smallest a derived prism dimension may become (1 µm): "every dimension > 0".
 pub const MIN_DIMENSION: f64 = 1e-6;
+
+/// One side of a void's walls: the side, its minimum thickness and where that was written.
+type WallSpec = (WallSide, f64, Span);
 
 struct FieldSlot<'a> {
     value: Option<&'a ast::Value>,
@@ -99,13 +102,9 @@ impl<'a> Checker<'a> {
                     let key = set.key.name.as_str();
                     if let Some(first) = settings_seen.insert(key, set.key.span) {
                         self.err(
-                            Error::new(
-                                ErrorKind::Name,
-                                set.key.span,
-                                format!("`{key}` is set twice in this segment"),
-                            )
-                            .label("set again here")
-                            .related(first, "first set here"),
+                            Error::new(ErrorKind::Name, set.key.span, format!("`{key}` is set twice in this segment"))
+                                .label("set again here")
+                                .related(first, "first set here"),
                         );
                         continue;
                     }
@@ -113,12 +112,9 @@ impl<'a> Checker<'a> {
                         "material" => material = Some(set),
                         "length" => length = Some(&set.value),
                         _ => {
-                            let mut e = Error::new(
-                                ErrorKind::Name,
-                                set.key.span,
-                                format!("a segment has no setting `{key}`"),
-                            )
-                            .label("unknown setting");
+                            let mut e =
+                                Error::new(ErrorKind::Name, set.key.span, format!("a segment has no setting `{key}`"))
+                                    .label("unknown setting");
                             e = match did_you_mean(key, ["material", "length"]) {
                                 Some(m) => e.hint(format!("did you mean `{m}`?")),
                                 None => e.hint(
@@ -135,44 +131,25 @@ impl<'a> Checker<'a> {
                             "fore_aft" => symmetry.fore_aft = true,
                             "bilateral" => symmetry.bilateral = true,
                             other => {
-                                let mut e = Error::new(
-                                    ErrorKind::Name,
-                                    p.span,
-                                    format!("unknown symmetry `{other}`"),
-                                )
-                                .label("not a symmetry");
+                                let mut e = Error::new(ErrorKind::Name, p.span, format!("unknown symmetry `{other}`"))
+                                    .label("not a symmetry");
                                 e = match did_you_mean(other, ["fore_aft", "bilateral"]) {
                                     Some(m) => e.hint(format!("did you mean `{m}`?")),
-                                    None => e.hint(
-                                        "`fore_aft` mirrors x → −x; `bilateral` mirrors z → −z",
-                                    ),
+                                    None => e.hint("`fore_aft` mirrors x → −x; `bilateral` mirrors z → −z"),
                                 };
                                 self.err(e);
                             }
                         }
                     }
                 }
-                ast::Statement::Let(l) => {
-                    if self.declare(&mut names, &l.name, "length") {
-                        let_index.insert(l.name.name.as_str(), lets.len());
-                        lets.push(LetSlot {
-                            ast: l,
-                            state: State::Todo,
-                        });
-                    }
+                ast::Statement::Let(l) if self.declare(&mut names, &l.name, "length") => {
+                    let_index.insert(l.name.name.as_str(), lets.len());
+                    lets.push(LetSlot { ast: l, state: State::Todo });
                 }
-                ast::Statement::Prism(p) => {
-                    if self.declare(&mut names, &p.name, "length") {
-                        prism_index.insert(p.name.name.as_str(), prisms.len());
-                        let fields = self.prism_fields(p);
-                        prisms.push(PrismSlot {
-                            ast: p,
-                            fields,
-                            parent: None,
-                            open_x: false,
-                            valid: true,
-                        });
-                    }
+                ast::Statement::Prism(p) if self.declare(&mut names, &p.name, "length") => {
+                    prism_index.insert(p.name.name.as_str(), prisms.len());
+                    let fields = self.prism_fields(p);
+                    prisms.push(PrismSlot { ast: p, fields, parent: None, open_x: false, valid: true });
                 }
                 _ => {}
             }
@@ -188,37 +165,25 @@ impl<'a> Checker<'a> {
         }
 
         let material = material.and_then(|set| self.segment_material(set));
-        if settings_seen.get("material").is_none() {
+        if !settings_seen.contains_key("material") {
             self.err(
-                Error::new(
-                    ErrorKind::Name,
-                    s.name.span,
-                    format!("segment `{}` has no material", s.name.name),
-                )
-                .label("`material` missing")
-                .hint("add `material = NAME;` naming a `material` of the spec"),
+                Error::new(ErrorKind::Name, s.name.span, format!("segment `{}` has no material", s.name.name))
+                    .label("`material` missing")
+                    .hint("add `material = NAME;` naming a `material` of the spec"),
             );
         }
         if length.is_none() {
             self.err(
-                Error::new(
-                    ErrorKind::Name,
-                    s.name.span,
-                    format!("segment `{}` has no length", s.name.name),
-                )
-                .label("`length` missing")
-                .hint("add `length = ...;`, e.g. `length = 2 * Lga;`"),
+                Error::new(ErrorKind::Name, s.name.span, format!("segment `{}` has no length", s.name.name))
+                    .label("`length` missing")
+                    .hint("add `length = ...;`, e.g. `length = 2 * Lga;`"),
             );
         }
         if prisms.is_empty() {
             self.err(
-                Error::new(
-                    ErrorKind::Name,
-                    s.name.span,
-                    format!("segment `{}` has no prism", s.name.name),
-                )
-                .label("empty segment")
-                .hint("add `prism NAME + { h = ...; w = ...; l = ...; yc = ...; }`"),
+                Error::new(ErrorKind::Name, s.name.span, format!("segment `{}` has no prism", s.name.name))
+                    .label("empty segment")
+                    .hint("add `prism NAME + { h = ...; w = ...; l = ...; yc = ...; }`"),
             );
         }
 
@@ -254,24 +219,16 @@ impl<'a> Checker<'a> {
                 Some(v) => {
                     let span = length.map_or(s.name.span, |e| e.span);
                     self.err(
-                        Error::new(
-                            ErrorKind::Value,
-                            span,
-                            "a segment's length must be positive",
-                        )
-                        .label(format!("{} mm", v * 1e3)),
+                        Error::new(ErrorKind::Value, span, "a segment's length must be positive")
+                            .label(format!("{} mm", v * 1e3)),
                     );
                     None
                 }
                 None => {
                     let span = length.map_or(s.name.span, |e| e.span);
                     self.err(
-                        Error::new(
-                            ErrorKind::Value,
-                            span,
-                            "a segment's length must be a fixed value",
-                        )
-                        .label("depends on a free variable"),
+                        Error::new(ErrorKind::Value, span, "a segment's length must be a fixed value")
+                            .label("depends on a free variable"),
                     );
                     None
                 }
@@ -301,11 +258,7 @@ impl<'a> Checker<'a> {
                     exprs.push(e);
                 }
             }
-            declared.push(if exprs.len() == 6 && p.valid {
-                exprs.try_into().ok()
-            } else {
-                None
-            });
+            declared.push(if exprs.len() == 6 && p.valid { exprs.try_into().ok() } else { None });
         }
 
         let ok_so_far = self.error_count() == errors_before;
@@ -355,50 +308,33 @@ impl<'a> Checker<'a> {
     }
 
     /// Record a segment-local name; report a clash. Returns whether it was new.
-    fn declare(
-        &mut self,
-        names: &mut HashMap<&'a str, Span>,
-        id: &'a ast::Ident,
-        reserved: &str,
-    ) -> bool {
+    fn declare(&mut self, names: &mut HashMap<&'a str, Span>, id: &'a ast::Ident, reserved: &str) -> bool {
         let name = id.name.as_str();
         if name == reserved {
             self.err(
-                Error::new(
-                    ErrorKind::Name,
-                    id.span,
-                    format!("`{name}` is reserved for the segment's length"),
-                )
-                .label("reserved name")
-                .hint("choose another name"),
+                Error::new(ErrorKind::Name, id.span, format!("`{name}` is reserved for the segment's length"))
+                    .label("reserved name")
+                    .hint("choose another name"),
             );
             return false;
         }
         if let Some(first) = names.get(name) {
             let first = *first;
             self.err(
-                Error::new(
-                    ErrorKind::Name,
-                    id.span,
-                    format!("`{name}` is defined twice in this segment"),
-                )
-                .label("defined again here")
-                .related(first, "first defined here")
-                .hint("prisms and `let`s of a segment need distinct names"),
+                Error::new(ErrorKind::Name, id.span, format!("`{name}` is defined twice in this segment"))
+                    .label("defined again here")
+                    .related(first, "first defined here")
+                    .hint("prisms and `let`s of a segment need distinct names"),
             );
             return false;
         }
         if let Some(&i) = self.param_index.get(name) {
             let first = self.params[i].ast.name.span;
             self.err(
-                Error::new(
-                    ErrorKind::Name,
-                    id.span,
-                    format!("`{name}` is already a parameter"),
-                )
-                .label("shadows a parameter")
-                .related(first, "the parameter")
-                .hint("choose another name, so every name means one thing"),
+                Error::new(ErrorKind::Name, id.span, format!("`{name}` is already a parameter"))
+                    .label("shadows a parameter")
+                    .related(first, "the parameter")
+                    .hint("choose another name, so every name means one thing"),
             );
             return false;
         }
@@ -408,14 +344,8 @@ impl<'a> Checker<'a> {
 
     /// A prism's field slots in model order; reports unknown and duplicate fields.
     fn prism_fields(&mut self, p: &'a ast::Prism) -> Vec<FieldSlot<'a>> {
-        let mut slots: Vec<FieldSlot<'a>> = FIELDS
-            .iter()
-            .map(|_| FieldSlot {
-                value: None,
-                span: p.name.span,
-                state: State::Todo,
-            })
-            .collect();
+        let mut slots: Vec<FieldSlot<'a>> =
+            FIELDS.iter().map(|_| FieldSlot { value: None, span: p.name.span, state: State::Todo }).collect();
         for f in &p.fields {
             match FIELDS.iter().position(|n| *n == f.key.name) {
                 Some(i) => {
@@ -424,10 +354,7 @@ impl<'a> Checker<'a> {
                             Error::new(
                                 ErrorKind::Name,
                                 f.key.span,
-                                format!(
-                                    "`{}` is given twice for prism `{}`",
-                                    f.key.name, p.name.name
-                                ),
+                                format!("`{}` is given twice for prism `{}`", f.key.name, p.name.name),
                             )
                             .label("given again here")
                             .related(slots[i].span, "first given here"),
@@ -438,12 +365,9 @@ impl<'a> Checker<'a> {
                     }
                 }
                 None => {
-                    let mut e = Error::new(
-                        ErrorKind::Name,
-                        f.key.span,
-                        format!("a prism has no field `{}`", f.key.name),
-                    )
-                    .label("unknown field");
+                    let mut e =
+                        Error::new(ErrorKind::Name, f.key.span, format!("a prism has no field `{}`", f.key.name))
+                            .label("unknown field");
                     e = match did_you_mean(&f.key.name, FIELDS) {
                         Some(m) => e.hint(format!("did you mean `{m}`?")),
                         None => e.hint("a prism has h (along y), w (along z), l (along x) and its centre xc, yc, zc"),
@@ -471,50 +395,33 @@ impl<'a> Checker<'a> {
                     Error::new(
                         ErrorKind::Name,
                         p.sign_span,
-                        format!(
-                            "void `{}` does not say which prism it is cut from",
-                            p.name.name
-                        ),
+                        format!("void `{}` does not say which prism it is cut from", p.name.name),
                     )
                     .label("a void needs a parent")
-                    .hint(format!(
-                        "write `prism {} - in PARENT {{ ... }}`",
-                        p.name.name
-                    )),
+                    .hint(format!("write `prism {} - in PARENT {{ ... }}`", p.name.name)),
                 );
                 valid = false;
             }
             (Some(id), false) => {
                 self.err(
-                    Error::new(
-                        ErrorKind::Name,
-                        id.span,
-                        "only a void (`-`) is cut from a parent prism",
-                    )
-                    .label("on a `+` prism")
-                    .related(p.sign_span, "this prism adds material")
-                    .hint("remove `in ...`, or make the prism a void with `-`"),
+                    Error::new(ErrorKind::Name, id.span, "only a void (`-`) is cut from a parent prism")
+                        .label("on a `+` prism")
+                        .related(p.sign_span, "this prism adds material")
+                        .hint("remove `in ...`, or make the prism a void with `-`"),
                 );
                 valid = false;
             }
             (Some(id), true) => match index.get(id.name.as_str()) {
                 Some(&i) if prisms[i].ast.name.name == p.name.name => {
-                    self.err(
-                        Error::new(ErrorKind::Name, id.span, "a void cannot be cut from itself")
-                            .label("itself"),
-                    );
+                    self.err(Error::new(ErrorKind::Name, id.span, "a void cannot be cut from itself").label("itself"));
                     valid = false;
                 }
                 Some(&i) if prisms[i].ast.sign == ast::Sign::Minus => {
                     self.err(
-                        Error::new(
-                            ErrorKind::Name,
-                            id.span,
-                            format!("`{}` is itself a void", id.name),
-                        )
-                        .label("not material")
-                        .related(prisms[i].ast.name.span, "declared as a void here")
-                        .hint("cut a void from a `+` prism"),
+                        Error::new(ErrorKind::Name, id.span, format!("`{}` is itself a void", id.name))
+                            .label("not material")
+                            .related(prisms[i].ast.name.span, "declared as a void here")
+                            .hint("cut a void from a `+` prism"),
                     );
                     valid = false;
                 }
@@ -580,22 +487,14 @@ impl<'a> Checker<'a> {
     fn unknown_prism<'n>(&mut self, id: &ast::Ident, names: impl Iterator<Item = &'n str>) {
         if let Some(owner) = self.prism_owner.get(id.name.as_str()) {
             self.err(
-                Error::new(
-                    ErrorKind::Name,
-                    id.span,
-                    format!("prism `{}` belongs to segment `{owner}`", id.name),
-                )
-                .label("another segment's prism")
-                .hint("a segment can only use its own prisms"),
+                Error::new(ErrorKind::Name, id.span, format!("prism `{}` belongs to segment `{owner}`", id.name))
+                    .label("another segment's prism")
+                    .hint("a segment can only use its own prisms"),
             );
             return;
         }
-        let mut e = Error::new(
-            ErrorKind::Name,
-            id.span,
-            format!("no prism is named `{}` in this segment", id.name),
-        )
-        .label("unknown prism");
+        let mut e = Error::new(ErrorKind::Name, id.span, format!("no prism is named `{}` in this segment", id.name))
+            .label("unknown prism");
         if let Some(m) = did_you_mean(&id.name, names) {
             e = e.hint(format!("did you mean `{m}`?"));
         }
@@ -609,11 +508,8 @@ impl<'a> Checker<'a> {
                 if let Some(m) = self.materials.iter().find(|m| m.name == name.name) {
                     return Some(m.clone());
                 }
-                let declared = self
-                    .file
-                    .items
-                    .iter()
-                    .any(|i| matches!(i, ast::Item::Material(b) if b.name.name == name.name));
+                let declared =
+                    self.file.items.iter().any(|i| matches!(i, ast::Item::Material(b) if b.name.name == name.name));
                 if !declared {
                     let names: Vec<&str> = self
                         .file
@@ -624,17 +520,13 @@ impl<'a> Checker<'a> {
                             _ => None,
                         })
                         .collect();
-                    let mut e = Error::new(
-                        ErrorKind::Name,
-                        name.span,
-                        format!("no material is named `{}`", name.name),
-                    )
-                    .label("unknown material");
+                    let mut e = Error::new(ErrorKind::Name, name.span, format!("no material is named `{}`", name.name))
+                        .label("unknown material");
                     e = match did_you_mean(&name.name, names.iter().copied()) {
                         Some(m) => e.hint(format!("did you mean `{m}`?")),
-                        None if names.is_empty() => e.hint(
-                            "declare it: `material NAME { density = ...; youngs_modulus = ...; }`",
-                        ),
+                        None if names.is_empty() => {
+                            e.hint("declare it: `material NAME { density = ...; youngs_modulus = ...; }`")
+                        }
                         None => e.hint(format!("the materials are: {}", names.join(", "))),
                     };
                     self.err(e);
@@ -643,13 +535,9 @@ impl<'a> Checker<'a> {
             }
             _ => {
                 self.err(
-                    Error::new(
-                        ErrorKind::Name,
-                        set.value.span,
-                        "expected the name of a material",
-                    )
-                    .label("not a material name")
-                    .hint("write `material = NAME;`"),
+                    Error::new(ErrorKind::Name, set.value.span, "expected the name of a material")
+                        .label("not a material name")
+                        .hint("write `material = NAME;`"),
                 );
                 None
             }
@@ -661,16 +549,8 @@ impl<'a> Checker<'a> {
         let (state, name, def_span) = {
             let seg = self.seg();
             match key {
-                Key::Length => (
-                    &seg.length_state,
-                    "length".to_string(),
-                    seg.length.map_or(use_span, |e| e.span),
-                ),
-                Key::Let(i) => (
-                    &seg.lets[i].state,
-                    seg.lets[i].ast.name.name.clone(),
-                    seg.lets[i].ast.name.span,
-                ),
+                Key::Length => (&seg.length_state, "length".to_string(), seg.length.map_or(use_span, |e| e.span)),
+                Key::Let(i) => (&seg.lets[i].state, seg.lets[i].ast.name.name.clone(), seg.lets[i].ast.name.span),
                 Key::Field(p, f) => (
                     &seg.prisms[p].fields[f].state,
                     format!("{}.{}", seg.prisms[p].ast.name.name, FIELDS[f]),
@@ -689,12 +569,8 @@ impl<'a> Checker<'a> {
         }
         if self.stack.len() >= MAX_DEFINITION_DEPTH {
             self.err(
-                Error::new(
-                    ErrorKind::Limit,
-                    use_span,
-                    "definitions refer to each other too deeply",
-                )
-                .label(format!("more than {MAX_DEFINITION_DEPTH} levels")),
+                Error::new(ErrorKind::Limit, use_span, "definitions refer to each other too deeply")
+                    .label(format!("more than {MAX_DEFINITION_DEPTH} levels")),
             );
             return None;
         }
@@ -703,8 +579,7 @@ impl<'a> Checker<'a> {
         let result = match key {
             Key::Length => {
                 let e = self.seg().length.expect("length is set");
-                self.lower(e)
-                    .filter(|t| self.expect_dim(t, Dim::LENGTH, e.span, "length"))
+                self.lower(e).filter(|t| self.expect_dim(t, Dim::LENGTH, e.span, "length"))
             }
             Key::Let(i) => {
                 let l = self.seg().lets[i].ast;
@@ -755,28 +630,14 @@ impl<'a> Checker<'a> {
         }
         let Some(value) = value else {
             if f == XC || f == ZC {
-                return Some(Typed {
-                    expr: Expr::Const(0.0),
-                    dim: Dim::LENGTH,
-                    bare: false,
-                });
+                return Some(Typed { expr: Expr::Const(0.0), dim: Dim::LENGTH, bare: false });
             }
-            let what = [
-                "the height (along y)",
-                "the width (along z)",
-                "the length (along x)",
-                "",
-                "the centre height",
-                "",
-            ][f];
+            let what =
+                ["the height (along y)", "the width (along z)", "the length (along x)", "", "the centre height", ""][f];
             self.err(
-                Error::new(
-                    ErrorKind::Name,
-                    prism_span,
-                    format!("prism `{prism_name}` has no `{}`", FIELDS[f]),
-                )
-                .label(format!("`{}` missing", FIELDS[f]))
-                .hint(format!("add `{} = ...;`, {what} of the prism", FIELDS[f])),
+                Error::new(ErrorKind::Name, prism_span, format!("prism `{prism_name}` has no `{}`", FIELDS[f]))
+                    .label(format!("`{}` missing", FIELDS[f]))
+                    .hint(format!("add `{} = ...;`, {what} of the prism", FIELDS[f])),
             );
             return None;
         };
@@ -790,13 +651,9 @@ impl<'a> Checker<'a> {
                 if let (true, Some(v)) = (positive, t.expr.as_const()) {
                     if v <= 0.0 {
                         self.err(
-                            Error::new(
-                                ErrorKind::Value,
-                                e.span,
-                                format!("`{name}` must be positive"),
-                            )
-                            .label(format!("{} mm", fmt_mm(v)))
-                            .hint("a prism's h, w and l are lengths greater than zero"),
+                            Error::new(ErrorKind::Value, e.span, format!("`{name}` must be positive"))
+                                .label(format!("{} mm", fmt_mm(v)))
+                                .hint("a prism's h, w and l are lengths greater than zero"),
                         );
                         return None;
                     }
@@ -811,13 +668,7 @@ impl<'a> Checker<'a> {
     }
 
     /// Create a free variable from `free MIN..MAX [start S]`.
-    fn free_variable(
-        &mut self,
-        name: &str,
-        free: &ast::Free,
-        want: Option<Dim>,
-        positive: bool,
-    ) -> Option<Typed> {
+    fn free_variable(&mut self, name: &str, free: &ast::Free, want: Option<Dim>, positive: bool) -> Option<Typed> {
         let min = self.lower(&free.min);
         let max = self.lower(&free.max);
         let start = free.start.as_ref().map(|s| (self.lower(s), s.span));
@@ -830,19 +681,11 @@ impl<'a> Checker<'a> {
         }
         let fixed = |t: &Typed| t.expr.as_const();
         let (Some(lo), Some(hi)) = (fixed(&min), fixed(&max)) else {
-            let span = if fixed(&min).is_none() {
-                free.min.span
-            } else {
-                free.max.span
-            };
+            let span = if fixed(&min).is_none() { free.min.span } else { free.max.span };
             self.err(
-                Error::new(
-                    ErrorKind::Value,
-                    span,
-                    "bounds of a free variable must be fixed values",
-                )
-                .label("depends on another free variable")
-                .hint("tie variables together with a `constraint` instead"),
+                Error::new(ErrorKind::Value, span, "bounds of a free variable must be fixed values")
+                    .label("depends on another free variable")
+                    .hint("tie variables together with a `constraint` instead"),
             );
             return None;
         };
@@ -867,64 +710,43 @@ impl<'a> Checker<'a> {
                 Error::new(
                     ErrorKind::Value,
                     free.min.span,
-                    format!(
-                        "`{name}` must stay positive, but its lower bound is {}",
-                        fmt_si(lo, dim)
-                    ),
+                    format!("`{name}` must stay positive, but its lower bound is {}", fmt_si(lo, dim)),
                 )
                 .label("not positive")
                 .hint("give a lower bound above zero, e.g. `free 1mm..40mm`"),
             );
             return None;
         }
-        let start = match start {
-            None => 0.5 * (lo + hi),
-            Some((t, span)) => {
-                let t = t?;
-                if !self.expect_dim(&t, dim, span, &format!("{name} (start)")) {
-                    return None;
+        let start =
+            match start {
+                None => 0.5 * (lo + hi),
+                Some((t, span)) => {
+                    let t = t?;
+                    if !self.expect_dim(&t, dim, span, &format!("{name} (start)")) {
+                        return None;
+                    }
+                    let Some(s) = t.expr.as_const() else {
+                        self.err(
+                            Error::new(ErrorKind::Value, span, "a start value must be fixed")
+                                .label("depends on a free variable"),
+                        );
+                        return None;
+                    };
+                    if s < lo || s > hi {
+                        self.err(
+                            Error::new(ErrorKind::Value, span, "the start value lies outside the bounds").label(
+                                format!("{} is not in {} .. {}", fmt_si(s, dim), fmt_si(lo, dim), fmt_si(hi, dim)),
+                            ),
+                        );
+                        return None;
+                    }
+                    s
                 }
-                let Some(s) = t.expr.as_const() else {
-                    self.err(
-                        Error::new(ErrorKind::Value, span, "a start value must be fixed")
-                            .label("depends on a free variable"),
-                    );
-                    return None;
-                };
-                if s < lo || s > hi {
-                    self.err(
-                        Error::new(
-                            ErrorKind::Value,
-                            span,
-                            "the start value lies outside the bounds",
-                        )
-                        .label(format!(
-                            "{} is not in {} .. {}",
-                            fmt_si(s, dim),
-                            fmt_si(lo, dim),
-                            fmt_si(hi, dim)
-                        )),
-                    );
-                    return None;
-                }
-                s
-            }
-        };
+            };
         let seg = self.seg_mut();
         let index = seg.vars.len();
-        seg.vars.push(Variable {
-            name: name.to_string(),
-            min: lo,
-            max: hi,
-            start,
-            dim,
-            span: free.span,
-        });
-        Some(Typed {
-            expr: Expr::Var(index),
-            dim,
-            bare: false,
-        })
+        seg.vars.push(Variable { name: name.to_string(), min: lo, max: hi, start, dim, span: free.span });
+        Some(Typed { expr: Expr::Var(index), dim, bare: false })
     }
 
     /// `name`, `name.field` or `length` inside a segment.
@@ -957,18 +779,10 @@ impl<'a> Checker<'a> {
             if self.prism_owner.contains_key(name) {
                 self.unknown_name(parts, span);
             } else {
-                let names: Vec<String> = self
-                    .seg()
-                    .prisms
-                    .iter()
-                    .map(|p| p.ast.name.name.clone())
-                    .collect();
-                let mut e = Error::new(
-                    ErrorKind::Name,
-                    first.span,
-                    format!("no prism is named `{name}` in this segment"),
-                )
-                .label("unknown prism");
+                let names: Vec<String> = self.seg().prisms.iter().map(|p| p.ast.name.name.clone()).collect();
+                let mut e =
+                    Error::new(ErrorKind::Name, first.span, format!("no prism is named `{name}` in this segment"))
+                        .label("unknown prism");
                 if let Some(m) = did_you_mean(name, names.iter().map(String::as_str)) {
                     e = e.hint(format!("did you mean `{m}.{}`?", field.name));
                 }
@@ -977,12 +791,8 @@ impl<'a> Checker<'a> {
             return None;
         };
         let Some(f) = FIELDS.iter().position(|n| *n == field.name) else {
-            let mut e = Error::new(
-                ErrorKind::Name,
-                field.span,
-                format!("a prism has no field `{}`", field.name),
-            )
-            .label("unknown field");
+            let mut e = Error::new(ErrorKind::Name, field.span, format!("a prism has no field `{}`", field.name))
+                .label("unknown field");
             e = match did_you_mean(&field.name, FIELDS) {
                 Some(m) => e.hint(format!("did you mean `{name}.{m}`?")),
                 None => e.hint("a prism has h, w, l, xc, yc and zc"),
@@ -997,22 +807,15 @@ impl<'a> Checker<'a> {
     pub(super) fn lengths(&mut self, args: &[ast::Expr], span: Span) -> Option<Typed> {
         if self.seg.is_none() {
             self.err(
-                Error::new(
-                    ErrorKind::Name,
-                    span,
-                    "`lengths(...)` can only be used inside a segment",
-                )
-                .label("outside a segment"),
+                Error::new(ErrorKind::Name, span, "`lengths(...)` can only be used inside a segment")
+                    .label("outside a segment"),
             );
             return None;
         }
         let mut total = Expr::Const(0.0);
         for a in args {
             let ast::ExprKind::Path(parts) = &a.kind else {
-                self.err(
-                    Error::new(ErrorKind::Name, a.span, "`lengths` takes prism names")
-                        .label("not a prism name"),
-                );
+                self.err(Error::new(ErrorKind::Name, a.span, "`lengths` takes prism names").label("not a prism name"));
                 return None;
             };
             if parts.len() != 1 {
@@ -1025,12 +828,7 @@ impl<'a> Checker<'a> {
             }
             let id = &parts[0];
             let Some(&p) = self.seg().prism_index.get(id.name.as_str()) else {
-                let names: Vec<String> = self
-                    .seg()
-                    .prisms
-                    .iter()
-                    .map(|p| p.ast.name.name.clone())
-                    .collect();
+                let names: Vec<String> = self.seg().prisms.iter().map(|p| p.ast.name.name.clone()).collect();
                 self.unknown_prism(id, names.iter().map(String::as_str));
                 return None;
             };
@@ -1038,18 +836,10 @@ impl<'a> Checker<'a> {
             let xc = self.resolve(Key::Field(p, XC), id.span)?;
             // Under fore-aft symmetry an off-centre prism has a mirror copy of the same length.
             let fore_aft = self.seg().symmetry.fore_aft;
-            let copies = if fore_aft && !xc.expr.is_zero() {
-                2.0
-            } else {
-                1.0
-            };
+            let copies = if fore_aft && !xc.expr.is_zero() { 2.0 } else { 1.0 };
             total = Expr::add(total, Expr::mul(Expr::Const(copies), l.expr));
         }
-        Some(Typed {
-            expr: total,
-            dim: Dim::LENGTH,
-            bare: false,
-        })
+        Some(Typed { expr: total, dim: Dim::LENGTH, bare: false })
     }
 
     /// Declared prisms followed by their mirror copies. Returns the prisms and, for each
@@ -1091,11 +881,7 @@ impl<'a> Checker<'a> {
                 let [h, w, l, xc, yc, zc] = f;
                 prisms.push(model::Prism {
                     name: format!("{}{suffix}", slot.ast.name.name),
-                    sign: if slot.ast.sign == ast::Sign::Plus {
-                        1
-                    } else {
-                        -1
-                    },
+                    sign: if slot.ast.sign == ast::Sign::Plus { 1 } else { -1 },
                     foot: false,
                     parent: None,
                     open_x: slot.open_x,
@@ -1120,24 +906,11 @@ impl<'a> Checker<'a> {
             for &(mirror, index) in &copies_of[i] {
                 prisms[index].foot = foot;
                 if let Some(p) = slot.parent {
-                    let want = |m: Mirror| {
-                        copies_of[p]
-                            .iter()
-                            .find(|(pm, _)| *pm == m)
-                            .map(|(_, j)| *j)
-                    };
+                    let want = |m: Mirror| copies_of[p].iter().find(|(pm, _)| *pm == m).map(|(_, j)| *j);
                     let exact = want(mirror);
-                    let fallback = want(Mirror {
-                        x: mirror.x,
-                        z: false,
-                    })
-                    .or_else(|| {
-                        want(Mirror {
-                            x: false,
-                            z: mirror.z,
-                        })
-                    })
-                    .unwrap_or(copies_of[p][0].1);
+                    let fallback = want(Mirror { x: mirror.x, z: false })
+                        .or_else(|| want(Mirror { x: false, z: mirror.z }))
+                        .unwrap_or(copies_of[p][0].1);
                     prisms[index].parent = Some(exact.unwrap_or(fallback));
                 }
             }
@@ -1145,20 +918,13 @@ impl<'a> Checker<'a> {
         // Mirror copies must not overlap their originals (when fixed, report now).
         for (i, slot) in ctx.prisms.iter().enumerate() {
             let fields = &declared[i];
-            for (axis, on, c, len) in [
-                ("x", symmetry.fore_aft, XC, L),
-                ("z", symmetry.bilateral, ZC, W),
-            ] {
+            for (axis, on, c, len) in [("x", symmetry.fore_aft, XC, L), ("z", symmetry.bilateral, ZC, W)] {
                 if !on || fields[c].is_zero() {
                     continue;
                 }
                 if let (Some(cv), Some(lv)) = (fields[c].as_const(), fields[len].as_const()) {
                     if cv.abs() < 0.5 * lv * (1.0 - 1e-12) {
-                        let plane = if axis == "x" {
-                            "y-z plane (fore-aft)"
-                        } else {
-                            "x-y plane (bilateral)"
-                        };
+                        let plane = if axis == "x" { "y-z plane (fore-aft)" } else { "x-y plane (bilateral)" };
                         let fc = FIELDS[c];
                         let fl = FIELDS[len];
                         self.err(
@@ -1190,18 +956,14 @@ impl<'a> Checker<'a> {
         start: &[f64],
     ) -> Vec<model::Constraint> {
         let mut out = Vec::new();
-        let ctx_prisms: Vec<(&'a ast::Prism, Option<usize>, bool)> = self
-            .seg()
-            .prisms
-            .iter()
-            .map(|p| (p.ast, p.parent, p.open_x))
-            .collect();
+        let ctx_prisms: Vec<(&'a ast::Prism, Option<usize>, bool)> =
+            self.seg().prisms.iter().map(|p| (p.ast, p.parent, p.open_x)).collect();
         let symmetry_x = prisms.iter().any(|p| p.mirror.x);
         let symmetry_z = prisms.iter().any(|p| p.mirror.z);
         let _ = (symmetry_x, symmetry_z);
 
         // Walls: collect `wall` statements per void.
-        let mut walls: HashMap<usize, (&'a ast::Wall, Vec<(WallSide, f64, Span)>)> = HashMap::new();
+        let mut walls: HashMap<usize, (&'a ast::Wall, Vec<WallSpec>)> = HashMap::new();
         for st in &s.statements {
             let ast::Statement::Wall(w) = st else {
                 continue;
@@ -1228,14 +990,10 @@ impl<'a> Checker<'a> {
             if let Some((first, _)) = walls.get(&i) {
                 let first = first.span;
                 self.err(
-                    Error::new(
-                        ErrorKind::Name,
-                        w.span,
-                        format!("the walls of `{}` are given twice", w.void.name),
-                    )
-                    .label("again here")
-                    .related(first, "first given here")
-                    .hint("put every side in one statement: `wall V >= 2mm, top >= 3mm;`"),
+                    Error::new(ErrorKind::Name, w.span, format!("the walls of `{}` are given twice", w.void.name))
+                        .label("again here")
+                        .related(first, "first given here")
+                        .hint("put every side in one statement: `wall V >= 2mm, top >= 3mm;`"),
                 );
                 continue;
             }
@@ -1244,17 +1002,12 @@ impl<'a> Checker<'a> {
             };
             if t < 0.0 {
                 self.err(
-                    Error::new(
-                        ErrorKind::Value,
-                        w.min.span,
-                        "a wall thickness cannot be negative",
-                    )
-                    .label(format!("{} mm", fmt_mm(t))),
+                    Error::new(ErrorKind::Value, w.min.span, "a wall thickness cannot be negative")
+                        .label(format!("{} mm", fmt_mm(t))),
                 );
                 continue;
             }
-            let mut sides: Vec<(WallSide, f64, Span)> =
-                WallSide::ALL.iter().map(|s| (*s, t, w.min.span)).collect();
+            let mut sides: Vec<WallSpec> = WallSide::ALL.iter().map(|s| (*s, t, w.min.span)).collect();
             for side in &w.sides {
                 let names: &[WallSide] = match side.side.name.as_str() {
                     "top" => &[WallSide::Top],
@@ -1266,15 +1019,10 @@ impl<'a> Checker<'a> {
                     "sides" => &[WallSide::Left, WallSide::Right],
                     "ends" => &[WallSide::Front, WallSide::Back],
                     other => {
-                        let all = [
-                            "top", "bottom", "left", "right", "front", "back", "sides", "ends",
-                        ];
-                        let mut e = Error::new(
-                            ErrorKind::Name,
-                            side.side.span,
-                            format!("a wall has no side `{other}`"),
-                        )
-                        .label("unknown side");
+                        let all = ["top", "bottom", "left", "right", "front", "back", "sides", "ends"];
+                        let mut e =
+                            Error::new(ErrorKind::Name, side.side.span, format!("a wall has no side `{other}`"))
+                                .label("unknown side");
                         e = match did_you_mean(other, all) {
                             Some(m) => e.hint(format!("did you mean `{m}`?")),
                             None => e.hint(format!("the sides are: {}", all.join(", "))),
@@ -1283,11 +1031,7 @@ impl<'a> Checker<'a> {
                         continue;
                     }
                 };
-                if open_x
-                    && names
-                        .iter()
-                        .any(|n| matches!(n, WallSide::Front | WallSide::Back))
-                {
+                if open_x && names.iter().any(|n| matches!(n, WallSide::Front | WallSide::Back)) {
                     self.err(
                         Error::new(
                             ErrorKind::Name,
@@ -1314,39 +1058,20 @@ impl<'a> Checker<'a> {
             let Some(parent) = parent else { continue };
             let v = &prisms[copies_of[i][0].1];
             let p = &prisms[copies_of[*parent][0].1];
-            let sides = walls.get(&i).map(|(_, s)| s.clone()).unwrap_or_else(|| {
-                WallSide::ALL
-                    .iter()
-                    .map(|s| (*s, 0.0, past.name.span))
-                    .collect()
-            });
+            let sides = walls
+                .get(&i)
+                .map(|(_, s)| s.clone())
+                .unwrap_or_else(|| WallSide::ALL.iter().map(|s| (*s, 0.0, past.name.span)).collect());
             let half = |e: &Expr| Expr::mul(Expr::Const(0.5), e.clone());
+            let mut thin: Vec<(WallSide, f64, f64, Span)> = Vec::new();
             for (side, t, tspan) in sides {
                 let (outer, inner) = match side {
-                    WallSide::Top => (
-                        Expr::add(p.yc.clone(), half(&p.h)),
-                        Expr::add(v.yc.clone(), half(&v.h)),
-                    ),
-                    WallSide::Bottom => (
-                        Expr::sub(v.yc.clone(), half(&v.h)),
-                        Expr::sub(p.yc.clone(), half(&p.h)),
-                    ),
-                    WallSide::Left => (
-                        Expr::add(p.zc.clone(), half(&p.w)),
-                        Expr::add(v.zc.clone(), half(&v.w)),
-                    ),
-                    WallSide::Right => (
-                        Expr::sub(v.zc.clone(), half(&v.w)),
-                        Expr::sub(p.zc.clone(), half(&p.w)),
-                    ),
-                    WallSide::Front => (
-                        Expr::add(p.xc.clone(), half(&p.l)),
-                        Expr::add(v.xc.clone(), half(&v.l)),
-                    ),
-                    WallSide::Back => (
-                        Expr::sub(v.xc.clone(), half(&v.l)),
-                        Expr::sub(p.xc.clone(), half(&p.l)),
-                    ),
+                    WallSide::Top => (Expr::add(p.yc.clone(), half(&p.h)), Expr::add(v.yc.clone(), half(&v.h))),
+                    WallSide::Bottom => (Expr::sub(v.yc.clone(), half(&v.h)), Expr::sub(p.yc.clone(), half(&p.h))),
+                    WallSide::Left => (Expr::add(p.zc.clone(), half(&p.w)), Expr::add(v.zc.clone(), half(&v.w))),
+                    WallSide::Right => (Expr::sub(v.zc.clone(), half(&v.w)), Expr::sub(p.zc.clone(), half(&p.w))),
+                    WallSide::Front => (Expr::add(p.xc.clone(), half(&p.l)), Expr::add(v.xc.clone(), half(&v.l))),
+                    WallSide::Back => (Expr::sub(v.xc.clone(), half(&v.l)), Expr::sub(p.xc.clone(), half(&p.l))),
                 };
                 if *open_x && matches!(side, WallSide::Front | WallSide::Back) {
                     continue;
@@ -1359,11 +1084,7 @@ impl<'a> Checker<'a> {
                 };
                 if let Some((other, centred)) = twin {
                     let same_t = out.iter().any(|c: &model::Constraint| {
-                        c.kind
-                            == ConstraintKind::Wall {
-                                void: copies_of[i][0].1,
-                                side: other,
-                            }
+                        c.kind == ConstraintKind::Wall { void: copies_of[i][0].1, side: other }
                             && c.rhs == Expr::Const(t)
                     });
                     if centred && same_t {
@@ -1373,41 +1094,13 @@ impl<'a> Checker<'a> {
                 let thickness = Expr::sub(outer, inner);
                 if let Some(value) = thickness.as_const() {
                     if value < t - 1e-12 {
-                        let (ppast, _, _) = ctx_prisms[*parent];
-                        let msg = if t == 0.0 {
-                            format!(
-                                "void `{}` does not fit inside `{}`",
-                                past.name.name, ppast.name.name
-                            )
-                        } else {
-                            format!(
-                                "the {} wall of `{}` is thinner than required",
-                                side.name(),
-                                past.name.name
-                            )
-                        };
-                        self.err(
-                            Error::new(ErrorKind::Constraint, past.name.span, msg)
-                                .label(format!(
-                                    "{} wall: {} mm, needs at least {} mm",
-                                    side.name(),
-                                    fmt_mm(value),
-                                    fmt_mm(t)
-                                ))
-                                .related(ppast.name.span, "the parent prism")
-                                .related(tspan, "required thickness")
-                                .hint("shrink the void or grow its parent"),
-                        );
-                        continue;
+                        thin.push((side, value, t, tspan));
                     }
-                    continue; // always satisfied: nothing for the solver
+                    continue; // fixed: nothing for the solver
                 }
                 out.push(model::Constraint {
                     name: format!("wall {} {}", past.name.name, side.name()),
-                    kind: ConstraintKind::Wall {
-                        void: copies_of[i][0].1,
-                        side,
-                    },
+                    kind: ConstraintKind::Wall { void: copies_of[i][0].1, side },
                     relation: Relation::Ge,
                     lhs: thickness,
                     rhs: Expr::Const(t),
@@ -1415,24 +1108,35 @@ impl<'a> Checker<'a> {
                     span: tspan,
                 });
             }
+            if !thin.is_empty() {
+                let (ppast, _, _) = ctx_prisms[*parent];
+                let contained = thin.iter().all(|(_, _, t, _)| *t == 0.0);
+                let msg = if contained {
+                    format!("void `{}` does not fit inside `{}`", past.name.name, ppast.name.name)
+                } else {
+                    format!("walls around void `{}` are thinner than required", past.name.name)
+                };
+                let walls: Vec<String> = thin
+                    .iter()
+                    .map(|(side, v, t, _)| format!("{} {} mm (needs {} mm)", side.name(), fmt_mm(*v), fmt_mm(*t)))
+                    .collect();
+                let mut e = Error::new(ErrorKind::Constraint, past.name.span, msg)
+                    .label(format!("walls: {}", walls.join(", ")))
+                    .related(ppast.name.span, "the parent prism")
+                    .hint("shrink the void or grow its parent");
+                if !contained {
+                    e = e.related(thin[0].3, "required thickness");
+                }
+                self.err(e);
+            }
         }
 
         // Mirror copies must not overlap their originals; dimensions must stay positive.
         for (i, (past, _, _)) in ctx_prisms.iter().enumerate() {
             let original = &prisms[copies_of[i][0].1];
             for (has, c, len, axis) in [
-                (
-                    copies_of[i].iter().any(|(m, _)| m.x),
-                    &original.xc,
-                    &original.l,
-                    "x",
-                ),
-                (
-                    copies_of[i].iter().any(|(m, _)| m.z),
-                    &original.zc,
-                    &original.w,
-                    "z",
-                ),
+                (copies_of[i].iter().any(|(m, _)| m.x), &original.xc, &original.l, "x"),
+                (copies_of[i].iter().any(|(m, _)| m.z), &original.zc, &original.w, "z"),
             ] {
                 if !has || (c.as_const().is_some() && len.as_const().is_some()) {
                     continue;
@@ -1444,9 +1148,7 @@ impl<'a> Checker<'a> {
                         past.name.name,
                         if axis == "x" { "y-z" } else { "x-y" }
                     ),
-                    kind: ConstraintKind::Mirror {
-                        prism: copies_of[i][0].1,
-                    },
+                    kind: ConstraintKind::Mirror { prism: copies_of[i][0].1 },
                     relation: Relation::Ge,
                     lhs: Expr::mul(Expr::Const(sign), c.clone()),
                     rhs: Expr::mul(Expr::Const(0.5), len.clone()),
@@ -1460,9 +1162,7 @@ impl<'a> Checker<'a> {
                 }
                 out.push(model::Constraint {
                     name: format!("{}.{} > 0", past.name.name, FIELDS[f]),
-                    kind: ConstraintKind::Positive {
-                        prism: copies_of[i][0].1,
-                    },
+                    kind: ConstraintKind::Positive { prism: copies_of[i][0].1 },
                     relation: Relation::Ge,
                     lhs: e.clone(),
                     rhs: Expr::Const(MIN_DIMENSION),
@@ -1485,11 +1185,7 @@ impl<'a> Checker<'a> {
                 let mut e = Error::new(
                     ErrorKind::Dimension,
                     c.lhs.span.to(c.rhs.span),
-                    format!(
-                        "cannot compare {} with {}",
-                        lhs.dim.describe(),
-                        rhs.dim.describe()
-                    ),
+                    format!("cannot compare {} with {}", lhs.dim.describe(), rhs.dim.describe()),
                 )
                 .label("mismatched dimensions")
                 .related(c.lhs.span, lhs.dim.describe())
@@ -1511,42 +1207,29 @@ impl<'a> Checker<'a> {
             if let Some(v) = slack.as_const() {
                 let holds = match relation {
                     Relation::Ge => v >= -1e-12,
-                    Relation::Eq => {
-                        v.abs() <= 1e-12 * (lhs_e.as_const().unwrap_or(0.0).abs().max(1e-300))
-                    }
+                    Relation::Eq => v.abs() <= 1e-12 * (lhs_e.as_const().unwrap_or(0.0).abs().max(1e-300)),
                 };
                 if !holds {
                     self.err(
-                        Error::new(
-                            ErrorKind::Constraint,
-                            c.span,
-                            "this constraint can never hold",
-                        )
-                        .label(format!(
-                            "both sides are fixed, and {}",
-                            describe_fixed(&lhs_e, &rhs_e, relation, lhs.dim)
-                        ))
-                        .hint("change the values it compares"),
+                        Error::new(ErrorKind::Constraint, c.span, "this constraint can never hold")
+                            .label(format!(
+                                "both sides are fixed, and {}",
+                                describe_fixed(&lhs_e, &rhs_e, relation, lhs.dim)
+                            ))
+                            .hint("change the values it compares"),
                     );
                 } else {
                     self.err(
-                        Error::new(
-                            ErrorKind::Constraint,
-                            c.span,
-                            "this constraint always holds",
-                        )
-                        .label("both sides are fixed")
-                        .hint("it constrains nothing; remove it or compare something free")
-                        .warning(),
+                        Error::new(ErrorKind::Constraint, c.span, "this constraint always holds")
+                            .label("both sides are fixed")
+                            .hint("it constrains nothing; remove it or compare something free")
+                            .warning(),
                     );
                 }
                 continue;
             }
             let text = self.file_text_hint(c);
-            let kind = if is_field_path(&c.lhs)
-                && is_field_path(&c.rhs)
-                && c.relation != ast::Relation::Eq
-            {
+            let kind = if is_field_path(&c.lhs) && is_field_path(&c.rhs) && c.relation != ast::Relation::Eq {
                 ConstraintKind::Ordering
             } else {
                 ConstraintKind::User
@@ -1565,12 +1248,7 @@ impl<'a> Checker<'a> {
     }
 
     fn file_text_hint(&self, c: &ast::Constraint) -> String {
-        format!(
-            "{} {} {}",
-            crate::syntax::format_expr(&c.lhs),
-            c.relation.symbol(),
-            crate::syntax::format_expr(&c.rhs)
-        )
+        format!("{} {} {}", crate::syntax::format_expr(&c.lhs), c.relation.symbol(), crate::syntax::format_expr(&c.rhs))
     }
 
     fn targets(&mut self, s: &'a ast::Segment) -> Vec<model::Target> {
@@ -1582,12 +1260,9 @@ impl<'a> Checker<'a> {
             };
             let Some(q) = Quantity::from_name(&t.quantity.name) else {
                 let names: Vec<&str> = Quantity::ALL.iter().map(|q| q.name()).collect();
-                let mut e = Error::new(
-                    ErrorKind::Name,
-                    t.quantity.span,
-                    format!("unknown quantity `{}`", t.quantity.name),
-                )
-                .label("not a quantity");
+                let mut e =
+                    Error::new(ErrorKind::Name, t.quantity.span, format!("unknown quantity `{}`", t.quantity.name))
+                        .label("not a quantity");
                 let dotted = t.quantity.name.replace('.', "_");
                 e = match did_you_mean(&dotted, names.iter().copied()) {
                     Some(m) => e.hint(format!("did you mean `{}`?", m.replacen("com_", "com.", 1))),
@@ -1598,13 +1273,9 @@ impl<'a> Checker<'a> {
             };
             if let Some(first) = seen.insert(q, t.quantity.span) {
                 self.err(
-                    Error::new(
-                        ErrorKind::Name,
-                        t.quantity.span,
-                        format!("`{}` has two targets", t.quantity.name),
-                    )
-                    .label("second target")
-                    .related(first, "first target"),
+                    Error::new(ErrorKind::Name, t.quantity.span, format!("`{}` has two targets", t.quantity.name))
+                        .label("second target")
+                        .related(first, "first target"),
                 );
                 continue;
             }
@@ -1617,8 +1288,7 @@ impl<'a> Checker<'a> {
                     Some(v) if v >= 0.0 => v,
                     Some(v) => {
                         self.err(
-                            Error::new(ErrorKind::Value, w.span, "a weight cannot be negative")
-                                .label(format!("{v}")),
+                            Error::new(ErrorKind::Value, w.span, "a weight cannot be negative").label(format!("{v}")),
                         );
                         continue;
                     }
@@ -1639,35 +1309,29 @@ impl<'a> Checker<'a> {
                             Error::new(
                                 ErrorKind::Dimension,
                                 tol.span,
-                                format!("a tolerance is relative (`0.1%`) or {} like its target, not {}", q.dim().describe(), tt.dim.describe()),
+                                format!(
+                                    "a tolerance is relative (`0.1%`) or {} like its target, not {}",
+                                    q.dim().describe(),
+                                    tt.dim.describe()
+                                ),
                             )
                             .label(format!("this is {}", tt.dim.describe())),
                         );
                         continue;
                     };
                     match tolerance {
-                        Some(Tolerance::Relative(r) | Tolerance::Absolute(r)) if r > 0.0 => {
-                            tolerance.expect("matched")
-                        }
+                        Some(Tolerance::Relative(r) | Tolerance::Absolute(r)) if r > 0.0 => tolerance.expect("matched"),
                         Some(_) => {
                             self.err(
-                                Error::new(
-                                    ErrorKind::Value,
-                                    tol.span,
-                                    "a tolerance must be positive",
-                                )
-                                .label("not positive"),
+                                Error::new(ErrorKind::Value, tol.span, "a tolerance must be positive")
+                                    .label("not positive"),
                             );
                             continue;
                         }
                         None => {
                             self.err(
-                                Error::new(
-                                    ErrorKind::Value,
-                                    tol.span,
-                                    "a tolerance must be a fixed value",
-                                )
-                                .label("depends on a free variable"),
+                                Error::new(ErrorKind::Value, tol.span, "a tolerance must be a fixed value")
+                                    .label("depends on a free variable"),
                             );
                             continue;
                         }
@@ -1676,26 +1340,13 @@ impl<'a> Checker<'a> {
             };
             if value == 0.0 && matches!(tolerance, Tolerance::Relative(_)) {
                 self.err(
-                    Error::new(
-                        ErrorKind::Value,
-                        t.value.span,
-                        "a relative error is undefined for a zero target",
-                    )
-                    .label("target is zero")
-                    .hint(format!(
-                        "give an absolute tolerance, e.g. `tolerance 0.01 {}`",
-                        q.dim().example_unit()
-                    )),
+                    Error::new(ErrorKind::Value, t.value.span, "a relative error is undefined for a zero target")
+                        .label("target is zero")
+                        .hint(format!("give an absolute tolerance, e.g. `tolerance 0.01 {}`", q.dim().example_unit())),
                 );
                 continue;
             }
-            out.push(model::Target {
-                quantity: q,
-                value,
-                weight,
-                tolerance,
-                span: t.span,
-            });
+            out.push(model::Target { quantity: q, value, weight, tolerance, span: t.span });
         }
         out
     }
@@ -1706,10 +1357,7 @@ fn is_field_path(e: &ast::Expr) -> bool {
 }
 
 fn describe_fixed(lhs: &Expr, rhs: &Expr, relation: Relation, dim: Dim) -> String {
-    let (a, b) = (
-        lhs.as_const().unwrap_or(f64::NAN),
-        rhs.as_const().unwrap_or(f64::NAN),
-    );
+    let (a, b) = (lhs.as_const().unwrap_or(f64::NAN), rhs.as_const().unwrap_or(f64::NAN));
     let rel = if relation == Relation::Eq { "≠" } else { "<" };
     format!("{} {rel} {}", fmt_si(a, dim), fmt_si(b, dim))
 }

@@ -20,10 +20,7 @@ pub const UNITS: &[(&str, f64, Dim)] = &[
 
 /// Scale and dimension of a unit name.
 pub fn lookup(name: &str) -> Option<(f64, Dim)> {
-    UNITS
-        .iter()
-        .find(|(n, _, _)| *n == name)
-        .map(|(_, s, d)| (*s, *d))
+    UNITS.iter().find(|(n, _, _)| *n == name).map(|(_, s, d)| (*s, *d))
 }
 
 #[cfg(test)]

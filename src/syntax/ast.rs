@@ -10,6 +10,9 @@ use crate::diagnostic::Span;
 pub struct File {
     pub items: Vec<Item>,
     pub comments: Vec<Comment>,
+    /// False when syntax errors dropped part of the text: later stages then do not report
+    /// what is missing (it may be in the part that did not parse).
+    pub complete: bool,
 }
 
 /// A `// ...` comment; `text` includes the slashes.

@@ -11,12 +11,7 @@ use crate::diagnostic::Span;
 
 /// Format a parsed spec. `source` is the text it was parsed from (for blank lines).
 pub fn format(file: &File, source: &str) -> String {
-    let mut p = Printer {
-        source,
-        comments: &file.comments,
-        next: 0,
-        out: String::new(),
-    };
+    let mut p = Printer { source, comments: &file.comments, next: 0, out: String::new() };
     let mut prev_end = None;
     for item in &file.items {
         p.leading(item.span(), 0, prev_end);
@@ -24,11 +19,7 @@ pub fn format(file: &File, source: &str) -> String {
             Item::Material(b) => p.block("material", b, 0),
             Item::Body(b) => p.block("body", b, 0),
             Item::Param(param) => {
-                p.line(
-                    0,
-                    &format!("param {} = {};", param.name.name, format_expr(&param.value)),
-                    param.span,
-                );
+                p.line(0, &format!("param {} = {};", param.name.name, format_expr(&param.value)), param.span);
             }
             Item::Segment(s) => {
                 p.open(0, &format!("segment {} {{", s.name.name));
@@ -47,8 +38,7 @@ pub fn format(file: &File, source: &str) -> String {
     let rest: Vec<&Comment> = p.comments[p.next..].iter().collect();
     if !rest.is_empty() {
         if let Some(end) = prev_end {
-            if has_blank_line(&source[end.min(source.len())..rest[0].span.start.min(source.len())])
-            {
+            if has_blank_line(&source[end.min(source.len())..rest[0].span.start.min(source.len())]) {
                 p.out.push('\n');
             }
         }
@@ -57,7 +47,40 @@ pub fn format(file: &File, source: &str) -> String {
             p.out.push('\n');
         }
     }
-    p.out
+    align_trailing_comments(&p.out)
+}
+
+/// Marks where a trailing comment starts, until the comments are aligned.
+const TRAILING: char = '\u{0}';
+
+/// Align the trailing comments of consecutive lines one space past the longest code.
+fn align_trailing_comments(text: &str) -> String {
+    let lines: Vec<&str> = text.split_inclusive('\n').collect();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < lines.len() {
+        if !lines[i].contains(TRAILING) {
+            out.push_str(lines[i]);
+            i += 1;
+            continue;
+        }
+        let mut j = i;
+        while j < lines.len() && lines[j].contains(TRAILING) {
+            j += 1;
+        }
+        let width =
+            lines[i..j].iter().map(|l| l.split(TRAILING).next().map_or(0, |c| c.chars().count())).max().unwrap_or(0);
+        for line in &lines[i..j] {
+            let (code, comment) = line.split_once(TRAILING).unwrap_or((line, ""));
+            out.push_str(code);
+            for _ in code.chars().count()..=width {
+                out.push(' ');
+            }
+            out.push_str(comment);
+        }
+        i = j;
+    }
+    out
 }
 
 struct Printer<'a> {
@@ -93,10 +116,7 @@ impl Printer<'_> {
 
     /// Blank line (if the source had one) and the comments before `span`.
     fn leading(&mut self, span: Span, level: usize, prev_end: Option<usize>) {
-        let first_start = self
-            .comments
-            .get(self.next)
-            .map_or(span.start, |c| c.span.start.min(span.start));
+        let first_start = self.comments.get(self.next).map_or(span.start, |c| c.span.start.min(span.start));
         if let Some(end) = prev_end {
             let gap = &self.source[end.min(self.source.len())..first_start.min(self.source.len())];
             if has_blank_line(gap) {
@@ -112,13 +132,8 @@ impl Printer<'_> {
             self.out.push('\n');
             self.next += 1;
             // Keep a blank line between a comment block and what follows.
-            let until = self
-                .comments
-                .get(self.next)
-                .map_or(span.start, |n| n.span.start.min(span.start));
-            if has_blank_line(
-                &self.source[c.span.end.min(self.source.len())..until.min(self.source.len())],
-            ) {
+            let until = self.comments.get(self.next).map_or(span.start, |n| n.span.start.min(span.start));
+            if has_blank_line(&self.source[c.span.end.min(self.source.len())..until.min(self.source.len())]) {
                 self.out.push('\n');
             }
         }
@@ -144,10 +159,9 @@ impl Printer<'_> {
 
     fn trailing(&mut self, end: usize) {
         if let Some(c) = self.comments.get(self.next) {
-            let between =
-                &self.source[end.min(self.source.len())..c.span.start.min(self.source.len())];
+            let between = &self.source[end.min(self.source.len())..c.span.start.min(self.source.len())];
             if !between.contains('\n') && c.span.start >= end {
-                self.out.push(' ');
+                self.out.push(TRAILING);
                 self.out.push_str(&c.text);
                 self.next += 1;
             }
@@ -190,11 +204,7 @@ impl Printer<'_> {
     }
 
     fn setting(&mut self, s: &Setting, level: usize) {
-        self.line(
-            level,
-            &format!("{} = {};", s.key.name, format_expr(&s.value)),
-            s.span,
-        );
+        self.line(level, &format!("{} = {};", s.key.name, format_expr(&s.value)), s.span);
     }
 
     fn statement(&mut self, st: &Statement, level: usize) {
@@ -204,17 +214,11 @@ impl Printer<'_> {
                 let names: Vec<&str> = planes.iter().map(|p| p.name.as_str()).collect();
                 self.line(level, &format!("symmetry {};", names.join(", ")), *span);
             }
-            Statement::Let(l) => self.line(
-                level,
-                &format!("let {} = {};", l.name.name, format_value(&l.value)),
-                l.span,
-            ),
+            Statement::Let(l) => {
+                self.line(level, &format!("let {} = {};", l.name.name, format_value(&l.value)), l.span)
+            }
             Statement::Prism(p) => {
-                let mut header = format!(
-                    "prism {} {}",
-                    p.name.name,
-                    if p.sign == Sign::Plus { "+" } else { "-" }
-                );
+                let mut header = format!("prism {} {}", p.name.name, if p.sign == Sign::Plus { "+" } else { "-" });
                 if let Some(parent) = &p.parent {
                     header.push_str(&format!(" in {}", parent.name));
                 }
@@ -229,11 +233,7 @@ impl Printer<'_> {
                 let mut prev = None;
                 for f in &p.fields {
                     self.leading(f.span, level + 1, prev);
-                    self.line(
-                        level + 1,
-                        &format!("{} = {};", f.key.name, format_value(&f.value)),
-                        f.span,
-                    );
+                    self.line(level + 1, &format!("{} = {};", f.key.name, format_value(&f.value)), f.span);
                     prev = Some(f.span.end);
                 }
                 self.close(level, p.span);
@@ -248,12 +248,7 @@ impl Printer<'_> {
             }
             Statement::Constraint(c) => self.line(
                 level,
-                &format!(
-                    "constraint {} {} {};",
-                    format_expr(&c.lhs),
-                    c.relation.symbol(),
-                    format_expr(&c.rhs)
-                ),
+                &format!("constraint {} {} {};", format_expr(&c.lhs), c.relation.symbol(), format_expr(&c.rhs)),
                 c.span,
             ),
             Statement::Target(t) => {
@@ -314,12 +309,8 @@ fn write_paren(e: &Expr, paren: bool, out: &mut String) {
 
 fn starts_with_unit_name(e: &Expr) -> bool {
     match &e.kind {
-        ExprKind::Path(parts) => crate::semantic::UNITS
-            .iter()
-            .any(|(n, _, _)| *n == parts[0].name),
-        ExprKind::Call { func, .. } => crate::semantic::UNITS
-            .iter()
-            .any(|(n, _, _)| *n == func.name),
+        ExprKind::Path(parts) => crate::semantic::UNITS.iter().any(|(n, _, _)| *n == parts[0].name),
+        ExprKind::Call { func, .. } => crate::semantic::UNITS.iter().any(|(n, _, _)| *n == func.name),
         ExprKind::Binary(_, a, _) => starts_with_unit_name(a),
         _ => false,
     }
@@ -369,9 +360,7 @@ fn write_expr(e: &Expr, out: &mut String) {
                 (precedence(a) <= 4, precedence(b) < 4)
             } else {
                 let number_with_unit = matches!(&a.kind, ExprKind::Number { unit: Some(_), .. });
-                let unit_clash = number_with_unit
-                    && matches!(op, BinOp::Mul | BinOp::Div)
-                    && starts_with_unit_name(b);
+                let unit_clash = number_with_unit && matches!(op, BinOp::Mul | BinOp::Div) && starts_with_unit_name(b);
                 (precedence(a) < p || unit_clash, precedence(b) <= p)
             };
             write_paren(a, left_paren, out);

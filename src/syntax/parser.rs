@@ -57,46 +57,24 @@ pub fn parse(source: &str) -> (File, Vec<Error>) {
             .label("file too large")
             .hint("a spec describes a few segments: split generated data into smaller files"),
         );
-        return (
-            File {
-                items: vec![],
-                comments,
-            },
-            errors,
-        );
+        return (File { items: vec![], comments, complete: false }, errors);
     }
     if let Some(error) = check_nesting(source) {
-        return (
-            File {
-                items: vec![],
-                comments,
-            },
-            vec![error],
-        );
+        return (File { items: vec![], comments, complete: false }, vec![error]);
     }
     pest::set_error_detail(true);
     let boundaries = item_boundaries(source);
     let mut items = Vec::new();
-    parse_range(
-        source,
-        0,
-        source.len(),
-        &boundaries,
-        &mut items,
-        &mut errors,
-    );
+    parse_range(source, 0, source.len(), &boundaries, &mut items, &mut errors);
     items.sort_by_key(|i: &Item| i.span().start);
-    (File { items, comments }, errors)
+    let complete = errors.is_empty();
+    (File { items, comments, complete }, errors)
 }
 
 /// Parse a lone expression (a `-D` value or a `--target` value).
 pub fn parse_expr(source: &str) -> Result<Expr, Vec<Error>> {
     if source.len() > 4096 {
-        return Err(vec![Error::new(
-            ErrorKind::Limit,
-            Span::new(0, 0),
-            "value too long",
-        )]);
+        return Err(vec![Error::new(ErrorKind::Limit, Span::new(0, 0), "value too long")]);
     }
     if let Some(error) = check_nesting(source) {
         return Err(vec![error]);
@@ -106,10 +84,7 @@ pub fn parse_expr(source: &str) -> Result<Expr, Vec<Error>> {
         Ok(mut pairs) => {
             let top = pairs.next().expect("expr_only has one pair");
             let expr = top.into_inner().next().expect("expr_only holds an expr");
-            let mut b = Builder {
-                offset: 0,
-                errors: Vec::new(),
-            };
+            let mut b = Builder { offset: 0, errors: Vec::new() };
             let e = b.expr(expr);
             if b.errors.is_empty() {
                 Ok(e)
@@ -135,10 +110,7 @@ fn parse_range(
     match Grammar::parse(Rule::file, &source[start..end]) {
         Ok(mut pairs) => {
             let file = pairs.next().expect("file rule yields one pair");
-            let mut b = Builder {
-                offset: start,
-                errors: Vec::new(),
-            };
+            let mut b = Builder { offset: start, errors: Vec::new() };
             for pair in file.into_inner() {
                 if pair.as_rule() != Rule::EOI {
                     items.push(b.item(pair));
@@ -151,11 +123,7 @@ fn parse_range(
             let at = error.span.start;
             errors.push(error);
             // Resume: what precedes the broken item, then what follows it.
-            let before = boundaries
-                .iter()
-                .rev()
-                .find(|b| **b > start && **b <= at)
-                .copied();
+            let before = boundaries.iter().rev().find(|b| **b > start && **b <= at).copied();
             let after = boundaries.iter().find(|b| **b > at && **b < end).copied();
             if let Some(b0) = before {
                 parse_range(source, start, b0, boundaries, items, errors);
@@ -176,7 +144,9 @@ fn item_boundaries(source: &str) -> Vec<usize> {
         let indent = line.len() - trimmed.len();
         for kw in ["material", "param", "segment", "body"] {
             if let Some(rest) = trimmed.strip_prefix(kw) {
-                if rest.starts_with([' ', '\t']) {
+                // `material M {` starts an item; `material = M;` inside a segment does not.
+                let name = rest.trim_start_matches([' ', '\t']);
+                if rest.starts_with([' ', '\t']) && name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
                     out.push(line_start + indent);
                 }
             }
@@ -223,10 +193,7 @@ pub fn scan_comments(source: &str) -> Vec<Comment> {
     for line in source.split_inclusive('\n') {
         if let Some(i) = line.find("//") {
             let text = line[i..].trim_end_matches(['\n', '\r']).trim_end();
-            out.push(Comment {
-                text: text.to_string(),
-                span: Span::new(offset + i, offset + i + text.len()),
-            });
+            out.push(Comment { text: text.to_string(), span: Span::new(offset + i, offset + i + text.len()) });
         }
         offset += line.len();
     }
@@ -282,9 +249,7 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         | Rule::neg
         | Rule::prefix => "an expression",
         Rule::infix | Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::pow => "an operator",
-        Rule::unit | Rule::unit_first | Rule::unit_next | Rule::unit_atom | Rule::known_unit => {
-            "a unit"
-        }
+        Rule::unit | Rule::unit_first | Rule::unit_next | Rule::unit_atom | Rule::known_unit => "a unit",
         Rule::unit_exp | Rule::unit_int => "an integer exponent",
         _ => return None,
     })
@@ -296,10 +261,7 @@ fn describe_found(source: &str, at: usize) -> String {
         return "the end of the file".to_string();
     };
     if c.is_alphanumeric() || c == '_' {
-        let word: String = rest
-            .chars()
-            .take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '.')
-            .collect();
+        let word: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '.').collect();
         format!("`{word}`")
     } else if c.is_control() {
         format!("the character {:?}", c)
@@ -316,18 +278,14 @@ fn syntax_error(source: &str, offset: usize, e: &pest::error::Error<Rule>) -> Er
     let at = offset + local;
     let mut expected: BTreeSet<String> = BTreeSet::new();
     if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
-        expected.extend(
-            positives
-                .iter()
-                .filter_map(|r| rule_words(*r))
-                .map(str::to_string),
-        );
+        expected.extend(positives.iter().filter_map(|r| rule_words(*r)).map(str::to_string));
     }
     if let Some(attempts) = e.parse_attempts() {
         for token in attempts.expected_tokens() {
             // Literal tokens display as themselves; rule-based ones are named above.
             let token = token.to_string();
-            if !token.trim().is_empty()
+            if !["//", "_", "\u{FEFF}"].contains(&token.as_str())
+                && !token.trim().is_empty()
                 && !token.contains("..")
                 && token != "BUILTIN_RULE"
                 && !token.chars().all(|c| c.is_alphabetic())
@@ -338,12 +296,7 @@ fn syntax_error(source: &str, offset: usize, e: &pest::error::Error<Rule>) -> Er
     }
     // Operator tokens are noise next to "an operator"/"an expression"; keep what a user needs.
     if expected.contains("an expression") || expected.contains("an operator") {
-        expected.retain(|t| {
-            !matches!(
-                t.as_str(),
-                "`+`" | "`-`" | "`*`" | "`/`" | "`^`" | "`(`" | "`.`" | "`%`"
-            )
-        });
+        expected.retain(|t| !matches!(t.as_str(), "`+`" | "`-`" | "`*`" | "`/`" | "`^`" | "`(`" | "`.`" | "`%`"));
     }
     let list: Vec<String> = expected.into_iter().collect();
     let wanted = match list.len() {
@@ -352,20 +305,22 @@ fn syntax_error(source: &str, offset: usize, e: &pest::error::Error<Rule>) -> Er
         n => format!("{} or {}", list[..n - 1].join(", "), list[n - 1]),
     };
     let found = describe_found(source, at);
-    let char_len = source[at.min(source.len())..]
-        .chars()
-        .next()
-        .map_or(0, char::len_utf8);
-    let mut error = Error::new(
-        ErrorKind::Syntax,
-        Span::new(at, at + char_len),
-        format!("expected {wanted}, found {found}"),
-    )
-    .label(format!("expected {wanted}"));
-    if wanted.contains("`;`") {
-        error = error.hint("every setting, field and statement ends with `;`");
+    if list.iter().any(|t| t == "`;`") {
+        // A missing `;` is best shown right after the text it should end.
+        let before = source[..at.min(source.len())].trim_end();
+        let end = before.len();
+        let last = before.chars().next_back().map_or(0, char::len_utf8);
+        return Error::new(
+            ErrorKind::Syntax,
+            Span::new(end - last, end),
+            format!("expected {wanted} after this, found {found}"),
+        )
+        .label(format!("expected {wanted} after this"))
+        .hint("every setting, field and statement ends with `;`");
     }
-    error
+    let char_len = source[at.min(source.len())..].chars().next().map_or(0, char::len_utf8);
+    Error::new(ErrorKind::Syntax, Span::new(at, at + char_len), format!("expected {wanted}, found {found}"))
+        .label(format!("expected {wanted}"))
 }
 
 // ---- pairs → AST ----------------------------------------------------------------------
@@ -383,10 +338,7 @@ impl Builder {
 
     fn ident(&self, pair: Pair<Rule>) -> Ident {
         debug_assert_eq!(pair.as_rule(), Rule::ident);
-        Ident {
-            name: pair.as_str().to_string(),
-            span: self.span(&pair),
-        }
+        Ident { name: pair.as_str().to_string(), span: self.span(&pair) }
     }
 
     fn item(&mut self, pair: Pair<Rule>) -> Item {
@@ -397,11 +349,7 @@ impl Builder {
             Rule::material | Rule::body => {
                 let name = self.ident(inner.next().expect("block name"));
                 let settings = inner.map(|p| self.setting(p)).collect();
-                let block = Block {
-                    name,
-                    settings,
-                    span,
-                };
+                let block = Block { name, settings, span };
                 if rule == Rule::material {
                     Item::Material(block)
                 } else {
@@ -416,11 +364,7 @@ impl Builder {
             Rule::segment => {
                 let name = self.ident(inner.next().expect("segment name"));
                 let statements = inner.map(|p| self.statement(p)).collect();
-                Item::Segment(Segment {
-                    name,
-                    statements,
-                    span,
-                })
+                Item::Segment(Segment { name, statements, span })
             }
             other => unreachable!("not an item: {other:?}"),
         }
@@ -439,9 +383,7 @@ impl Builder {
         match pair.as_rule() {
             Rule::setting => Statement::Setting(self.setting(pair)),
             Rule::symmetry => {
-                let planes = skip_keywords(pair.into_inner())
-                    .map(|p| self.ident(p))
-                    .collect();
+                let planes = skip_keywords(pair.into_inner()).map(|p| self.ident(p)).collect();
                 Statement::Symmetry { planes, span }
             }
             Rule::let_stmt => {
@@ -464,12 +406,7 @@ impl Builder {
                         WallSide { side, min, span }
                     })
                     .collect();
-                Statement::Wall(Wall {
-                    void,
-                    min,
-                    sides,
-                    span,
-                })
+                Statement::Wall(Wall { void, min, sides, span })
             }
             Rule::constraint => {
                 let mut inner = skip_keywords(pair.into_inner());
@@ -480,40 +417,18 @@ impl Builder {
                     _ => Relation::Eq,
                 };
                 let rhs = self.expr(inner.next().expect("rhs"));
-                Statement::Constraint(Constraint {
-                    lhs,
-                    relation,
-                    rhs,
-                    span,
-                })
+                Statement::Constraint(Constraint { lhs, relation, rhs, span })
             }
             Rule::target => {
                 let mut inner = skip_keywords(pair.into_inner());
                 let q = inner.next().expect("quantity");
-                let quantity = Ident {
-                    name: q.as_str().to_string(),
-                    span: self.span(&q),
-                };
+                let quantity = Ident { name: q.as_str().to_string(), span: self.span(&q) };
                 let value = self.expr(inner.next().expect("target value"));
-                let mut target = Target {
-                    quantity,
-                    value,
-                    weight: None,
-                    tolerance: None,
-                    span,
-                };
+                let mut target = Target { quantity, value, weight: None, tolerance: None, span };
                 for option in inner {
                     let rule = option.as_rule();
-                    let e = self.expr(
-                        skip_keywords(option.into_inner())
-                            .next()
-                            .expect("option value"),
-                    );
-                    let slot = if rule == Rule::weight {
-                        &mut target.weight
-                    } else {
-                        &mut target.tolerance
-                    };
+                    let e = self.expr(skip_keywords(option.into_inner()).next().expect("option value"));
+                    let slot = if rule == Rule::weight { &mut target.weight } else { &mut target.tolerance };
                     if slot.is_some() {
                         self.errors.push(
                             Error::new(ErrorKind::Syntax, e.span, "this option is given twice")
@@ -534,22 +449,9 @@ impl Builder {
         let mut inner = skip_keywords(pair.into_inner());
         let name = self.ident(inner.next().expect("prism name"));
         let sign_pair = inner.next().expect("sign");
-        let sign = if sign_pair.as_str() == "+" {
-            Sign::Plus
-        } else {
-            Sign::Minus
-        };
+        let sign = if sign_pair.as_str() == "+" { Sign::Plus } else { Sign::Minus };
         let sign_span = self.span(&sign_pair);
-        let mut prism = Prism {
-            name,
-            sign,
-            sign_span,
-            parent: None,
-            open: None,
-            foot: None,
-            fields: vec![],
-            span,
-        };
+        let mut prism = Prism { name, sign, sign_span, parent: None, open: None, foot: None, fields: vec![], span };
         for p in inner {
             let pspan = self.span(&p);
             match p.as_rule() {
@@ -574,11 +476,7 @@ impl Builder {
                     let mut i = p.into_inner();
                     let key = self.ident(i.next().expect("field key"));
                     let value = self.value(i.next().expect("field value"));
-                    prism.fields.push(Field {
-                        key,
-                        value,
-                        span: pspan,
-                    });
+                    prism.fields.push(Field { key, value, span: pspan });
                 }
                 other => unreachable!("not in a prism: {other:?}"),
             }
@@ -588,12 +486,7 @@ impl Builder {
 
     fn dup_modifier(&mut self, span: Span, what: &str) {
         self.errors.push(
-            Error::new(
-                ErrorKind::Syntax,
-                span,
-                format!("`{what}` is given twice for this prism"),
-            )
-            .label("again here"),
+            Error::new(ErrorKind::Syntax, span, format!("`{what}` is given twice for this prism")).label("again here"),
         );
     }
 
@@ -604,12 +497,7 @@ impl Builder {
             let min = self.expr(inner.next().expect("min"));
             let max = self.expr(inner.next().expect("max"));
             let start = inner.next().map(|p| self.expr(p));
-            Value::Free(Free {
-                min,
-                max,
-                start,
-                span,
-            })
+            Value::Free(Free { min, max, start, span })
         } else {
             Value::Fixed(self.expr(pair))
         }
@@ -621,32 +509,19 @@ impl Builder {
         let operators = pair
             .clone()
             .into_inner()
-            .filter(|p| {
-                matches!(
-                    p.as_rule(),
-                    Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::pow | Rule::neg
-                )
-            })
+            .filter(|p| matches!(p.as_rule(), Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::pow | Rule::neg))
             .count();
         if operators > MAX_OPERATORS {
             self.errors.push(
                 Error::new(
                     ErrorKind::Limit,
                     span,
-                    format!(
-                        "this expression has {operators} operators; the limit is {MAX_OPERATORS}"
-                    ),
+                    format!("this expression has {operators} operators; the limit is {MAX_OPERATORS}"),
                 )
                 .label("too long")
                 .hint("name parts of it with `param` or `let`"),
             );
-            return Expr {
-                kind: ExprKind::Number {
-                    text: "0".into(),
-                    unit: None,
-                },
-                span,
-            };
+            return Expr { kind: ExprKind::Number { text: "0".into(), unit: None }, span };
         }
         let expr = self.pratt(pair.into_inner());
         if depth(&expr) > MAX_EXPR_DEPTH {
@@ -659,13 +534,7 @@ impl Builder {
                 .label("too deep")
                 .hint("name parts of it with `param` or `let`"),
             );
-            return Expr {
-                kind: ExprKind::Number {
-                    text: "0".into(),
-                    unit: None,
-                },
-                span,
-            };
+            return Expr { kind: ExprKind::Number { text: "0".into(), unit: None }, span };
         }
         expr
     }
@@ -676,20 +545,14 @@ impl Builder {
         let errors = std::cell::RefCell::new(Vec::new());
         let result = PRATT
             .map_primary(|p| {
-                let mut sub = Builder {
-                    offset,
-                    errors: Vec::new(),
-                };
+                let mut sub = Builder { offset, errors: Vec::new() };
                 let e = sub.primary(p);
                 errors.borrow_mut().append(&mut sub.errors);
                 e
             })
             .map_prefix(|op, rhs| {
                 let span = Span::new(op.as_span().start() + offset, rhs.span.end);
-                Expr {
-                    kind: ExprKind::Neg(Box::new(rhs)),
-                    span,
-                }
+                Expr { kind: ExprKind::Neg(Box::new(rhs)), span }
             })
             .map_infix(|lhs, op, rhs| {
                 let op = match op.as_rule() {
@@ -700,10 +563,7 @@ impl Builder {
                     _ => BinOp::Pow,
                 };
                 let span = lhs.span.to(rhs.span);
-                Expr {
-                    kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)),
-                    span,
-                }
+                Expr { kind: ExprKind::Binary(op, Box::new(lhs), Box::new(rhs)), span }
             })
             .parse(pairs);
         self.errors.append(&mut errors.into_inner());
@@ -723,29 +583,17 @@ impl Builder {
                 let mut inner = pair.into_inner();
                 let func = self.ident(inner.next().expect("function name"));
                 let args = inner.map(|p| self.expr(p)).collect();
-                Expr {
-                    kind: ExprKind::Call { func, args },
-                    span,
-                }
+                Expr { kind: ExprKind::Call { func, args }, span }
             }
             Rule::path => {
                 let parts = pair.into_inner().map(|p| self.ident(p)).collect();
-                Expr {
-                    kind: ExprKind::Path(parts),
-                    span,
-                }
+                Expr { kind: ExprKind::Path(parts), span }
             }
             Rule::quantity_literal => {
                 let mut inner = pair.into_inner();
                 let number = inner.next().expect("number");
                 let unit = inner.next().map(|u| self.unit(u));
-                Expr {
-                    kind: ExprKind::Number {
-                        text: number.as_str().to_string(),
-                        unit,
-                    },
-                    span,
-                }
+                Expr { kind: ExprKind::Number { text: number.as_str().to_string(), unit }, span }
             }
             other => unreachable!("not a primary: {other:?}"),
         }
@@ -761,10 +609,7 @@ impl Builder {
                 Rule::unit_first | Rule::unit_next => {
                     let mut i = p.into_inner();
                     let atom = i.next().expect("unit atom");
-                    let name = Ident {
-                        name: atom.as_str().to_string(),
-                        span: self.span(&atom),
-                    };
+                    let name = Ident { name: atom.as_str().to_string(), span: self.span(&atom) };
                     let power = match i.next() {
                         Some(exp) => {
                             let text = exp.into_inner().next().expect("exponent").as_str();
@@ -772,11 +617,7 @@ impl Builder {
                         }
                         None => 1,
                     };
-                    factors.push(UnitFactor {
-                        name,
-                        power,
-                        divide,
-                    });
+                    factors.push(UnitFactor { name, power, divide });
                 }
                 other => unreachable!("not in a unit: {other:?}"),
             }

@@ -1,0 +1,59 @@
+//! Golden tests over `specs/`: every bundled spec checks clean, its summary and its resolved
+//! model match the reviewed snapshots, and it is already in canonical `softbot fmt` form.
+
+use softbot::{emit::summary::summary, frontend, syntax};
+
+fn spec_name(path: &std::path::Path) -> String {
+    format!("specs/{}", path.file_name().unwrap().to_string_lossy())
+}
+
+#[test]
+fn every_spec_is_valid_and_matches_its_snapshots() {
+    insta::glob!("../specs", "*.softbot", |path| {
+        let text = std::fs::read_to_string(path).unwrap();
+        let name = spec_name(path);
+        let checked = frontend::check(&name, &text, &[]);
+        assert!(!checked.has_errors(), "{name} has errors:\n{}", checked.render(false));
+        let model = checked.model.expect("a valid spec has a model");
+        insta::assert_snapshot!("summary", summary(&model, &name));
+        insta::assert_snapshot!("model", serde_json::to_string_pretty(&model).unwrap());
+    });
+}
+
+#[test]
+fn every_spec_is_in_canonical_form() {
+    insta::glob!("../specs", "*.softbot", |path| {
+        let text = std::fs::read_to_string(path).unwrap();
+        let (file, errors) = syntax::parse(&text);
+        assert!(errors.is_empty());
+        let formatted = syntax::format(&file, &text);
+        assert_eq!(formatted, text, "{} is not canonical: run `softbot fmt --write`", spec_name(path));
+    });
+}
+
+#[test]
+fn specs_cover_the_papers_three_models_and_the_body() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs");
+    let mut layouts = std::collections::BTreeSet::new();
+    let mut bodies = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains("mchugh2009.json"), "{} must say where its numbers come from", path.display());
+        let model = frontend::check("spec", &text, &[]).model.unwrap();
+        for s in &model.segments {
+            layouts.insert(s.name.clone());
+            // The paper's targets, in SI.
+            let mass = s.targets.iter().find(|t| t.quantity == softbot::model::Quantity::Mass).unwrap();
+            assert!((mass.value - 0.0206).abs() < 1e-15);
+        }
+        for b in &model.bodies {
+            assert_eq!(b.count, 4, "the paper's caterpillar has four segments");
+            bodies += 1;
+        }
+    }
+    for want in ["simple_pyramidal", "detailed_pyramidal", "hitch_segment"] {
+        assert!(layouts.contains(want), "no spec has segment {want}");
+    }
+    assert_eq!(bodies, 1);
+}
