@@ -19,4 +19,5 @@ pub mod frontend;
 pub mod model;
 pub mod physics;
 pub mod semantic;
+pub mod solve;
 pub mod syntax;
