@@ -8,11 +8,14 @@
 //!   → syntax    text → AST with spans (and the canonical formatter)
 //!   → semantic  names, units, expressions, symmetry, checks → model::Model (SI, plain data)
 //!   → physics   closed-form mass properties, inertia and stiffness
+//!   → solve     lower each segment to a constrained problem and match its targets (SLSQP)
+//!   → emit      report.json, the target-vs-achieved table, the check summary
 //! ```
 //!
 //! Every stage reports problems as [`diagnostic::Error`]s; none of them prints or panics on
 //! user input.
 
+pub mod compile;
 pub mod diagnostic;
 pub mod emit;
 pub mod frontend;

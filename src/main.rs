@@ -1,7 +1,8 @@
 //! The `softbot` command line: a thin shell over the library's stages.
 //!
 //! Exit codes: 0 success, 1 invalid spec (diagnostics on stderr), 2 usage error or
-//! unreadable file.
+//! unreadable file, 3 targets not met or constraints unsatisfiable (the best design is still
+//! written).
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -30,6 +31,38 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Solve every segment for its targets; write OUTDIR/report.json and print the table.
+    Compile {
+        spec: PathBuf,
+        /// Output folder (created if missing).
+        #[arg(short = 'o', long = "out", value_name = "OUTDIR")]
+        out: PathBuf,
+        /// Override a top-level parameter, e.g. -D Lga=20mm (repeatable).
+        #[arg(short = 'D', value_name = "NAME=VALUE")]
+        define: Vec<String>,
+        /// Override or add a target, e.g. --target mass=21g or --target hitch_segment.Ixx=2.9e-6kg*m^2.
+        #[arg(long = "target", value_name = "[SEGMENT.]QUANTITY=VALUE")]
+        targets: Vec<String>,
+        /// Seed of the multistart's Latin hypercube.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Number of starts (the spec's start point, then Latin-hypercube points).
+        #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=100000))]
+        starts: u64,
+        /// Outputs to write, comma-separated: json.
+        #[arg(long, value_delimiter = ',', default_value = "json")]
+        format: Vec<String>,
+        /// Record solve times in report.json (they make reports differ from run to run).
+        #[arg(long)]
+        timings: bool,
+    },
+    /// Print the quantities at the spec's fixed and start values, without solving.
+    Eval {
+        spec: PathBuf,
+        /// Override a top-level parameter (repeatable).
+        #[arg(short = 'D', value_name = "NAME=VALUE")]
+        define: Vec<String>,
+    },
     /// Print a spec in canonical form (comments kept).
     Fmt {
         spec: PathBuf,
@@ -47,6 +80,145 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Check { spec, define, json } => check(&spec, &define, json),
         Command::Fmt { spec, check, write } => fmt(&spec, check, write),
+        Command::Compile { spec, out, define, targets, seed, starts, format, timings } => {
+            compile(&spec, &out, &define, &targets, seed, starts as usize, &format, timings)
+        }
+        Command::Eval { spec, define } => eval(&spec, &define),
+    }
+}
+
+/// Read, decode and check a spec; on failure print the diagnostics and return the exit code.
+fn load(path: &Path, define: &[String]) -> Result<softbot::model::Model, ExitCode> {
+    let text = read(path)?;
+    let checked = frontend::check(&path.display().to_string(), &text, define);
+    eprint!("{}", checked.render(color()));
+    match checked.model {
+        Some(model) if !checked.has_errors() => Ok(model),
+        _ => Err(ExitCode::from(1)),
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn compile(
+    path: &Path,
+    out: &Path,
+    define: &[String],
+    targets: &[String],
+    seed: u64,
+    starts: usize,
+    format: &[String],
+    timings: bool,
+) -> ExitCode {
+    for f in format {
+        if f != "json" {
+            eprintln!("error: unknown output format `{f}` (available: json)");
+            return ExitCode::from(2);
+        }
+    }
+    let model = match load(path, define) {
+        Ok(m) => m,
+        Err(code) => return code,
+    };
+    let mut overrides = Vec::new();
+    for t in targets {
+        match softbot::compile::parse_target(t) {
+            Ok(o) => overrides.push(o),
+            Err(e) => {
+                let d = softbot::diagnostic::Diagnostics::new(format!("--target {t}"), t.clone(), vec![e]);
+                eprint!("{}", d.render(color()));
+                return ExitCode::from(1);
+            }
+        }
+    }
+    let unknown = softbot::compile::unknown_segments(&model, &overrides);
+    if !unknown.is_empty() {
+        let names: Vec<&str> = model.segments.iter().map(|s| s.name.as_str()).collect();
+        eprintln!(
+            "error: --target names no segment of this spec: {} (segments: {})",
+            unknown.join(", "),
+            names.join(", ")
+        );
+        return ExitCode::from(1);
+    }
+    let options = softbot::compile::CompileOptions {
+        solve: softbot::solve::Options { starts, seed, ..Default::default() },
+        targets: overrides,
+        timings,
+    };
+    let mut bar = progress::Bar::new();
+    let compiled = softbot::compile::compile(&model, &path.display().to_string(), &options, &mut |seg, done, total| {
+        bar.update(seg, done, total)
+    });
+    bar.finish();
+    print!("{}", softbot::emit::table::table(&compiled.report, &compiled.seconds));
+    if let Err(e) = std::fs::create_dir_all(out) {
+        eprintln!("error: cannot create {}: {e}", out.display());
+        return ExitCode::from(2);
+    }
+    let json = serde_json::to_string_pretty(&compiled.report).expect("the report serializes") + "\n";
+    let file = out.join("report.json");
+    if let Err(e) = softbot::emit::write_atomic(&file, json.as_bytes()) {
+        eprintln!("error: cannot write {}: {e}", file.display());
+        return ExitCode::from(2);
+    }
+    println!("wrote {}", file.display());
+    if compiled.all_met() {
+        ExitCode::SUCCESS
+    } else {
+        eprintln!("softbot: not every target was met within its tolerance (see the notes above)");
+        ExitCode::from(3)
+    }
+}
+
+fn eval(path: &Path, define: &[String]) -> ExitCode {
+    let model = match load(path, define) {
+        Ok(m) => m,
+        Err(code) => return code,
+    };
+    let report = softbot::compile::evaluate(&model, &path.display().to_string());
+    print!("{}", softbot::emit::table::table(&report, &[]));
+    ExitCode::SUCCESS
+}
+
+/// A progress bar on stderr, shown only when a solve runs longer than a second and stderr is
+/// a terminal.
+mod progress {
+    use std::io::IsTerminal;
+    use std::time::{Duration, Instant};
+
+    pub struct Bar {
+        start: Instant,
+        bar: Option<indicatif::ProgressBar>,
+        terminal: bool,
+    }
+
+    impl Bar {
+        pub fn new() -> Bar {
+            Bar { start: Instant::now(), bar: None, terminal: std::io::stderr().is_terminal() }
+        }
+        pub fn update(&mut self, segment: &str, done: usize, total: usize) {
+            if !self.terminal || self.start.elapsed() < Duration::from_secs(1) {
+                return;
+            }
+            let bar = self.bar.get_or_insert_with(|| {
+                let b = indicatif::ProgressBar::with_draw_target(
+                    Some(total as u64),
+                    indicatif::ProgressDrawTarget::stderr(),
+                );
+                if let Ok(style) = indicatif::ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} starts") {
+                    b.set_style(style);
+                }
+                b
+            });
+            bar.set_length(total as u64);
+            bar.set_message(format!("solving {segment}"));
+            bar.set_position(done as u64);
+        }
+        pub fn finish(&mut self) {
+            if let Some(b) = self.bar.take() {
+                b.finish_and_clear();
+            }
+        }
     }
 }
 

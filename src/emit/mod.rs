@@ -1,6 +1,8 @@
 //! The last stage — emit: one module per output format.
 
+pub mod report;
 pub mod summary;
+pub mod table;
 
 use std::io::Write;
 use std::path::Path;

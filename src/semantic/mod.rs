@@ -578,3 +578,18 @@ impl<'a> Checker<'a> {
 fn text_of(o: &Override) -> &str {
     o.text[o.name_span.end..].trim_start_matches(|c: char| c == '=' || c.is_whitespace())
 }
+
+/// Evaluate a fixed quantity written in the language (`21g`, `2.9e-6 kg*m^2`), with no names
+/// in scope: for command-line values. Returns its SI value and dimension.
+pub fn eval_fixed(text: &str) -> Result<(f64, Dim), Error> {
+    let expr = crate::syntax::parse_expr(text).map_err(|mut e| e.remove(0))?;
+    let file = ast::File { items: Vec::new(), comments: Vec::new(), complete: true };
+    let mut ck = Checker::new(&file, &[]);
+    let lowered = ck.lower(&expr);
+    if let Some(e) = ck.errors.into_iter().next() {
+        return Err(e);
+    }
+    let t = lowered.expect("no error means a value");
+    let v = t.expr.as_const().expect("no variables outside a segment");
+    Ok((v, t.dim))
+}

@@ -1,0 +1,159 @@
+//! The `compile` pipeline as a library call: a checked model → solved segments → a
+//! [`Report`](crate::emit::report::Report). The CLI only parses flags, prints and writes.
+
+use crate::diagnostic::{Error, ErrorKind, Span};
+use crate::emit::report::{self, Report};
+use crate::model::{Dim, Model, Quantity, Target, Tolerance, DEFAULT_TOLERANCE};
+use crate::semantic;
+use crate::solve::{self, Options, Solution, SolveError};
+
+/// A `--target [SEGMENT.]QUANTITY=VALUE` override.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TargetOverride {
+    /// `None`: every segment.
+    pub segment: Option<String>,
+    pub quantity: Quantity,
+    /// SI
+    pub value: f64,
+}
+
+/// Parse a `--target` argument; errors point into `text`.
+pub fn parse_target(text: &str) -> Result<TargetOverride, Error> {
+    let Some(eq) = text.find('=') else {
+        return Err(Error::new(ErrorKind::Input, Span::new(0, text.len()), "expected [SEGMENT.]QUANTITY=VALUE")
+            .label("no `=` here")
+            .hint("for example: --target mass=21g or --target hitch_segment.Ixx=2.9e-6kg*m^2"));
+    };
+    let lhs = text[..eq].trim();
+    let (segment, qname) = match Quantity::from_name(lhs) {
+        Some(_) => (None, lhs),
+        None => match lhs.split_once('.') {
+            Some((s, q)) => (Some(s.to_string()), q),
+            None => (None, lhs),
+        },
+    };
+    let Some(quantity) = Quantity::from_name(qname) else {
+        let names: Vec<&str> = Quantity::ALL.iter().map(|q| q.name()).collect();
+        let mut e = Error::new(ErrorKind::Input, Span::new(0, eq), format!("unknown quantity `{qname}`"))
+            .label("not a quantity");
+        e = match crate::diagnostic::did_you_mean(qname, names.iter().copied()) {
+            Some(m) => e.hint(format!("did you mean `{m}`?")),
+            None => e.hint(format!("quantities: {}", names.join(", "))),
+        };
+        return Err(e);
+    };
+    let (value, dim) = semantic::eval_fixed(&text[eq + 1..]).map_err(|mut e| {
+        e.span = e.span.shift(eq + 1);
+        e.kind = ErrorKind::Input;
+        e
+    })?;
+    if dim != quantity.dim() {
+        let mut e = Error::new(
+            ErrorKind::Input,
+            Span::new(eq + 1, text.len()),
+            format!("`{}` is {}, but this value is {}", quantity.name(), quantity.dim().describe(), dim.describe()),
+        )
+        .label(format!("expected {}", quantity.dim().describe()));
+        if dim == Dim::NONE {
+            e = e.hint(format!(
+                "add a unit, e.g. `{}={}{}`",
+                lhs,
+                text[eq + 1..].trim(),
+                quantity.dim().example_unit()
+            ));
+        }
+        return Err(e);
+    }
+    Ok(TargetOverride { segment, quantity, value })
+}
+
+/// Everything `compile` needs besides the model.
+#[derive(Debug, Clone, Default)]
+pub struct CompileOptions {
+    pub solve: Options,
+    pub targets: Vec<TargetOverride>,
+    /// Record wall-clock times in the report (off by default so reports are reproducible).
+    pub timings: bool,
+}
+
+/// Apply `--target` overrides to a segment's targets (adding targets it lacks).
+pub fn targets_for(segment: &crate::model::Segment, overrides: &[TargetOverride]) -> Vec<Target> {
+    let mut targets = segment.targets.clone();
+    for o in overrides {
+        if o.segment.as_deref().is_some_and(|s| s != segment.name) {
+            continue;
+        }
+        match targets.iter_mut().find(|t| t.quantity == o.quantity) {
+            Some(t) => t.value = o.value,
+            None => targets.push(Target {
+                quantity: o.quantity,
+                value: o.value,
+                weight: 1.0,
+                tolerance: Tolerance::Relative(DEFAULT_TOLERANCE),
+                span: Span::default(),
+            }),
+        }
+    }
+    targets
+}
+
+/// `--target` overrides naming a segment the spec does not have.
+pub fn unknown_segments(model: &Model, overrides: &[TargetOverride]) -> Vec<String> {
+    overrides
+        .iter()
+        .filter_map(|o| o.segment.clone())
+        .filter(|s| !model.segments.iter().any(|g| &g.name == s))
+        .collect()
+}
+
+/// A compiled spec: its report, and the wall-clock seconds of each segment's solve.
+#[derive(Debug, Clone)]
+pub struct Compiled {
+    pub report: Report,
+    pub seconds: Vec<Option<f64>>,
+}
+
+impl Compiled {
+    /// Every segment solved, feasible and within its targets' tolerances.
+    pub fn all_met(&self) -> bool {
+        self.report.segments.iter().all(|s| s.met)
+    }
+}
+
+/// Solve every segment of `model` and build the report. `progress(segment, done, total)`.
+pub fn compile(
+    model: &Model,
+    spec_name: &str,
+    options: &CompileOptions,
+    progress: &mut dyn FnMut(&str, usize, usize),
+) -> Compiled {
+    let mut segments = Vec::new();
+    let mut seconds = Vec::new();
+    for seg in &model.segments {
+        let targets = targets_for(seg, &options.targets);
+        let result = if targets.is_empty() {
+            Err(SolveError::NothingFree)
+        } else {
+            solve::solve(seg, &targets, &options.solve, &mut |d, t| progress(&seg.name, d, t))
+        };
+        let (x, solution): (Vec<f64>, Option<Solution>) = match result {
+            Ok(s) => (s.x.clone(), Some(s)),
+            Err(SolveError::NothingFree) => (seg.start(), None),
+            Err(SolveError::Lower(e)) => {
+                segments.push(report::segment_unsolvable(seg, &targets, &e));
+                seconds.push(None);
+                continue;
+            }
+        };
+        seconds.push(solution.as_ref().map(|s| s.seconds));
+        segments.push(report::segment(seg, &targets, &x, solution.as_ref(), options.timings));
+    }
+    Compiled { report: Report { spec: spec_name.to_string(), segments }, seconds }
+}
+
+/// The report of the spec's start point, without solving (`softbot eval`).
+pub fn evaluate(model: &Model, spec_name: &str) -> Report {
+    let segments =
+        model.segments.iter().map(|seg| report::segment(seg, &seg.targets, &seg.start(), None, false)).collect();
+    Report { spec: spec_name.to_string(), segments }
+}

@@ -1,0 +1,424 @@
+//! `report.json`: target vs achieved for every segment, the quantities, the solved prisms, the
+//! constraints with their status and multipliers, and how the solver ran. All values SI.
+//! The schema is documented in docs/report.md; keep the two in step.
+
+use serde::ser::SerializeMap;
+use serde::{Serialize, Serializer};
+
+use crate::model::{ConstraintKind, Relation, Segment, Target, Tolerance};
+use crate::physics;
+use crate::solve::{self, ActiveRow, LowerError, Problem, Row, Solution, FEASIBILITY_TOL};
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    pub spec: String,
+    pub segments: Vec<SegmentReport>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MaterialReport {
+    pub name: String,
+    pub density: f64,
+    pub youngs_modulus: f64,
+    pub poisson: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TargetReport {
+    pub target: f64,
+    pub achieved: Option<f64>,
+    pub rel_error: Option<f64>,
+    /// `relative` or `absolute`, with `tolerance` in that sense (absolute in SI).
+    pub tolerance_kind: &'static str,
+    pub tolerance: f64,
+    pub weight: f64,
+    pub met: bool,
+}
+
+/// Targets keyed by quantity name, in the fixed order of [`crate::model::Quantity::ALL`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Targets(pub Vec<(String, TargetReport)>);
+
+impl Serialize for Targets {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut map = s.serialize_map(Some(self.0.len()))?;
+        for (k, v) in &self.0 {
+            map.serialize_entry(k, v)?;
+        }
+        map.end()
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct QuantitiesReport {
+    pub mass: f64,
+    pub com: [f64; 3],
+    pub inertia_tensor: [[f64; 3]; 3],
+    pub principal_inertia: [f64; 3],
+    /// `null` when the body falls apart along x (a slice with no material).
+    pub k_axial: Option<f64>,
+    pub k_bend_y: Option<f64>,
+    pub k_bend_z: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PrismReport {
+    pub name: String,
+    pub sign: i8,
+    pub foot: bool,
+    pub parent: Option<String>,
+    pub mirror_of: Option<String>,
+    pub h: f64,
+    pub w: f64,
+    pub l: f64,
+    pub xc: f64,
+    pub yc: f64,
+    pub zc: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VariableReport {
+    pub name: String,
+    pub value: f64,
+    pub min: f64,
+    pub max: f64,
+    /// `lower`, `upper` or `null`
+    pub at_bound: Option<&'static str>,
+    /// KKT multiplier of the active bound (objective units per unit-box step), if active.
+    pub multiplier: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConstraintReport {
+    pub name: String,
+    /// `wall`, `mirror`, `positive`, `ordering`, `user`
+    pub kind: &'static str,
+    /// `>=` or `==`
+    pub relation: &'static str,
+    /// The left-hand side at the design (a wall's thickness), SI.
+    pub value: f64,
+    /// The right-hand side at the design (a wall's minimum), SI.
+    pub bound: f64,
+    pub active: bool,
+    /// How far it is violated, SI (0 when met).
+    pub violation: f64,
+    /// KKT multiplier when active: how much the objective would gain per unit of relaxation.
+    pub multiplier: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SolverReport {
+    pub method: &'static str,
+    pub starts: usize,
+    pub feasible_starts: usize,
+    pub iterations: usize,
+    pub evaluations: usize,
+    /// Wall-clock seconds with `--timings`; `null` otherwise, so reports are reproducible.
+    pub seconds: Option<f64>,
+    pub status: String,
+    pub objective: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SegmentReport {
+    pub name: String,
+    pub material: MaterialReport,
+    pub targets: Targets,
+    /// The paper's metric: the mean over the targets of |achieved − target| / target.
+    pub mean_rel_error: Option<f64>,
+    /// Every target within its tolerance and every constraint met.
+    pub met: bool,
+    /// Every constraint met (to 1e-9 m for lengths).
+    pub feasible: bool,
+    pub quantities: Option<QuantitiesReport>,
+    pub variables: Vec<VariableReport>,
+    pub prisms: Vec<PrismReport>,
+    pub constraints: Vec<ConstraintReport>,
+    /// `null` for `softbot eval` (no solve).
+    pub solver: Option<SolverReport>,
+    /// Plain-language findings: unmet targets and what limits them, broken assumptions.
+    pub notes: Vec<String>,
+}
+
+fn kind_name(k: &ConstraintKind) -> &'static str {
+    match k {
+        ConstraintKind::Wall { .. } => "wall",
+        ConstraintKind::Mirror { .. } => "mirror",
+        ConstraintKind::Positive { .. } => "positive",
+        ConstraintKind::Ordering => "ordering",
+        ConstraintKind::User => "user",
+    }
+}
+
+/// The report of a segment whose constraints could not even be lowered.
+pub fn segment_unsolvable(seg: &Segment, targets: &[Target], e: &LowerError) -> SegmentReport {
+    let mut r = segment(seg, targets, &seg.start(), None, false);
+    r.met = false;
+    r.feasible = false;
+    r.notes.push(match e {
+        LowerError::Conflicting(idx) => {
+            let names: Vec<String> = idx.iter().map(|i| format!("`{}`", seg.constraints[*i].name)).collect();
+            format!("no design satisfies the constraints: these equalities contradict each other: {}", names.join(", "))
+        }
+        LowerError::TooManyVariables(n) => {
+            format!("{n} free variables; the solver handles at most {}", solve::MAX_VARIABLES)
+        }
+    });
+    r
+}
+
+/// The report of segment `seg` at model point `x` (solved when `solution` is given).
+pub fn segment(
+    seg: &Segment,
+    targets: &[Target],
+    x: &[f64],
+    solution: Option<&Solution>,
+    timings: bool,
+) -> SegmentReport {
+    let q = solve::evaluate(seg, x);
+    let prism_values = seg.prism_values(x);
+    let mut notes = Vec::new();
+
+    let mut entries = Vec::new();
+    let mut sum = 0.0;
+    let mut count = 0usize;
+    let mut all_met = true;
+    let mut ordered: Vec<&Target> = targets.iter().collect();
+    ordered.sort_by_key(|t| t.quantity);
+    for t in ordered {
+        let c = solve::check_target(t, &q);
+        if let Some(e) = c.rel_error {
+            sum += e;
+            count += 1;
+        }
+        all_met &= c.met;
+        let (tolerance_kind, tolerance) = match t.tolerance {
+            Tolerance::Relative(r) => ("relative", r),
+            Tolerance::Absolute(a) => ("absolute", a),
+        };
+        entries.push((
+            t.quantity.name().to_string(),
+            TargetReport {
+                target: t.value,
+                achieved: c.achieved,
+                rel_error: c.rel_error,
+                tolerance_kind,
+                tolerance,
+                weight: t.weight,
+                met: c.met,
+            },
+        ));
+    }
+    let mean_rel_error = (count > 0).then(|| sum / count as f64);
+
+    let quantities = q.mass.is_finite().then(|| QuantitiesReport {
+        mass: q.mass,
+        com: q.com,
+        inertia_tensor: q.inertia,
+        principal_inertia: physics::principal_moments(&q.inertia),
+        k_axial: q.k_axial.ok(),
+        k_bend_y: q.k_bend_y.ok(),
+        k_bend_z: q.k_bend_z.ok(),
+    });
+    if let Err(e) = q.k_axial {
+        notes.push(format!("axial stiffness is not defined: {e}"));
+    }
+    if q.mass.is_finite() {
+        let off = physics::off_diagonal_ratio(&q.inertia);
+        if off > 1e-9 {
+            notes.push(format!(
+                "the inertia tensor is not diagonal (largest product of inertia {:.2e} of the largest moment): the principal axes are tilted",
+                off
+            ));
+        }
+    }
+
+    // Constraint status, with multipliers of the active ones.
+    let problem = Problem::new(seg, targets.to_vec()).ok();
+    let multipliers = match (&problem, solution) {
+        (Some(p), Some(_)) if !targets.is_empty() => solve::multipliers(p, x),
+        _ => Vec::new(),
+    };
+    let row_multiplier = |ci: usize| -> Option<f64> {
+        let p = problem.as_ref()?;
+        multipliers
+            .iter()
+            .filter_map(|(a, l)| match a {
+                ActiveRow::Row(r) => match &p.rows[*r] {
+                    Row::Model { index, .. } if *index == ci => Some(*l),
+                    _ => None,
+                },
+                ActiveRow::Bound { .. } => None,
+            })
+            .reduce(f64::max)
+    };
+    let constraints: Vec<ConstraintReport> = seg
+        .constraints
+        .iter()
+        .enumerate()
+        .map(|(ci, c)| {
+            let (value, bound) = (c.lhs.eval(x), c.rhs.eval(x));
+            let slack = value - bound;
+            let scale = if c.dim == crate::model::Dim::LENGTH { 1e-3 } else { 1.0 };
+            let violation = match c.relation {
+                Relation::Ge => (-slack).max(0.0),
+                Relation::Eq => slack.abs(),
+            };
+            let active = c.relation == Relation::Eq || slack.abs() / scale <= solve::ACTIVE_TOL;
+            ConstraintReport {
+                name: c.name.clone(),
+                kind: kind_name(&c.kind),
+                relation: if c.relation == Relation::Eq { "==" } else { ">=" },
+                value,
+                bound,
+                active,
+                violation: if violation / scale <= FEASIBILITY_TOL * 1e-3 { 0.0 } else { violation },
+                multiplier: if active { row_multiplier(ci) } else { None },
+            }
+        })
+        .collect();
+    let feasible = constraints.iter().all(|c| c.violation * 1e3 <= FEASIBILITY_TOL)
+        && seg.variables.iter().zip(x).all(|(v, xi)| *xi >= v.min - 1e-12 && *xi <= v.max + 1e-12);
+
+    let variables = seg
+        .variables
+        .iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let value = x[i];
+            let span = v.max - v.min;
+            let at_bound = if value <= v.min + 1e-9 * span {
+                Some("lower")
+            } else if value >= v.max - 1e-9 * span {
+                Some("upper")
+            } else {
+                None
+            };
+            let multiplier = multipliers
+                .iter()
+                .filter_map(|(a, l)| match a {
+                    ActiveRow::Bound { var, .. } if *var == i => Some(*l),
+                    _ => None,
+                })
+                .reduce(f64::max);
+            VariableReport { name: v.name.clone(), value, min: v.min, max: v.max, at_bound, multiplier }
+        })
+        .collect();
+
+    let prisms = seg
+        .prisms
+        .iter()
+        .zip(&prism_values)
+        .map(|(p, v)| PrismReport {
+            name: p.name.clone(),
+            sign: p.sign,
+            foot: p.foot,
+            parent: p.parent.map(|i| seg.prisms[i].name.clone()),
+            mirror_of: p.mirror_of.map(|i| seg.prisms[i].name.clone()),
+            h: v.h,
+            w: v.w,
+            l: v.l,
+            xc: v.xc,
+            yc: v.yc,
+            zc: v.zc,
+        })
+        .collect();
+
+    // The closed forms' assumptions.
+    let parents: Vec<Option<usize>> = seg.prisms.iter().map(|p| p.parent).collect();
+    for v in physics::check_assumptions(&prism_values, &parents) {
+        let name = |i: usize| seg.prisms.get(i).map_or("?".to_string(), |p| p.name.clone());
+        let what = match v.kind {
+            physics::ViolationKind::Overlap => format!("prisms `{}` and `{}` overlap", name(v.a), name(v.b)),
+            physics::ViolationKind::VoidOutsideParent => {
+                format!("void `{}` is not inside its parent `{}`", name(v.a), name(v.b))
+            }
+            physics::ViolationKind::VoidsOverlap => format!("voids `{}` and `{}` overlap", name(v.a), name(v.b)),
+        };
+        notes.push(format!(
+            "{what} by {:.3} mm^3: the closed forms count that volume twice, so the quantities above are not those of the solid",
+            v.volume * 1e9
+        ));
+    }
+
+    let solver = solution.map(|s| SolverReport {
+        method: "SLSQP (slsqp crate, NLopt translation) with dual-number gradients, Latin-hypercube multistart",
+        starts: s.starts,
+        feasible_starts: s.feasible_starts,
+        iterations: s.iterations,
+        evaluations: s.evaluations,
+        seconds: timings.then_some(s.seconds),
+        status: s.status.clone(),
+        objective: s.objective,
+    });
+
+    if !feasible {
+        let violated: Vec<String> = constraints
+            .iter()
+            .filter(|c| c.violation > 0.0)
+            .map(|c| format!("`{}` (by {:.3e} m)", c.name, c.violation))
+            .collect();
+        notes.push(if solution.is_some() {
+            format!(
+                "no design found satisfies the constraints; the least violated design breaks {}",
+                violated.join(", ")
+            )
+        } else {
+            format!("the start point breaks {}", violated.join(", "))
+        });
+    }
+    let met = all_met && feasible;
+    if solution.is_some() && feasible && !all_met {
+        let off: Vec<String> = entries
+            .iter()
+            .filter(|(_, t)| !t.met)
+            .map(|(n, t)| match (t.achieved, t.rel_error) {
+                (Some(a), Some(e)) => format!("{n} {:+.2} %", 100.0 * e * (a - t.target).signum()),
+                _ => format!("{n} undefined"),
+            })
+            .collect();
+        let mut limits: Vec<(String, f64)> = constraints
+            .iter()
+            .filter_map(|c| c.multiplier.filter(|l| *l > 1e-12).map(|l| (format!("constraint `{}`", c.name), l)))
+            .collect();
+        limits.extend(seg.variables.iter().enumerate().filter_map(|(i, v)| {
+            multipliers.iter().find_map(|(a, l)| match a {
+                ActiveRow::Bound { var, upper } if *var == i && *l > 1e-12 => {
+                    Some((format!("{} at its {} bound", v.name, if *upper { "upper" } else { "lower" }), *l))
+                }
+                _ => None,
+            })
+        }));
+        limits.sort_by(|a, b| b.1.total_cmp(&a.1));
+        let limiting: Vec<String> = limits.iter().take(4).map(|(n, l)| format!("{n} (multiplier {l:.3e})")).collect();
+        notes.push(format!(
+            "targets not met: {}; limited most by {}",
+            off.join(", "),
+            if limiting.is_empty() {
+                "the targets conflicting with each other".to_string()
+            } else {
+                limiting.join(", ")
+            }
+        ));
+    }
+
+    SegmentReport {
+        name: seg.name.clone(),
+        material: MaterialReport {
+            name: seg.material.name.clone(),
+            density: seg.material.density,
+            youngs_modulus: seg.material.youngs_modulus,
+            poisson: seg.material.poisson,
+        },
+        targets: Targets(entries),
+        mean_rel_error,
+        met,
+        feasible,
+        quantities,
+        variables,
+        prisms,
+        constraints,
+        solver,
+        notes,
+    }
+}

@@ -1,0 +1,149 @@
+//! The Table-2-style text `compile` and `eval` print: target, achieved and relative error per
+//! quantity, the paper's mean error, constraint status and the solved prisms in mm.
+
+use std::fmt::Write;
+
+use super::report::{Report, SegmentReport};
+use crate::model::{Dim, Quantity};
+
+/// A value in the unit a designer reads for its quantity.
+pub fn show(q: Quantity, v: f64) -> String {
+    match q.dim() {
+        Dim::MASS => format!("{:.4} g", v * 1e3),
+        Dim::LENGTH => format!("{:.4} mm", v * 1e3),
+        Dim::STIFFNESS => format!("{v:.3} N/m"),
+        Dim::BENDING_STIFFNESS => format!("{v:.4e} N m"),
+        _ => format!("{v:.4e} kg m^2"),
+    }
+}
+
+fn pct(e: f64) -> String {
+    format!("{:.4} %", 100.0 * e)
+}
+
+fn segment(out: &mut String, s: &SegmentReport, seconds: Option<f64>) {
+    let _ = writeln!(
+        out,
+        "segment {} — {} (density {} kg/m^3, E {} MPa)",
+        s.name,
+        s.material.name,
+        s.material.density,
+        s.material.youngs_modulus * 1e-6
+    );
+    if let Some(solver) = &s.solver {
+        let time = seconds.map(|t| format!(", {:.1} ms", t * 1e3)).unwrap_or_default();
+        let _ = writeln!(
+            out,
+            "  solved: {} starts ({} feasible), {} iterations, {} evaluations{time}",
+            solver.starts, solver.feasible_starts, solver.iterations, solver.evaluations
+        );
+    } else {
+        let _ = writeln!(out, "  evaluated at the spec's start point (not solved)");
+    }
+    let _ = writeln!(out, "  {:<10} {:>18} {:>18} {:>12}  met", "quantity", "target", "achieved", "error");
+    for (name, t) in &s.targets.0 {
+        let q = Quantity::from_name(name).expect("report names are quantity names");
+        let achieved = t.achieved.map_or("undefined".to_string(), |a| show(q, a));
+        let err = t.rel_error.map_or("-".to_string(), pct);
+        let _ = writeln!(
+            out,
+            "  {:<10} {:>18} {:>18} {:>12}  {}",
+            name,
+            show(q, t.target),
+            achieved,
+            err,
+            if t.met { "yes" } else { "NO" }
+        );
+    }
+    if let Some(m) = s.mean_rel_error {
+        let _ = writeln!(out, "  mean relative error (the paper's metric): {}", pct(m));
+    }
+    if let Some(q) = &s.quantities {
+        let k = |v: Option<f64>, unit: &str| v.map_or("undefined".to_string(), |v| format!("{v:.4e} {unit}"));
+        let _ = writeln!(
+            out,
+            "  quantities: mass {:.4} g, com ({:.3}, {:.3}, {:.3}) mm, principal inertia [{:.4e}, {:.4e}, {:.4e}] kg m^2",
+            q.mass * 1e3,
+            q.com[0] * 1e3,
+            q.com[1] * 1e3,
+            q.com[2] * 1e3,
+            q.principal_inertia[0],
+            q.principal_inertia[1],
+            q.principal_inertia[2]
+        );
+        let _ = writeln!(
+            out,
+            "              k_axial {}, k_bend_y {}, k_bend_z {}",
+            k(q.k_axial, "N/m"),
+            k(q.k_bend_y, "N m"),
+            k(q.k_bend_z, "N m")
+        );
+    }
+    let violated = s.constraints.iter().filter(|c| c.violation > 0.0).count();
+    let active: Vec<String> = s
+        .constraints
+        .iter()
+        .filter(|c| c.active && c.relation != "==")
+        .map(|c| match c.multiplier {
+            Some(l) if l > 1e-12 => format!("{} (λ {:.2e})", c.name, l),
+            _ => c.name.clone(),
+        })
+        .collect();
+    let _ = writeln!(
+        out,
+        "  constraints: {} — {}, {} active{}",
+        s.constraints.len(),
+        if violated == 0 { "all met".to_string() } else { format!("{violated} VIOLATED") },
+        active.len(),
+        if active.is_empty() { String::new() } else { format!(": {}", active.join("; ")) }
+    );
+    let bounds: Vec<String> =
+        s.variables.iter().filter_map(|v| v.at_bound.map(|b| format!("{} at its {b} bound", v.name))).collect();
+    if !bounds.is_empty() {
+        let _ = writeln!(out, "  variables at a bound: {}", bounds.join("; "));
+    }
+    let _ = writeln!(out, "  prisms (mm):");
+    let _ = writeln!(
+        out,
+        "    {:<18} {:>4} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
+        "name", "sign", "h", "w", "l", "xc", "yc", "zc"
+    );
+    for p in &s.prisms {
+        let mm = |v: f64| {
+            let t = format!("{:.4}", v * 1e3);
+            if t == "-0.0000" {
+                "0.0000".to_string()
+            } else {
+                t
+            }
+        };
+        let _ = writeln!(
+            out,
+            "    {:<18} {:>4} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}{}",
+            p.name,
+            if p.sign > 0 { "+" } else { "-" },
+            mm(p.h),
+            mm(p.w),
+            mm(p.l),
+            mm(p.xc),
+            mm(p.yc),
+            mm(p.zc),
+            if p.foot { "  foot" } else { "" }
+        );
+    }
+    for n in &s.notes {
+        let _ = writeln!(out, "  note: {n}");
+    }
+}
+
+/// The whole table; `seconds` (per segment) are shown when known.
+pub fn table(report: &Report, seconds: &[Option<f64>]) -> String {
+    let mut out = String::new();
+    for (i, s) in report.segments.iter().enumerate() {
+        if i > 0 {
+            out.push('\n');
+        }
+        segment(&mut out, s, seconds.get(i).copied().flatten());
+    }
+    out
+}
