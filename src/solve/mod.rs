@@ -105,7 +105,7 @@ impl Rng {
 /// `count` Latin-hypercube points in `[0, 1]^dim`: each coordinate has one point in each of
 /// `count` equal strata.
 pub fn latin_hypercube(count: usize, dim: usize, seed: u64) -> Vec<Vec<f64>> {
-    let mut rng = Rng(seed ^ 0x5EED_50F7_B07);
+    let mut rng = Rng(seed ^ 0x05EE_D50F_7B07);
     let mut points = vec![vec![0.0; dim]; count];
     for d in 0..dim {
         let mut strata: Vec<usize> = (0..count).collect();
