@@ -129,3 +129,93 @@ fn hostile_files_are_diagnosed_not_crashed_on() {
     assert_eq!(softbot(&["check", dir.to_str().unwrap()]).status.code(), Some(2));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+fn out_dir(tag: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("softbot-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn compile_matches_the_flexible_hitch_and_writes_a_stable_report() {
+    let dir = out_dir("compile");
+    let d = dir.to_str().unwrap();
+    let out = softbot(&["compile", "specs/flexible_hitch.softbot", "-o", d, "--starts", "4"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let table = text(&out.stdout);
+    assert!(table.contains("mean relative error (the paper's metric): 0.0000 %"), "{table}");
+    assert!(table.contains("hitch[-x]"), "{table}");
+    let first = std::fs::read(dir.join("report.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&first).unwrap();
+    let seg = &v["segments"][0];
+    assert_eq!(seg["name"], "hitch_segment");
+    assert_eq!(seg["met"], true);
+    assert!(seg["mean_rel_error"].as_f64().unwrap() < 1e-4);
+    assert!((seg["targets"]["k_axial"]["achieved"].as_f64().unwrap() - 152.0).abs() < 1e-3);
+    assert_eq!(seg["material"]["name"], "DragonSkin10");
+    assert_eq!(seg["prisms"].as_array().unwrap().len(), 8);
+    assert_eq!(seg["solver"]["starts"], 4);
+    assert!(seg["solver"]["seconds"].is_null());
+    // Byte-identical on a re-run.
+    let again = softbot(&["compile", "specs/flexible_hitch.softbot", "-o", d, "--starts", "4"]);
+    assert_eq!(again.status.code(), Some(0));
+    assert_eq!(std::fs::read(dir.join("report.json")).unwrap(), first);
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn unreachable_targets_exit_with_3_and_say_what_limits_them() {
+    let dir = out_dir("pyramid");
+    let out = softbot(&["compile", "specs/simple_pyramidal.softbot", "-o", dir.to_str().unwrap(), "--starts", "4"]);
+    assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+    let table = text(&out.stdout);
+    assert!(table.contains("NO"), "{table}");
+    assert!(table.contains("targets not met") && table.contains("limited most by"), "{table}");
+    assert!(dir.join("report.json").exists(), "the best design is still written");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn conflicting_constraints_are_named() {
+    let dir = out_dir("conflict");
+    std::fs::create_dir_all(&dir).unwrap();
+    let spec = dir.join("conflict.softbot");
+    std::fs::write(
+        &spec,
+        "material M {\n    density = 1000 kg/m^3;\n    youngs_modulus = 1 MPa;\n}\n\nsegment s {\n    material = M;\n    length = 20 mm;\n    prism p + {\n        h = free 5 mm .. 10 mm;\n        w = 10 mm;\n        l = 20 mm;\n        yc = p.h / 2;\n    }\n    constraint p.h >= 12 mm;\n    target mass = 2 g;\n}\n",
+    )
+    .unwrap();
+    let out = softbot(&["compile", spec.to_str().unwrap(), "-o", dir.join("o").to_str().unwrap(), "--starts", "2"]);
+    assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
+    let table = text(&out.stdout);
+    assert!(table.contains("no design found satisfies the constraints") && table.contains("`p.h >= 12 mm`"), "{table}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn compile_takes_target_overrides_and_rejects_bad_ones() {
+    let dir = out_dir("targets");
+    let d = dir.to_str().unwrap();
+    let out = softbot(&["compile", "specs/flexible_hitch.softbot", "-o", d, "--starts", "2", "--target", "mass=21g"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(dir.join("report.json")).unwrap()).unwrap();
+    assert!((v["segments"][0]["targets"]["mass"]["target"].as_f64().unwrap() - 0.021).abs() < 1e-15);
+    let out = softbot(&["compile", "specs/flexible_hitch.softbot", "-o", d, "--target", "mass=21mm"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(text(&out.stderr).contains("`mass` is a mass, but this value is a length"), "{}", text(&out.stderr));
+    let out = softbot(&["compile", "specs/flexible_hitch.softbot", "-o", d, "--target", "tail.mass=21g"]);
+    assert_eq!(out.status.code(), Some(1));
+    let out = softbot(&["compile", "specs/flexible_hitch.softbot", "-o", d, "--format", "pdf"]);
+    assert_eq!(out.status.code(), Some(2));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn eval_prints_the_quantities_at_the_start_point() {
+    let out = softbot(&["eval", "specs/flexible_hitch.softbot", "-D", "rho=1080kg/m^3", "-D", "E=0.15MPa"]);
+    assert_eq!(out.status.code(), Some(0));
+    let s = text(&out.stdout);
+    assert!(s.contains("evaluated at the spec's start point"), "{s}");
+    // The reference's golden hitch design: 21.191544 g, k = 158.5956922 N/m.
+    assert!(s.contains("21.1915 g") && s.contains("158.596 N/m"), "{s}");
+}

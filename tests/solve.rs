@@ -36,3 +36,153 @@ fn flexible_hitch_meets_the_papers_targets_to_a_hundredth_of_a_percent() {
     assert!(physics::check_assumptions(&prisms, &parents).is_empty());
     let _ = Quantity::Mass;
 }
+
+/// Quantities of a spec at its start point, against the Python reference's golden designs
+/// (../shared/reference/RESULTS.md, "Golden values", ρ = 1080 kg/m³, E = 0.15 MPa). The specs'
+/// start points are those designs, so this checks the language's lowering and the physics
+/// together against an independent implementation.
+#[test]
+fn spec_start_points_reproduce_the_references_golden_values() {
+    let golden = [
+        (
+            "simple_pyramidal.softbot",
+            [0.014935104, 0.02635560569, 1218.889219, 2.601079799e-06, 2.619719379e-06, 3.073259899e-06],
+        ),
+        (
+            "detailed_pyramidal.softbot",
+            [0.012625632, 0.0258007596, 881.8220885, 2.085316571e-06, 1.799272893e-06, 2.291701897e-06],
+        ),
+        (
+            "flexible_hitch.softbot",
+            [0.021191544, 0.02720687704, 158.5956922, 3.277457461e-06, 4.061197399e-06, 4.451206069e-06],
+        ),
+    ];
+    for (spec, want) in golden {
+        let m = model(spec, &["rho=1080kg/m^3", "E=0.15MPa"]);
+        let seg = &m.segments[0];
+        let q = solve::evaluate(seg, &seg.start());
+        let got = [q.mass, q.com[1], q.k_axial.unwrap(), q.inertia[0][0], q.inertia[1][1], q.inertia[2][2]];
+        for (g, w) in got.iter().zip(want) {
+            assert!(((g - w) / w).abs() < 2e-9, "{spec}: got {g}, reference {w}");
+        }
+    }
+}
+
+#[test]
+fn exact_gradients_match_finite_differences() {
+    for spec in ["flexible_hitch.softbot", "simple_pyramidal.softbot"] {
+        let m = model(spec, &[]);
+        let seg = &m.segments[0];
+        let p = solve::Problem::new(seg, seg.targets.clone()).unwrap();
+        let u: Vec<f64> = p.u_of_x(&seg.start()).iter().map(|v| 0.2 + 0.6 * v).collect();
+        let mut g = vec![0.0; p.dim()];
+        let f0 = p.objective_u::<32>(&u, Some(&mut g));
+        assert!(f0 > 0.0);
+        for j in 0..p.dim() {
+            let h = 1e-6;
+            let (mut up, mut dn) = (u.clone(), u.clone());
+            up[j] += h;
+            dn[j] -= h;
+            let fd = (p.objective_u::<32>(&up, None) - p.objective_u::<32>(&dn, None)) / (2.0 * h);
+            let scale = g[j].abs().max(1e-3 * f0);
+            assert!((fd - g[j]).abs() <= 1e-5 * scale, "{spec} ∂f/∂u{j}: exact {} vs fd {fd}", g[j]);
+        }
+        for i in 0..p.rows.len() {
+            let mut gr = vec![0.0; p.dim()];
+            p.row_u::<32>(i, &u, Some(&mut gr));
+            for j in 0..p.dim() {
+                let h = 1e-6;
+                let (mut up, mut dn) = (u.clone(), u.clone());
+                up[j] += h;
+                dn[j] -= h;
+                let fd = (p.row_u::<32>(i, &up, None) - p.row_u::<32>(i, &dn, None)) / (2.0 * h);
+                assert!((fd - gr[j]).abs() <= 1e-6 * gr[j].abs().max(1.0), "{spec} row {i}: {} vs {fd}", gr[j]);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_same_seed_gives_the_same_design_and_another_seed_still_matches() {
+    let m = model("flexible_hitch.softbot", &[]);
+    let seg = &m.segments[0];
+    let opts = Options { starts: 6, seed: 11, ..Options::default() };
+    let a = solve::solve(seg, &seg.targets, &opts, &mut |_, _| {}).unwrap();
+    let b = solve::solve(seg, &seg.targets, &opts, &mut |_, _| {}).unwrap();
+    assert_eq!(a.x, b.x);
+    assert_eq!(a.evaluations, b.evaluations);
+    let c = solve::solve(seg, &seg.targets, &Options { seed: 12, ..opts }, &mut |_, _| {}).unwrap();
+    assert!(c.feasible && c.objective < 1e-12, "seed 12: objective {}", c.objective);
+}
+
+#[test]
+fn target_overrides_of_nearby_values_give_new_matched_designs() {
+    let m = model("flexible_hitch.softbot", &[]);
+    let seg = &m.segments[0];
+    for arg in ["mass=21g", "Ixx=2.9e-6kg*m^2", "hitch_segment.k_axial=140N/m", "com.y=28mm"] {
+        let o = softbot::compile::parse_target(arg).unwrap();
+        let targets = softbot::compile::targets_for(seg, &[o.clone()]);
+        let t = targets.iter().find(|t| t.quantity == o.quantity).unwrap();
+        assert_eq!(t.value, o.value);
+        let sol = solve::solve(seg, &targets, &Options::default(), &mut |_, _| {}).unwrap();
+        let q = solve::evaluate(seg, &sol.x);
+        for t in &targets {
+            let c = solve::check_target(t, &q);
+            assert!(c.met && c.rel_error.unwrap() < 1e-6, "{arg}: {:?} off by {:?}", t.quantity, c.rel_error);
+        }
+    }
+}
+
+#[test]
+fn target_override_errors_are_diagnosed() {
+    let e = softbot::compile::parse_target("mass=21").unwrap_err();
+    assert!(e.message.contains("is a mass, but this value is a plain number"), "{}", e.message);
+    let e = softbot::compile::parse_target("masss=21g").unwrap_err();
+    assert!(e.hints.iter().any(|h| h.contains("`mass`")), "{:?}", e.hints);
+    let e = softbot::compile::parse_target("mass").unwrap_err();
+    assert!(e.message.contains("QUANTITY=VALUE"));
+}
+
+#[test]
+fn pyramidal_designs_report_their_best_and_what_limits_them() {
+    for spec in ["simple_pyramidal.softbot", "detailed_pyramidal.softbot"] {
+        let m = model(spec, &["rho=1080kg/m^3", "E=0.15MPa"]);
+        let opts = softbot::compile::CompileOptions::default();
+        let c = softbot::compile::compile(&m, spec, &opts, &mut |_, _, _| {});
+        let s = &c.report.segments[0];
+        assert!(s.feasible, "{spec}: {:?}", s.notes);
+        assert!(!s.met);
+        let mean = s.mean_rel_error.unwrap();
+        // The reference's least-squares compromise at 0.15 MPa is a 21.13 % mean error (its
+        // L1 optimum 19.49 %); the paper could not meet stiffness and inertia together. We
+        // minimize the squared errors and keep the start with the lowest objective, which
+        // need not be the one with the lowest mean error (the detailed model lands on 21.39 %).
+        assert!(mean > 0.15 && mean < 0.22, "{spec}: mean relative error {mean}");
+        assert!(
+            s.notes.iter().any(|n| n.contains("targets not met") && n.contains("limited most by")),
+            "{:?}",
+            s.notes
+        );
+        let binding =
+            s.constraints.iter().filter_map(|c| c.multiplier).chain(s.variables.iter().filter_map(|v| v.multiplier));
+        assert!(binding.into_iter().any(|l| l > 0.0), "no multiplier names what limits {spec}");
+        // The body's lengths still sum to the segment length (an eliminated equality).
+        let eq = s.constraints.iter().find(|c| c.relation == "==").unwrap();
+        assert!((eq.value - eq.bound).abs() < 1e-12, "{} != {}", eq.value, eq.bound);
+    }
+}
+
+#[test]
+fn solved_designs_are_mirror_symmetric() {
+    let m = model("simple_pyramidal.softbot", &[]);
+    let c = softbot::compile::compile(&m, "s", &Default::default(), &mut |_, _, _| {});
+    let q = c.report.segments[0].quantities.as_ref().unwrap();
+    assert!(q.com[0].abs() < 1e-15 && q.com[2].abs() < 1e-15, "{:?}", q.com);
+    for i in 0..3 {
+        for j in 0..3 {
+            if i != j {
+                assert!(q.inertia_tensor[i][j].abs() < 1e-12 * q.inertia_tensor[0][0], "{:?}", q.inertia_tensor);
+            }
+        }
+    }
+}

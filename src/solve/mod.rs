@@ -137,7 +137,8 @@ fn run_start<const N: usize>(p: &Problem, u0: &[f64], max_evals: usize) -> (Star
     let rows: Vec<Box<RowFn>> = p
         .rows
         .iter()
-        .map(|r| Box::new(move |u: &[f64], g: Option<&mut [f64]>, _: &mut ()| p.row_u::<N>(r, u, g)) as Box<RowFn>)
+        .enumerate()
+        .map(|(i, _)| Box::new(move |u: &[f64], g: Option<&mut [f64]>, _: &mut ()| p.row_u::<N>(i, u, g)) as Box<RowFn>)
         .collect();
     let cons: Vec<&RowFn> = rows.iter().map(|b| b.as_ref()).collect();
     let tols = slsqp::StopTols { ftol_rel: 1e-14, ftol_abs: 1e-22, xtol_rel: 1e-13, ..Default::default() };
@@ -270,10 +271,10 @@ pub fn multipliers(p: &Problem, x: &[f64]) -> Vec<(ActiveRow, f64)> {
         if p.row(r, x).abs() <= ACTIVE_TOL {
             let mut g = vec![0.0; m];
             match p.n {
-                0..=8 => p.row_u::<8>(r, &u, Some(&mut g)),
-                9..=16 => p.row_u::<16>(r, &u, Some(&mut g)),
-                17..=32 => p.row_u::<32>(r, &u, Some(&mut g)),
-                _ => p.row_u::<64>(r, &u, Some(&mut g)),
+                0..=8 => p.row_u::<8>(i, &u, Some(&mut g)),
+                9..=16 => p.row_u::<16>(i, &u, Some(&mut g)),
+                17..=32 => p.row_u::<32>(i, &u, Some(&mut g)),
+                _ => p.row_u::<64>(i, &u, Some(&mut g)),
             };
             // row_u returns −∇g; the KKT column is ∇g.
             columns.push(g.iter().map(|v| -v).collect());

@@ -42,6 +42,8 @@ pub struct Problem<'a> {
     pub rows: Vec<Row>,
     /// Equalities that were eliminated (model constraint indices).
     pub eliminated: Vec<usize>,
+    /// For each row that is affine in x: its value as `coef · u + constant` (most rows are).
+    linear: Vec<Option<(Vec<f64>, f64)>>,
     needs_axial: bool,
     needs_bend: [bool; 2],
 }
@@ -191,7 +193,39 @@ impl<'a> Problem<'a> {
             rows.push(Row::Bound { var, bound: v.max, sign: -1.0, scale: s });
         }
         let needs = |q: Quantity| targets.iter().any(|t| t.quantity == q && t.weight > 0.0);
+        let linear = rows
+            .iter()
+            .map(|r| {
+                let (a, b) = match r {
+                    Row::Model { index, sign, scale } => {
+                        let c = &segment.constraints[*index];
+                        let ((a1, b1), (a2, b2)) = affine(&c.lhs, n).zip(affine(&c.rhs, n))?;
+                        let k = sign / scale;
+                        (a1.iter().zip(&a2).map(|(p, q)| (p - q) * k).collect::<Vec<f64>>(), (b1 - b2) * k)
+                    }
+                    Row::Bound { var, bound, sign, scale } => {
+                        let mut a = vec![0.0; n];
+                        a[*var] = sign / scale;
+                        (a, -bound * sign / scale)
+                    }
+                };
+                // In u: x = offset + basis (lo + range u).
+                let per_z: Vec<f64> =
+                    (0..reduced_len(&basis)).map(|j| (0..n).map(|i| a[i] * basis[i][j]).sum()).collect();
+                let constant = b
+                    + (0..n).map(|i| a[i] * offset[i]).sum::<f64>()
+                    + per_z.iter().zip(&lo_of(&reduced, segment)).map(|(c, l)| c * l).sum::<f64>();
+                let coef = per_z
+                    .iter()
+                    .zip(reduced.iter())
+                    .map(|(c, &j)| c * (segment.variables[j].max - segment.variables[j].min))
+                    .collect();
+                Some((coef, constant))
+            })
+            .collect::<Vec<Option<(Vec<f64>, f64)>>>();
+        let (rows, linear) = presolve(rows, linear);
         Ok(Problem {
+            linear,
             segment,
             density: segment.material.density,
             youngs: segment.material.youngs_modulus,
@@ -315,8 +349,17 @@ impl<'a> Problem<'a> {
         }
     }
 
-    /// Row `r` as a constraint `c(u) <= 0` for SLSQP, with its gradient in u.
-    pub fn row_u<const N: usize>(&self, r: &Row, u: &[f64], grad: Option<&mut [f64]>) -> f64 {
+    /// Row `i` as a constraint `c(u) <= 0` for SLSQP, with its gradient in u.
+    pub fn row_u<const N: usize>(&self, i: usize, u: &[f64], grad: Option<&mut [f64]>) -> f64 {
+        if let Some((coef, constant)) = &self.linear[i] {
+            if let Some(g) = grad {
+                for (gj, c) in g.iter_mut().zip(coef) {
+                    *gj = -c;
+                }
+            }
+            return -(constant + coef.iter().zip(u).map(|(c, uj)| c * uj).sum::<f64>());
+        }
+        let r = &self.rows[i];
         let x = self.x_of_u(u);
         match grad {
             None => -self.row(r, &x),
@@ -342,6 +385,44 @@ impl<'a> Problem<'a> {
             .fold(0.0, f64::max);
         rows.max(eq)
     }
+}
+
+/// Drop linear rows the unit box already implies, and of parallel linear rows keep the
+/// tightest: the QP subproblem then carries only constraints that can bind.
+fn presolve(rows: Vec<Row>, linear: Vec<Option<(Vec<f64>, f64)>>) -> (Vec<Row>, Vec<Option<(Vec<f64>, f64)>>) {
+    let mut keep: Vec<(Row, Option<(Vec<f64>, f64)>)> = Vec::new();
+    'rows: for (row, lin) in rows.into_iter().zip(linear) {
+        if let Some((coef, constant)) = &lin {
+            let worst = constant + coef.iter().map(|c| c.min(0.0)).sum::<f64>();
+            if worst >= -1e-12 {
+                continue; // holds everywhere in the box
+            }
+            let norm = coef.iter().map(|c| c * c).sum::<f64>().sqrt();
+            for (_, other) in keep.iter_mut() {
+                let Some((oc, ok)) = other else { continue };
+                let onorm = oc.iter().map(|c| c * c).sum::<f64>().sqrt();
+                let parallel = coef.iter().zip(oc.iter()).all(|(a, b)| (a / norm - b / onorm).abs() <= 1e-12);
+                if parallel {
+                    // c·u + k >= 0 and c·u + k' >= 0 (same direction): the smaller constant is tighter.
+                    if constant / norm < *ok / onorm {
+                        *other = lin.clone();
+                        // the kept row's label stays the first one; its bound is the tighter.
+                    }
+                    continue 'rows;
+                }
+            }
+        }
+        keep.push((row, lin));
+    }
+    keep.into_iter().unzip()
+}
+
+fn reduced_len(basis: &[Vec<f64>]) -> usize {
+    basis.first().map_or(0, Vec::len)
+}
+
+fn lo_of(reduced: &[usize], segment: &Segment) -> Vec<f64> {
+    reduced.iter().map(|&j| segment.variables[j].min).collect()
 }
 
 /// The objective's value where it is not defined (a targeted stiffness of a broken body).
