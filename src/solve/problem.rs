@@ -13,6 +13,9 @@
 use crate::model::{Constraint, Dim, Expr, Quantity, Relation, Scalar, Segment, Target, Tolerance};
 use crate::physics::{self, BendAxis};
 
+/// An affine row in the unit box: `coef · u + constant`.
+pub type Linear = (Vec<f64>, f64);
+
 /// One inequality `value(x) >= 0` of the lowered problem.
 #[derive(Debug, Clone)]
 pub enum Row {
@@ -43,7 +46,7 @@ pub struct Problem<'a> {
     /// Equalities that were eliminated (model constraint indices).
     pub eliminated: Vec<usize>,
     /// For each row that is affine in x: its value as `coef · u + constant` (most rows are).
-    linear: Vec<Option<(Vec<f64>, f64)>>,
+    linear: Vec<Option<Linear>>,
     needs_axial: bool,
     needs_bend: [bool; 2],
 }
@@ -222,7 +225,7 @@ impl<'a> Problem<'a> {
                     .collect();
                 Some((coef, constant))
             })
-            .collect::<Vec<Option<(Vec<f64>, f64)>>>();
+            .collect::<Vec<Option<Linear>>>();
         let (rows, linear) = presolve(rows, linear);
         Ok(Problem {
             linear,
@@ -389,8 +392,8 @@ impl<'a> Problem<'a> {
 
 /// Drop linear rows the unit box already implies, and of parallel linear rows keep the
 /// tightest: the QP subproblem then carries only constraints that can bind.
-fn presolve(rows: Vec<Row>, linear: Vec<Option<(Vec<f64>, f64)>>) -> (Vec<Row>, Vec<Option<(Vec<f64>, f64)>>) {
-    let mut keep: Vec<(Row, Option<(Vec<f64>, f64)>)> = Vec::new();
+fn presolve(rows: Vec<Row>, linear: Vec<Option<Linear>>) -> (Vec<Row>, Vec<Option<Linear>>) {
+    let mut keep: Vec<(Row, Option<Linear>)> = Vec::new();
     'rows: for (row, lin) in rows.into_iter().zip(linear) {
         if let Some((coef, constant)) = &lin {
             let worst = constant + coef.iter().map(|c| c.min(0.0)).sum::<f64>();
