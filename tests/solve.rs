@@ -121,7 +121,7 @@ fn target_overrides_of_nearby_values_give_new_matched_designs() {
     let seg = &m.segments[0];
     for arg in ["mass=21g", "Ixx=2.9e-6kg*m^2", "hitch_segment.k_axial=140N/m", "com.y=28mm"] {
         let o = softbot::compile::parse_target(arg).unwrap();
-        let targets = softbot::compile::targets_for(seg, &[o.clone()]);
+        let targets = softbot::compile::targets_for(seg, std::slice::from_ref(&o));
         let t = targets.iter().find(|t| t.quantity == o.quantity).unwrap();
         assert_eq!(t.value, o.value);
         let sol = solve::solve(seg, &targets, &Options::default(), &mut |_, _| {}).unwrap();
