@@ -19,6 +19,12 @@ struct Cli {
     command: Command,
 }
 
+#[derive(Clone, Copy, clap::ValueEnum)]
+enum MethodArg {
+    GaussNewton,
+    Slsqp,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Check a spec and print a summary of its segments, prisms, variables, constraints and targets.
@@ -55,6 +61,9 @@ enum Command {
         /// Record solve times in report.json (they make reports differ from run to run).
         #[arg(long)]
         timings: bool,
+        /// Optimizer: gauss-newton (default; SLSQP when a constraint is nonlinear) or slsqp.
+        #[arg(long, value_enum, default_value = "gauss-newton")]
+        method: MethodArg,
     },
     /// Print the quantities at the spec's fixed and start values, without solving.
     Eval {
@@ -80,8 +89,13 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Check { spec, define, json } => check(&spec, &define, json),
         Command::Fmt { spec, check, write } => fmt(&spec, check, write),
-        Command::Compile { spec, out, define, targets, seed, starts, format, timings } => {
-            compile(&spec, &out, &define, &targets, seed, starts as usize, &format, timings)
+        Command::Compile { spec, out, define, targets, seed, starts, format, timings, method } => {
+            let method = match method {
+                MethodArg::GaussNewton => softbot::solve::Method::GaussNewton,
+                MethodArg::Slsqp => softbot::solve::Method::Slsqp,
+            };
+            let solve = softbot::solve::Options { starts: starts as usize, seed, method, ..Default::default() };
+            compile(&spec, &out, &define, &targets, solve, &format, timings)
         }
         Command::Eval { spec, define } => eval(&spec, &define),
     }
@@ -104,8 +118,7 @@ fn compile(
     out: &Path,
     define: &[String],
     targets: &[String],
-    seed: u64,
-    starts: usize,
+    solve: softbot::solve::Options,
     format: &[String],
     timings: bool,
 ) -> ExitCode {
@@ -140,11 +153,7 @@ fn compile(
         );
         return ExitCode::from(1);
     }
-    let options = softbot::compile::CompileOptions {
-        solve: softbot::solve::Options { starts, seed, ..Default::default() },
-        targets: overrides,
-        timings,
-    };
+    let options = softbot::compile::CompileOptions { solve, targets: overrides, timings };
     let mut bar = progress::Bar::new();
     let compiled = softbot::compile::compile(&model, &path.display().to_string(), &options, &mut |seg, done, total| {
         bar.update(seg, done, total)

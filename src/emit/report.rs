@@ -342,7 +342,7 @@ pub fn segment(
     }
 
     let solver = solution.map(|s| SolverReport {
-        method: "SLSQP (slsqp crate, NLopt translation) with dual-number gradients, Latin-hypercube multistart",
+        method: s.method.describe(),
         starts: s.starts,
         feasible_starts: s.feasible_starts,
         iterations: s.iterations,

@@ -10,7 +10,9 @@
 //! the paper's fmincon and the Python reference (scipy) use for this problem; with exact
 //! gradients it converges in tens of iterations (figures in docs/performance.md).
 
+mod gauss_newton;
 mod problem;
+mod qp;
 
 use std::time::Instant;
 
@@ -38,13 +40,14 @@ pub struct Options {
     pub starts: usize,
     /// Seed of the Latin hypercube.
     pub seed: u64,
-    /// Objective evaluations allowed per start.
+    /// Objective evaluations allowed per start (SLSQP).
     pub max_evals: usize,
+    pub method: Method,
 }
 
 impl Default for Options {
     fn default() -> Options {
-        Options { starts: 16, seed: 0, max_evals: 2000 }
+        Options { starts: 16, seed: 0, max_evals: 2000, method: Method::GaussNewton }
     }
 }
 
@@ -63,6 +66,8 @@ pub struct StartResult {
 pub struct Solution {
     /// The model variables at the best design (SI).
     pub x: Vec<f64>,
+    /// The optimizer that ran.
+    pub method: Method,
     pub objective: f64,
     /// Largest constraint violation, scaled (mm for lengths).
     pub violation: f64,
@@ -157,12 +162,39 @@ fn run_start<const N: usize>(p: &Problem, u0: &[f64], max_evals: usize) -> (Star
     )
 }
 
-fn run_start_sized(p: &Problem, u0: &[f64], max_evals: usize) -> (StartResult, usize, usize) {
+fn run_start_sized(p: &Problem, u0: &[f64], options: &Options) -> (StartResult, usize, usize) {
+    let gn = options.method == Method::GaussNewton;
+    macro_rules! sized {
+        ($n:literal) => {{
+            let first = if gn { gauss_newton::run_start::<$n>(p, u0, 200) } else { None };
+            first.unwrap_or_else(|| run_start::<$n>(p, u0, options.max_evals))
+        }};
+    }
     match p.n {
-        0..=8 => run_start::<8>(p, u0, max_evals),
-        9..=16 => run_start::<16>(p, u0, max_evals),
-        17..=32 => run_start::<32>(p, u0, max_evals),
-        _ => run_start::<64>(p, u0, max_evals),
+        0..=8 => sized!(8),
+        9..=16 => sized!(16),
+        17..=32 => sized!(32),
+        _ => sized!(64),
+    }
+}
+
+/// The optimizer for each start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Method {
+    /// Gauss–Newton SQP with a Goldfarb–Idnani QP (linear constraints; falls back to SLSQP
+    /// when a constraint is nonlinear).
+    GaussNewton,
+    /// SLSQP (the `slsqp` crate, NLopt's algorithm) with exact gradients.
+    Slsqp,
+}
+
+impl Method {
+    pub fn describe(self) -> &'static str {
+        match self {
+            Method::GaussNewton => "Gauss-Newton SQP (Levenberg-Marquardt steps, Goldfarb-Idnani QP) with dual-number Jacobians, Latin-hypercube multistart",
+            Method::Slsqp => "SLSQP (slsqp crate, NLopt translation) with dual-number gradients, Latin-hypercube multistart",
+        }
     }
 }
 
@@ -184,7 +216,7 @@ pub fn solve(
     let mut best: Option<StartResult> = None;
     let (mut iterations, mut evaluations, mut feasible_starts) = (0, 0, 0);
     for (i, u0) in points.iter().enumerate() {
-        let (r, it, ev) = run_start_sized(&p, u0, options.max_evals);
+        let (r, it, ev) = run_start_sized(&p, u0, options);
         iterations += it;
         evaluations += ev;
         let feasible = r.violation <= FEASIBILITY_TOL;
@@ -208,7 +240,7 @@ pub fn solve(
     }
     let best = best.expect("at least one start");
     // Polish the winner from where it stopped.
-    let (polished, it, ev) = run_start_sized(&p, &best.u, options.max_evals);
+    let (polished, it, ev) = run_start_sized(&p, &best.u, options);
     iterations += it;
     evaluations += ev;
     let keep_polished = (polished.violation <= FEASIBILITY_TOL || best.violation > FEASIBILITY_TOL)
@@ -216,7 +248,13 @@ pub fn solve(
         && polished.violation <= best.violation.max(FEASIBILITY_TOL);
     let best = if keep_polished { polished } else { best };
     let x = p.x_of_u(&best.u);
+    let method = if options.method == Method::GaussNewton && p.linear_rows().is_some() {
+        Method::GaussNewton
+    } else {
+        Method::Slsqp
+    };
     Ok(Solution {
+        method,
         feasible: best.violation <= FEASIBILITY_TOL,
         objective: best.objective,
         violation: best.violation,

@@ -352,6 +352,28 @@ impl<'a> Problem<'a> {
         }
     }
 
+    /// The rows as `coef · u + constant >= 0` when every row is affine.
+    pub fn linear_rows(&self) -> Option<Vec<&Linear>> {
+        self.linear.iter().map(Option::as_ref).collect()
+    }
+
+    /// The weighted residuals `√w_i r_i` at unit-box point `u` and their Jacobian in u (one
+    /// row per target), or `None` where a targeted stiffness is not a number.
+    pub fn residuals_u<const N: usize>(&self, u: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64>>)> {
+        let x = self.x_of_u(u);
+        let values = self.target_values(&seed::<N>(&x))?;
+        let mut r = Vec::with_capacity(values.len());
+        let mut jac = Vec::with_capacity(values.len());
+        for (t, v) in self.targets.iter().zip(values) {
+            let res = Self::residual(t, v) * physics::Dual::constant(t.weight.sqrt());
+            let mut g = vec![0.0; self.dim()];
+            self.du(&res.d[..self.n], &mut g);
+            r.push(res.v);
+            jac.push(g);
+        }
+        Some((r, jac))
+    }
+
     /// Row `i` as a constraint `c(u) <= 0` for SLSQP, with its gradient in u.
     pub fn row_u<const N: usize>(&self, i: usize, u: &[f64], grad: Option<&mut [f64]>) -> f64 {
         if let Some((coef, constant)) = &self.linear[i] {
