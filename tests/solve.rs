@@ -186,3 +186,32 @@ fn solved_designs_are_mirror_symmetric() {
         }
     }
 }
+
+#[test]
+fn both_methods_match_the_hitch_and_nonlinear_constraints_fall_back_to_slsqp() {
+    let m = model("flexible_hitch.softbot", &[]);
+    let seg = &m.segments[0];
+    for method in [solve::Method::GaussNewton, solve::Method::Slsqp] {
+        let opts = Options { starts: 4, method, ..Options::default() };
+        let sol = solve::solve(seg, &seg.targets, &opts, &mut |_, _| {}).unwrap();
+        assert_eq!(sol.method, method);
+        assert!(sol.feasible && sol.objective < 1e-16, "{method:?}: objective {}", sol.objective);
+    }
+    // A constraint that is not affine in the variables: a minimum cross-section of the hitch.
+    let text =
+        std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs/flexible_hitch.softbot"))
+            .unwrap()
+            .replace(
+                "constraint hitch.w <= body.w;",
+                "constraint hitch.w <= body.w;\n    constraint hitch.h * hitch.w >= 2 mm^2;",
+            );
+    let m = frontend::check("nonlinear", &text, &[]).model.unwrap();
+    let seg = &m.segments[0];
+    let sol = solve::solve(seg, &seg.targets, &Options::default(), &mut |_, _| {}).unwrap();
+    assert_eq!(sol.method, solve::Method::Slsqp);
+    assert!(sol.feasible, "violation {}", sol.violation);
+    let v = seg.prism_values(&sol.x);
+    let hitch = seg.prisms.iter().position(|p| p.name == "hitch").unwrap();
+    assert!(v[hitch].h * v[hitch].w >= 2e-6 * (1.0 - 1e-9), "{} mm^2", v[hitch].h * v[hitch].w * 1e6);
+    assert!(sol.objective < 1e-12, "objective {}", sol.objective);
+}
