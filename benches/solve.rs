@@ -22,11 +22,27 @@ fn evaluation(c: &mut Criterion) {
         c.bench_function(&format!("evaluate all quantities/{spec} ({} prisms)", seg.prisms.len()), |b| {
             b.iter(|| solve::evaluate(seg, black_box(&x)))
         });
+        // The physics alone on the prisms' values (no expression evaluation).
+        let values = seg.prism_values(&x);
+        let (rho, e) = (seg.material.density, seg.material.youngs_modulus);
+        c.bench_function(&format!("closed forms only/{spec} ({} prisms)", seg.prisms.len()), |b| {
+            b.iter(|| softbot::physics::quantities(black_box(&values), rho, e))
+        });
+        let five: Vec<_> = values.iter().copied().filter(|p| p.sign > 0.0).take(5).collect();
+        if spec == SPECS[0] {
+            c.bench_function("closed forms only/5 prisms", |b| {
+                b.iter(|| softbot::physics::quantities(black_box(&five), rho, e))
+            });
+        }
         let p = solve::Problem::new(seg, seg.targets.clone()).unwrap();
         let u = p.u_of_x(&x);
         let mut g = vec![0.0; p.dim()];
         c.bench_function(&format!("objective with exact gradient/{spec}"), |b| {
-            b.iter(|| p.objective_u::<16>(black_box(&u), Some(&mut g)))
+            if p.n <= 16 {
+                b.iter(|| p.objective_u::<16>(black_box(&u), Some(&mut g)))
+            } else {
+                b.iter(|| p.objective_u::<32>(black_box(&u), Some(&mut g)))
+            }
         });
     }
 }
