@@ -76,6 +76,12 @@ pub struct CompileOptions {
     pub timings: bool,
 }
 
+impl From<Options> for CompileOptions {
+    fn from(solve: Options) -> CompileOptions {
+        CompileOptions { solve, ..Default::default() }
+    }
+}
+
 /// Apply `--target` overrides to a segment's targets (adding targets it lacks).
 pub fn targets_for(segment: &crate::model::Segment, overrides: &[TargetOverride]) -> Vec<Target> {
     let mut targets = segment.targets.clone();
@@ -114,9 +120,10 @@ pub struct Compiled {
 }
 
 impl Compiled {
-    /// Every segment solved, feasible and within its targets' tolerances.
+    /// Every segment solved, feasible and within its targets' tolerances, and every body's
+    /// segments meet face to face.
     pub fn all_met(&self) -> bool {
-        self.report.segments.iter().all(|s| s.met)
+        self.report.segments.iter().all(|s| s.met) && self.report.body.iter().all(|b| b.joints_ok)
     }
 }
 
@@ -148,12 +155,103 @@ pub fn compile(
         seconds.push(solution.as_ref().map(|s| s.seconds));
         segments.push(report::segment(seg, &targets, &x, solution.as_ref(), options.timings));
     }
-    Compiled { report: Report { spec: spec_name.to_string(), segments }, seconds }
+    let body = bodies(model, &segments);
+    Compiled { report: Report { spec: spec_name.to_string(), segments, body }, seconds }
+}
+
+/// The prisms of a body at the solved designs: `count` copies of its segment's prisms, copy
+/// i shifted by (i − (count − 1)/2) · length along x.
+pub fn body_prisms(
+    model: &Model,
+    body: &crate::model::Body,
+    segment_reports: &[report::SegmentReport],
+) -> (Vec<f64>, Vec<crate::model::PrismValues>) {
+    let seg = &model.segments[body.segment];
+    let solved = &segment_reports[body.segment];
+    let n = body.count as usize;
+    let offsets: Vec<f64> = (0..n).map(|i| (i as f64 - (n as f64 - 1.0) / 2.0) * seg.length).collect();
+    let mut prisms = Vec::new();
+    for &dx in &offsets {
+        for p in &solved.prisms {
+            prisms.push(crate::model::PrismValues {
+                sign: f64::from(p.sign),
+                foot: p.foot,
+                h: p.h,
+                w: p.w,
+                l: p.l,
+                xc: p.xc + dx,
+                yc: p.yc,
+                zc: p.zc,
+            });
+        }
+    }
+    (offsets, prisms)
+}
+
+fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::BodyReport> {
+    use crate::physics;
+    model
+        .bodies
+        .iter()
+        .map(|b| {
+            let seg = &model.segments[b.segment];
+            let solved = &segments[b.segment];
+            let (offsets, prisms) = body_prisms(model, b, segments);
+            let mp = physics::mass_properties(&prisms, seg.material.density);
+            let k = physics::axial_stiffness(&prisms, seg.material.youngs_modulus).ok();
+            let k_seg = solved.quantities.as_ref().and_then(|q| q.k_axial);
+            let mut notes = Vec::new();
+            // The segment must span exactly [-length/2, length/2] along x to meet its neighbours.
+            let body_prisms: Vec<&report::PrismReport> =
+                solved.prisms.iter().filter(|p| p.sign > 0 && !p.foot).collect();
+            let lo = body_prisms.iter().map(|p| p.xc - p.l / 2.0).fold(f64::INFINITY, f64::min);
+            let hi = body_prisms.iter().map(|p| p.xc + p.l / 2.0).fold(f64::NEG_INFINITY, f64::max);
+            let half = seg.length / 2.0;
+            let tol = 1e-9 * seg.length;
+            let mut joints_ok = (lo + half).abs() <= tol && (hi - half).abs() <= tol;
+            if !joints_ok {
+                notes.push(format!(
+                    "segment `{}` spans x = {:.6} .. {:.6} mm but its length is {:.6} mm: copies {} their neighbours",
+                    seg.name,
+                    lo * 1e3,
+                    hi * 1e3,
+                    seg.length * 1e3,
+                    if hi - lo < seg.length { "leave a gap to" } else { "overlap" }
+                ));
+            }
+            let overlaps = physics::check_assumptions(&prisms, &vec![None; prisms.len()])
+                .into_iter()
+                .filter(|v| v.kind == physics::ViolationKind::Overlap)
+                .filter(|v| (v.a / solved.prisms.len()) != (v.b / solved.prisms.len()))
+                .count();
+            if overlaps > 0 {
+                joints_ok = false;
+                notes.push(format!("{overlaps} prism pairs of neighbouring segments overlap"));
+            }
+            let inertia = mp.inertia;
+            report::BodyReport {
+                name: b.name.clone(),
+                segment: seg.name.clone(),
+                count: b.count,
+                length: seg.length * f64::from(b.count),
+                segment_offsets: offsets,
+                mass: mp.mass,
+                com: mp.com,
+                inertia_tensor: inertia,
+                principal_inertia: physics::principal_moments(&inertia),
+                k_axial: k,
+                k_axial_series_of_segments: k_seg.map(|k| k / f64::from(b.count)),
+                joints_ok,
+                notes,
+            }
+        })
+        .collect()
 }
 
 /// The report of the spec's start point, without solving (`softbot eval`).
 pub fn evaluate(model: &Model, spec_name: &str) -> Report {
-    let segments =
+    let segments: Vec<report::SegmentReport> =
         model.segments.iter().map(|seg| report::segment(seg, &seg.targets, &seg.start(), None, false)).collect();
-    Report { spec: spec_name.to_string(), segments }
+    let body = bodies(model, &segments);
+    Report { spec: spec_name.to_string(), segments, body }
 }

@@ -215,3 +215,41 @@ fn both_methods_match_the_hitch_and_nonlinear_constraints_fall_back_to_slsqp() {
     assert!(v[hitch].h * v[hitch].w >= 2e-6 * (1.0 - 1e-9), "{} mm^2", v[hitch].h * v[hitch].w * 1e6);
     assert!(sol.objective < 1e-12, "objective {}", sol.objective);
 }
+
+#[test]
+fn the_caterpillar_body_joins_four_matched_segments() {
+    let m = model("caterpillar.softbot", &[]);
+    let c = softbot::compile::compile(
+        &m,
+        "caterpillar",
+        &Options { starts: 4, ..Options::default() }.into(),
+        &mut |_, _, _| {},
+    );
+    let seg = &c.report.segments[0];
+    let q = seg.quantities.as_ref().unwrap();
+    let b = &c.report.body[0];
+    assert_eq!((b.name.as_str(), b.count), ("caterpillar", 4));
+    assert!(b.joints_ok, "{:?}", b.notes);
+    assert!(((b.mass - 4.0 * q.mass) / b.mass).abs() < 1e-12);
+    let (k, k4) = (b.k_axial.unwrap(), b.k_axial_series_of_segments.unwrap());
+    assert!(((k - k4) / k).abs() < 1e-9, "series over the body {k} vs k_seg/4 {k4}");
+    assert!((k4 - 152.0 / 4.0).abs() < 1e-6);
+    assert!(b.com[0].abs() < 1e-12 && (b.com[1] - q.com[1]).abs() < 1e-12);
+    // Parallel axes: Ixx adds up, Iyy gains the segments' offsets along x.
+    assert!(((b.inertia_tensor[0][0] - 4.0 * q.inertia_tensor[0][0]) / b.inertia_tensor[0][0]).abs() < 1e-9);
+    let offsets: f64 = b.segment_offsets.iter().map(|x| x * x).sum();
+    let iyy = 4.0 * q.inertia_tensor[1][1] + q.mass * offsets;
+    assert!(((b.inertia_tensor[1][1] - iyy) / iyy).abs() < 1e-9);
+}
+
+#[test]
+fn a_body_whose_segments_do_not_meet_is_reported() {
+    let text = "material M {\n    density = 1000 kg/m^3;\n    youngs_modulus = 1 MPa;\n}\n\nsegment s {\n    material = M;\n    length = 20 mm;\n    prism p + {\n        h = free 5 mm .. 10 mm;\n        w = 10 mm;\n        l = 15 mm;\n        yc = p.h / 2;\n    }\n    target mass = 1 g;\n}\n\nbody b {\n    segment = s;\n    count = 3;\n}\n";
+    let m = frontend::check("gap", text, &[]).model.unwrap();
+    let c = softbot::compile::compile(&m, "gap", &Default::default(), &mut |_, _, _| {});
+    let b = &c.report.body[0];
+    assert!(!b.joints_ok);
+    assert!(b.notes[0].contains("leave a gap"), "{:?}", b.notes);
+    assert!(b.k_axial.is_none(), "a gap has no stiffness");
+    assert!(!c.all_met());
+}

@@ -13,6 +13,33 @@ use crate::solve::{self, ActiveRow, LowerError, Problem, Row, Solution, FEASIBIL
 pub struct Report {
     pub spec: String,
     pub segments: Vec<SegmentReport>,
+    /// One entry per `body` of the spec.
+    pub body: Vec<BodyReport>,
+}
+
+/// A body: `count` solved segments joined end to end along x, centred on x = 0.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BodyReport {
+    pub name: String,
+    pub segment: String,
+    pub count: u32,
+    /// m, along x
+    pub length: f64,
+    /// x of each segment's centre in the body frame (m)
+    pub segment_offsets: Vec<f64>,
+    pub mass: f64,
+    pub com: [f64; 3],
+    /// kg m² about the body's centre of mass
+    pub inertia_tensor: [[f64; 3]; 3],
+    pub principal_inertia: [f64; 3],
+    /// N/m, springs in series over the joined body's slices (= k_segment / count when the
+    /// segments meet face to face)
+    pub k_axial: Option<f64>,
+    /// N/m, 1 / Σ 1/k_i over the segments (the paper's Eq. 1–2)
+    pub k_axial_series_of_segments: Option<f64>,
+    /// The segments meet face to face: no gap, no overlap.
+    pub joints_ok: bool,
+    pub notes: Vec<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]

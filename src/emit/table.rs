@@ -145,5 +145,31 @@ pub fn table(report: &Report, seconds: &[Option<f64>]) -> String {
         }
         segment(&mut out, s, seconds.get(i).copied().flatten());
     }
+    for b in &report.body {
+        let _ = writeln!(out, "\nbody {} — {} × segment {}, {:.3} mm long", b.name, b.count, b.segment, b.length * 1e3);
+        let _ = writeln!(
+            out,
+            "  mass {:.4} g, com ({:.3}, {:.3}, {:.3}) mm, principal inertia [{:.4e}, {:.4e}, {:.4e}] kg m^2",
+            b.mass * 1e3,
+            b.com[0] * 1e3,
+            b.com[1] * 1e3,
+            b.com[2] * 1e3,
+            b.principal_inertia[0],
+            b.principal_inertia[1],
+            b.principal_inertia[2]
+        );
+        let k = |v: Option<f64>| v.map_or("undefined".to_string(), |v| format!("{v:.3} N/m"));
+        let _ = writeln!(
+            out,
+            "  k_axial {} (springs in series over the body; k_segment / {} = {})",
+            k(b.k_axial),
+            b.count,
+            k(b.k_axial_series_of_segments)
+        );
+        let _ = writeln!(out, "  joints: {}", if b.joints_ok { "segments meet face to face" } else { "BROKEN" });
+        for n in &b.notes {
+            let _ = writeln!(out, "  note: {n}");
+        }
+    }
     out
 }
