@@ -188,7 +188,8 @@ fn conflicting_constraints_are_named() {
     let out = softbot(&["compile", spec.to_str().unwrap(), "-o", dir.join("o").to_str().unwrap(), "--starts", "2"]);
     assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
     let table = text(&out.stdout);
-    assert!(table.contains("no design found satisfies the constraints") && table.contains("`p.h >= 12 mm`"), "{table}");
+    assert!(table.contains("no design satisfies the constraints: these cannot hold together"), "{table}");
+    assert!(table.contains("`p.h >= 12 mm`") && table.contains("p.h <= 10 mm (its upper bound)"), "{table}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -385,7 +385,9 @@ pub fn segment(
             .filter(|c| c.violation > 0.0)
             .map(|c| format!("`{}` (by {:.3e} m)", c.name, c.violation))
             .collect();
-        notes.push(if solution.is_some() {
+        notes.push(if let Some(s) = solution.filter(|s| !s.conflict.is_empty()) {
+            format!("no design satisfies the constraints: these cannot hold together: {}", s.conflict.join(", "))
+        } else if solution.is_some() {
             format!(
                 "no design found satisfies the constraints; the least violated design breaks {}",
                 violated.join(", ")

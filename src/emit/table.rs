@@ -17,6 +17,20 @@ pub fn show(q: Quantity, v: f64) -> String {
     }
 }
 
+/// A value of dimension `dim` in a designer's unit.
+pub fn show_dim(dim: Dim, v: f64) -> String {
+    match dim {
+        Dim::LENGTH => format!("{} mm", trim(v * 1e3)),
+        Dim::MASS => format!("{} g", trim(v * 1e3)),
+        _ => format!("{v:e} {dim}"),
+    }
+}
+
+fn trim(v: f64) -> String {
+    let s = format!("{v:.6}");
+    s.trim_end_matches('0').trim_end_matches('.').to_string()
+}
+
 fn pct(e: f64) -> String {
     format!("{:.4} %", 100.0 * e)
 }

@@ -54,7 +54,7 @@ pub fn run_start<const N: usize>(
         let objective = p.objective(&x).unwrap_or(super::PENALTY);
         let violation = p.violation(&x);
         Some((
-            StartResult { u, objective, violation, evaluations, status: status.to_string() },
+            StartResult { u, objective, violation, evaluations, status: status.to_string(), conflict: Vec::new() },
             iterations,
             evaluations,
         ))
@@ -63,7 +63,20 @@ pub fn run_start<const N: usize>(
     let (a, b) = step_constraints(&rows, u0);
     let mut u: Vec<f64> = match qp::solve(&DMatrix::identity(m, m), &vec![0.0; m], &a, &b) {
         Ok(s) => u0.iter().zip(&s.x).map(|(ui, di)| (ui + di).clamp(0.0, 1.0)).collect(),
-        Err(_) => return finish(u0.to_vec(), "Infeasible", 0, 0),
+        Err(qp::QpError::Infeasible { constraint, active }) => {
+            // The rows come first, then a lower and an upper bound per variable.
+            let name = |i: usize| {
+                if i < rows.len() {
+                    super::Conflict::Row(i)
+                } else {
+                    super::Conflict::Bound { var: p.reduced[(i - rows.len()) / 2], upper: (i - rows.len()) % 2 == 1 }
+                }
+            };
+            let mut out = finish(u0.to_vec(), "Infeasible", 0, 0)?;
+            out.0.conflict = std::iter::once(constraint).chain(active).map(name).collect();
+            return Some(out);
+        }
+        Err(_) => return finish(u0.to_vec(), "QpFailed", 0, 0),
     };
     let mut evaluations = 1;
     let Some((mut r, mut jac)) = p.residuals_u::<N>(&u) else {

@@ -59,6 +59,17 @@ pub struct StartResult {
     pub violation: f64,
     pub evaluations: usize,
     pub status: String,
+    /// When the constraints admit no design: a set of them that cannot hold together.
+    pub conflict: Vec<Conflict>,
+}
+
+/// A member of a conflicting set of constraints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Conflict {
+    /// Index into [`Problem::rows`].
+    Row(usize),
+    /// A free variable's bound.
+    Bound { var: usize, upper: bool },
 }
 
 /// The outcome of solving one segment.
@@ -81,6 +92,9 @@ pub struct Solution {
     pub status: String,
     /// Starts that ended feasible.
     pub feasible_starts: usize,
+    /// When no design satisfies the constraints: a conflicting set (constraint names and
+    /// variable bounds, in words).
+    pub conflict: Vec<String>,
 }
 
 /// Why a segment could not be solved at all.
@@ -156,7 +170,7 @@ fn run_start<const N: usize>(p: &Problem, u0: &[f64], max_evals: usize) -> (Star
     let objective = p.objective(&x).unwrap_or(PENALTY);
     let violation = p.violation(&x);
     (
-        StartResult { u, objective, violation, evaluations: evaluations.get(), status },
+        StartResult { u, objective, violation, evaluations: evaluations.get(), status, conflict: Vec::new() },
         iterations.get(),
         evaluations.get(),
     )
@@ -248,6 +262,29 @@ pub fn solve(
         && polished.violation <= best.violation.max(FEASIBILITY_TOL);
     let best = if keep_polished { polished } else { best };
     let x = p.x_of_u(&best.u);
+    let conflict = best
+        .conflict
+        .iter()
+        .map(|c| match *c {
+            Conflict::Row(i) => match &p.rows[i] {
+                Row::Model { index, .. } => format!("`{}`", segment.constraints[*index].name),
+                Row::Bound { var, sign, .. } => {
+                    let v = &segment.variables[*var];
+                    format!("{} {} its bound", v.name, if *sign > 0.0 { ">=" } else { "<=" })
+                }
+            },
+            Conflict::Bound { var, upper } => {
+                let v = &segment.variables[var];
+                let (rel, b) = if upper { ("<=", v.max) } else { (">=", v.min) };
+                format!(
+                    "{} {rel} {} (its {} bound)",
+                    v.name,
+                    crate::emit::table::show_dim(v.dim, b),
+                    if upper { "upper" } else { "lower" }
+                )
+            }
+        })
+        .collect();
     let method = if options.method == Method::GaussNewton && p.linear_rows().is_some() {
         Method::GaussNewton
     } else {
@@ -265,6 +302,7 @@ pub fn solve(
         seconds: clock.elapsed().as_secs_f64(),
         status: best.status,
         feasible_starts,
+        conflict,
     })
 }
 

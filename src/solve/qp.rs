@@ -10,10 +10,11 @@
 use nalgebra::{DMatrix, DVector};
 
 /// Why a QP has no solution.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq)]
 pub enum QpError {
-    /// The constraints admit no point (index of the constraint that could not be added).
-    Infeasible(usize),
+    /// The constraints admit no point: `constraint` could not be added to the `active` ones,
+    /// which together form the conflicting set.
+    Infeasible { constraint: usize, active: Vec<usize> },
     /// A KKT system was singular or the iteration limit was reached.
     Numerical,
 }
@@ -125,7 +126,7 @@ pub fn solve_warm(
             let s_p = a[p].iter().zip(&x).map(|(u, v)| u * v).sum::<f64>() - b[p];
             let t1 = if znorm > 1e-14 * scale[p] && apz > 0.0 { -s_p / apz } else { f64::INFINITY };
             if t1.is_infinite() && t2.is_infinite() {
-                return Err(QpError::Infeasible(p));
+                return Err(QpError::Infeasible { constraint: p, active });
             }
             let t = t1.min(t2);
             for (xi, zi) in x.iter_mut().zip(&z) {
@@ -188,7 +189,7 @@ mod tests {
     fn reports_infeasibility() {
         let h = DMatrix::identity(1, 1);
         let a = vec![vec![1.0], vec![-1.0]];
-        assert!(matches!(solve(&h, &[0.0], &a, &[1.0, 0.0]), Err(QpError::Infeasible(_))));
+        assert!(matches!(solve(&h, &[0.0], &a, &[1.0, 0.0]), Err(QpError::Infeasible { .. })));
     }
 
     #[test]
@@ -221,6 +222,27 @@ mod tests {
                 assert!((hx[r] + c[r] - sum).abs() < 1e-8, "stationarity");
             }
             assert!(s.active.iter().all(|(_, l)| *l >= -1e-12));
+        }
+    }
+}
+
+#[cfg(test)]
+mod conflict_tests {
+    use super::*;
+
+    #[test]
+    fn infeasibility_names_the_conflicting_constraints() {
+        // x0 + x1 >= 2.5 with x0 <= 1 and x1 <= 1 (and an irrelevant x0 >= -5).
+        let h = DMatrix::identity(2, 2);
+        let a = vec![vec![1.0, 1.0], vec![-1.0, 0.0], vec![0.0, -1.0], vec![1.0, 0.0]];
+        let b = vec![2.5, -1.0, -1.0, -5.0];
+        match solve(&h, &[0.0, 0.0], &a, &b) {
+            Err(QpError::Infeasible { constraint, active }) => {
+                let mut all: Vec<usize> = std::iter::once(constraint).chain(active).collect();
+                all.sort();
+                assert_eq!(all, vec![0, 1, 2]);
+            }
+            other => panic!("{other:?}"),
         }
     }
 }
