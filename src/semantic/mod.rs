@@ -282,8 +282,7 @@ impl<'a> Checker<'a> {
     fn bind_overrides(&mut self) {
         let overrides = self.overrides;
         for (i, o) in overrides.iter().enumerate() {
-            if let Some(j) = overrides[..i].iter().position(|p| p.name == o.name) {
-                let _ = j;
+            if overrides[..i].iter().any(|p| p.name == o.name) {
                 self.override_errors.push((
                     i,
                     Error::new(ErrorKind::Input, o.name_span, format!("`{}` is set twice with -D", o.name))

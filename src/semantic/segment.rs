@@ -264,7 +264,7 @@ impl<'a> Checker<'a> {
         let ok_so_far = self.error_count() == errors_before;
         let built = if ok_so_far && declared.iter().all(Option::is_some) {
             let declared: Vec<[Expr; 6]> = declared.into_iter().map(Option::unwrap).collect();
-            Some(self.build_prisms(&ctx, &declared, symmetry, &start))
+            Some(self.build_prisms(&ctx, &declared, symmetry))
         } else {
             None
         };
@@ -277,7 +277,7 @@ impl<'a> Checker<'a> {
             targets = self.targets(s);
             ctx = self.seg.take().expect("segment context");
         }
-        let _ = ctx;
+        drop(ctx);
         if self.error_count() != errors_before {
             return None;
         }
@@ -455,9 +455,8 @@ impl<'a> Checker<'a> {
                 valid = false;
             } else {
                 open_x = true;
-                for (f, label) in [(L, "l"), (XC, "xc")] {
+                for label in ["l", "xc"] {
                     if let Some(field) = p.fields.iter().find(|fd| fd.key.name == label) {
-                        let _ = f;
                         self.err(
                             Error::new(
                                 ErrorKind::Name,
@@ -612,16 +611,9 @@ impl<'a> Checker<'a> {
 
     /// Lower prism `p`'s field `f`.
     fn field(&mut self, p: usize, f: usize, name: &str) -> Option<Typed> {
-        let (value, span, open_x, parent, prism_name, prism_span) = {
+        let (value, open_x, parent, prism_name, prism_span) = {
             let slot = &self.seg().prisms[p];
-            (
-                slot.fields[f].value,
-                slot.fields[f].span,
-                slot.open_x,
-                slot.parent,
-                slot.ast.name.name.clone(),
-                slot.ast.name.span,
-            )
+            (slot.fields[f].value, slot.open_x, slot.parent, slot.ast.name.name.clone(), slot.ast.name.span)
         };
         if open_x && (f == L || f == XC) {
             let parent = parent?;
@@ -660,10 +652,7 @@ impl<'a> Checker<'a> {
                 }
                 Some(t)
             }
-            ast::Value::Free(free) => {
-                let _ = span;
-                self.free_variable(name, free, Some(Dim::LENGTH), positive)
-            }
+            ast::Value::Free(free) => self.free_variable(name, free, Some(Dim::LENGTH), positive),
         }
     }
 
@@ -850,7 +839,6 @@ impl<'a> Checker<'a> {
         ctx: &SegCtx<'a>,
         declared: &[[Expr; 6]],
         symmetry: Symmetry,
-        start: &[f64],
     ) -> (Vec<model::Prism>, Vec<Vec<(Mirror, usize)>>) {
         let mut prisms: Vec<model::Prism> = Vec::new();
         let mut copies_of: Vec<Vec<(Mirror, usize)>> = vec![Vec::new(); declared.len()];
@@ -942,7 +930,6 @@ impl<'a> Checker<'a> {
                 }
             }
         }
-        let _ = start;
         (prisms, copies_of)
     }
 
@@ -958,9 +945,6 @@ impl<'a> Checker<'a> {
         let mut out = Vec::new();
         let ctx_prisms: Vec<(&'a ast::Prism, Option<usize>, bool)> =
             self.seg().prisms.iter().map(|p| (p.ast, p.parent, p.open_x)).collect();
-        let symmetry_x = prisms.iter().any(|p| p.mirror.x);
-        let symmetry_z = prisms.iter().any(|p| p.mirror.z);
-        let _ = (symmetry_x, symmetry_z);
 
         // Walls: collect `wall` statements per void.
         let mut walls: HashMap<usize, (&'a ast::Wall, Vec<WallSpec>)> = HashMap::new();

@@ -334,13 +334,12 @@ pub fn multipliers(p: &Problem, x: &[f64]) -> Vec<(ActiveRow, f64)> {
     let u = p.u_of_x(x);
     let m = p.dim();
     let mut grad_f = vec![0.0; m];
-    let f = match p.n {
+    match p.n {
         0..=8 => p.objective_u::<8>(&u, Some(&mut grad_f)),
         9..=16 => p.objective_u::<16>(&u, Some(&mut grad_f)),
         17..=32 => p.objective_u::<32>(&u, Some(&mut grad_f)),
         _ => p.objective_u::<64>(&u, Some(&mut grad_f)),
     };
-    let _ = f;
     let mut labels = Vec::new();
     let mut columns: Vec<Vec<f64>> = Vec::new();
     for (i, r) in p.rows.iter().enumerate() {
