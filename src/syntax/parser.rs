@@ -62,15 +62,8 @@ pub fn parse(source: &str) -> (File, Vec<Error>) {
     if let Some(error) = check_nesting(source) {
         return (File { items: vec![], comments, complete: false }, vec![error]);
     }
-    // Parse fast first; error detail (the expected tokens) is tracked only to explain a failure.
-    pest::set_error_detail(false);
-    if let Ok(mut pairs) = Grammar::parse(Rule::file, source) {
-        let file = pairs.next().expect("file rule yields one pair");
-        let mut b = Builder { offset: 0, errors: Vec::new() };
-        let items: Vec<Item> = file.into_inner().filter(|p| p.as_rule() != Rule::EOI).map(|p| b.item(p)).collect();
-        let complete = b.errors.is_empty();
-        return (File { items, comments, complete }, b.errors);
-    }
+    // Track the expected tokens (`;`, `}`, ...) for messages. The switch is process-global in
+    // pest, so it is only ever turned on: toggling it would race with parses on other threads.
     pest::set_error_detail(true);
     let boundaries = item_boundaries(source);
     let mut items = Vec::new();
