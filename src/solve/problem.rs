@@ -423,15 +423,15 @@ fn presolve(rows: Vec<Row>, linear: Vec<Option<Linear>>) -> (Vec<Row>, Vec<Optio
                 continue; // holds everywhere in the box
             }
             let norm = coef.iter().map(|c| c * c).sum::<f64>().sqrt();
-            for (_, other) in keep.iter_mut() {
-                let Some((oc, ok)) = other else { continue };
+            for kept in keep.iter_mut() {
+                let Some((oc, ok)) = &kept.1 else { continue };
                 let onorm = oc.iter().map(|c| c * c).sum::<f64>().sqrt();
                 let parallel = coef.iter().zip(oc.iter()).all(|(a, b)| (a / norm - b / onorm).abs() <= 1e-12);
                 if parallel {
-                    // c·u + k >= 0 and c·u + k' >= 0 (same direction): the smaller constant is tighter.
+                    // c·u + k >= 0 and c·u + k' >= 0 (same direction): the smaller constant is
+                    // tighter; keep that row, with its own name.
                     if constant / norm < *ok / onorm {
-                        *other = lin.clone();
-                        // the kept row's label stays the first one; its bound is the tighter.
+                        *kept = (row, lin);
                     }
                     continue 'rows;
                 }
