@@ -253,3 +253,19 @@ fn a_body_whose_segments_do_not_meet_is_reported() {
     assert!(b.k_axial.is_none(), "a gap has no stiffness");
     assert!(!c.all_met());
 }
+
+#[test]
+fn bending_stiffness_is_a_usable_target() {
+    // The paper left bending to the human designer; here it is a seventh target.
+    let m = model("flexible_hitch.softbot", &[]);
+    let seg = &m.segments[0];
+    let o = softbot::compile::parse_target("k_bend_z=2e-5N*m").unwrap();
+    let targets = softbot::compile::targets_for(seg, &[o]);
+    assert_eq!(targets.len(), 7);
+    let sol = solve::solve(seg, &targets, &Options::default(), &mut |_, _| {}).unwrap();
+    let q = solve::evaluate(seg, &sol.x);
+    assert!(((q.k_bend_z.unwrap() - 2e-5) / 2e-5).abs() < 1e-8, "{:?}", q.k_bend_z);
+    for t in &targets {
+        assert!(solve::check_target(t, &q).met, "{:?}", t.quantity);
+    }
+}
