@@ -61,6 +61,9 @@ pub enum ErrorKind {
     Limit,
     /// Bad command-line input (`-D`, `--target`).
     Input,
+    /// A solved design whose solid cannot be built as the closed forms describe it
+    /// (overlapping prisms, a void outside its parent, a non-positive dimension).
+    Geometry,
 }
 
 impl ErrorKind {
@@ -76,6 +79,7 @@ impl ErrorKind {
             ErrorKind::Constraint => "softbot::constraint",
             ErrorKind::Limit => "softbot::limit",
             ErrorKind::Input => "softbot::input",
+            ErrorKind::Geometry => "softbot::geometry",
         }
     }
 }

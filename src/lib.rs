@@ -9,7 +9,8 @@
 //!   → semantic  names, units, expressions, symmetry, checks → model::Model (SI, plain data)
 //!   → physics   closed-form mass properties, inertia and stiffness
 //!   → solve     lower each segment to a constrained problem and match its targets (SLSQP)
-//!   → emit      report.json, the target-vs-achieved table, the check summary
+//!   → geometry  watertight meshes of the solved segments and bodies, checked against the physics
+//!   → emit      report.json, the target-vs-achieved table, the check summary; STL, glTF, OpenSCAD, CadQuery
 //! ```
 //!
 //! Every stage reports problems as [`diagnostic::Error`]s; none of them prints or panics on
@@ -19,6 +20,7 @@ pub mod compile;
 pub mod diagnostic;
 pub mod emit;
 pub mod frontend;
+pub mod geometry;
 pub mod model;
 pub mod physics;
 pub mod semantic;

@@ -31,7 +31,8 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Solve every segment for its targets; write OUTDIR/report.json and print the table.
+    /// Solve every segment for its targets, print the table, and write OUTDIR/report.json and,
+    /// per segment and body, NAME.stl, NAME.glb, NAME.scad and NAME.py (CadQuery → STEP).
     Compile {
         spec: PathBuf,
         /// Output folder (created if missing).
@@ -49,9 +50,15 @@ enum Command {
         /// Number of starts (the spec's start point, then Latin-hypercube points).
         #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=100000))]
         starts: u64,
-        /// Outputs to write, comma-separated: json.
-        #[arg(long, value_delimiter = ',', default_value = "json")]
+        /// Outputs to write, comma-separated: stl, glb, scad, py, json (default: all).
+        #[arg(long, value_delimiter = ',', default_value = "stl,glb,scad,py,json")]
         format: Vec<String>,
+        /// Write ASCII STL instead of binary.
+        #[arg(long)]
+        stl_ascii: bool,
+        /// Add the voids to the GLB files as translucent geometry.
+        #[arg(long)]
+        debug_voids: bool,
         /// Record solve times in report.json (they make reports differ from run to run).
         #[arg(long)]
         timings: bool,
@@ -80,20 +87,28 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Check { spec, define, json } => check(&spec, &define, json),
         Command::Fmt { spec, check, write } => fmt(&spec, check, write),
-        Command::Compile { spec, out, define, targets, seed, starts, format, timings } => {
-            compile(&spec, &out, &define, &targets, seed, starts as usize, &format, timings)
+        Command::Compile { spec, out, define, targets, seed, starts, format, timings, stl_ascii, debug_voids } => {
+            let formats = match format.iter().map(|f| softbot::emit::outputs::Format::from_name(f).ok_or(f)).collect() {
+                Ok(formats) => formats,
+                Err(f) => {
+                    eprintln!("error: unknown output format `{f}` (available: stl, glb, scad, py, json)");
+                    return ExitCode::from(2);
+                }
+            };
+            let outputs = softbot::emit::outputs::OutputOptions { formats, stl_ascii, debug_voids };
+            compile(&spec, &out, &define, &targets, seed, starts as usize, &outputs, timings)
         }
         Command::Eval { spec, define } => eval(&spec, &define),
     }
 }
 
 /// Read, decode and check a spec; on failure print the diagnostics and return the exit code.
-fn load(path: &Path, define: &[String]) -> Result<softbot::model::Model, ExitCode> {
+fn load(path: &Path, define: &[String]) -> Result<(softbot::model::Model, String), ExitCode> {
     let text = read(path)?;
     let checked = frontend::check(&path.display().to_string(), &text, define);
     eprint!("{}", checked.render(color()));
     match checked.model {
-        Some(model) if !checked.has_errors() => Ok(model),
+        Some(model) if !checked.has_errors() => Ok((model, text)),
         _ => Err(ExitCode::from(1)),
     }
 }
@@ -106,16 +121,10 @@ fn compile(
     targets: &[String],
     seed: u64,
     starts: usize,
-    format: &[String],
+    outputs: &softbot::emit::outputs::OutputOptions,
     timings: bool,
 ) -> ExitCode {
-    for f in format {
-        if f != "json" {
-            eprintln!("error: unknown output format `{f}` (available: json)");
-            return ExitCode::from(2);
-        }
-    }
-    let model = match load(path, define) {
+    let (model, text) = match load(path, define) {
         Ok(m) => m,
         Err(code) => return code,
     };
@@ -155,13 +164,23 @@ fn compile(
         eprintln!("error: cannot create {}: {e}", out.display());
         return ExitCode::from(2);
     }
-    let json = serde_json::to_string_pretty(&compiled.report).expect("the report serializes") + "\n";
-    let file = out.join("report.json");
-    if let Err(e) = softbot::emit::write_atomic(&file, json.as_bytes()) {
-        eprintln!("error: cannot write {}: {e}", file.display());
-        return ExitCode::from(2);
+    let spec_file = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+    match softbot::emit::outputs::write(&model, &compiled, &spec_file, out, outputs) {
+        Ok(files) => {
+            for file in files {
+                println!("wrote {}", file.display());
+            }
+        }
+        Err(softbot::emit::outputs::OutputError::Io(file, e)) => {
+            eprintln!("error: cannot write {}: {e}", file.display());
+            return ExitCode::from(2);
+        }
+        Err(softbot::emit::outputs::OutputError::Geometry(errors)) => {
+            let d = softbot::diagnostic::Diagnostics::new(path.display().to_string(), text, errors);
+            eprint!("{}", d.render(color()));
+            return ExitCode::from(1);
+        }
     }
-    println!("wrote {}", file.display());
     if compiled.all_met() {
         ExitCode::SUCCESS
     } else {
@@ -171,7 +190,7 @@ fn compile(
 }
 
 fn eval(path: &Path, define: &[String]) -> ExitCode {
-    let model = match load(path, define) {
+    let (model, _) = match load(path, define) {
         Ok(m) => m,
         Err(code) => return code,
     };

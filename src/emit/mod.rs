@@ -1,6 +1,12 @@
 //! The last stage — emit: one module per output format.
 
+pub mod cadquery;
+pub mod glb;
+pub mod outputs;
 pub mod report;
+pub mod scad;
+pub mod script;
+pub mod stl;
 pub mod summary;
 pub mod table;
 

@@ -1,0 +1,189 @@
+//! Every output of `softbot compile` for a compiled spec: report.json and, per segment and per
+//! body, an STL, a GLB, an OpenSCAD script and a CadQuery script, named after the segment or
+//! body. The meshes are built and checked (see [`crate::geometry`]) before any of them is
+//! written; each file is written atomically, and the same inputs give byte-identical files.
+
+use std::path::{Path, PathBuf};
+
+use super::{cadquery, glb, scad, stl, write_atomic};
+use crate::compile::Compiled;
+use crate::diagnostic::Error;
+use crate::geometry::{self, Geometry};
+use crate::model::Model;
+
+/// An output format of `softbot compile --format`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Format {
+    Stl,
+    Glb,
+    Scad,
+    Py,
+    Json,
+}
+
+impl Format {
+    pub const ALL: [Format; 5] = [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Stl => "stl",
+            Format::Glb => "glb",
+            Format::Scad => "scad",
+            Format::Py => "py",
+            Format::Json => "json",
+        }
+    }
+
+    pub fn from_name(name: &str) -> Option<Format> {
+        Format::ALL.into_iter().find(|f| f.name() == name.trim())
+    }
+
+    /// Whether the format needs the meshes (everything but report.json).
+    pub fn needs_geometry(self) -> bool {
+        self != Format::Json
+    }
+}
+
+/// What to write.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct OutputOptions {
+    pub formats: Vec<Format>,
+    /// ASCII STL instead of binary.
+    pub stl_ascii: bool,
+    /// Add the voids to the GLBs as translucent geometry.
+    pub debug_voids: bool,
+}
+
+impl Default for OutputOptions {
+    fn default() -> OutputOptions {
+        OutputOptions { formats: Format::ALL.to_vec(), stl_ascii: false, debug_voids: false }
+    }
+}
+
+/// Why outputs could not be written.
+#[derive(Debug)]
+pub enum OutputError {
+    /// The design's solid cannot be built as the closed forms describe it; the errors point
+    /// into the spec.
+    Geometry(Vec<Error>),
+    /// A file could not be written.
+    Io(PathBuf, std::io::Error),
+}
+
+/// The free variables of each segment at the compiled design, in the model's order.
+pub fn designs(model: &Model, compiled: &Compiled) -> Vec<Vec<f64>> {
+    model
+        .segments
+        .iter()
+        .map(|seg| {
+            compiled
+                .report
+                .segments
+                .iter()
+                .find(|r| r.name == seg.name)
+                .map_or_else(|| seg.start(), |r| r.variables.iter().map(|v| v.value).collect())
+        })
+        .collect()
+}
+
+/// One output file: its name in the output folder and its bytes.
+pub struct Output {
+    pub file: String,
+    pub bytes: Vec<u8>,
+}
+
+/// Every requested output but report.json, in memory: per segment then per body, in spec
+/// order, the formats in [`Format::ALL`] order.
+pub fn render(
+    model: &Model,
+    designs: &[Vec<f64>],
+    geometry: &Geometry,
+    spec: &str,
+    options: &OutputOptions,
+) -> Vec<Output> {
+    let wants = |f: Format| options.formats.contains(&f);
+    let mut outputs = Vec::new();
+    let mut used = std::collections::BTreeSet::new();
+    let mut stem = |name: &str| {
+        let mut s = name.to_string();
+        while !used.insert(s.clone()) {
+            s.push_str("_body");
+        }
+        s
+    };
+    let mut push =
+        |stem: &str, ext: &str, bytes: Vec<u8>| outputs.push(Output { file: format!("{stem}.{ext}"), bytes });
+    for ((seg, x), solid) in model.segments.iter().zip(designs).zip(&geometry.segments) {
+        let s = stem(&seg.name);
+        if wants(Format::Stl) {
+            push(&s, "stl", stl_bytes(&solid.mesh, &s, options.stl_ascii));
+        }
+        if wants(Format::Glb) {
+            push(&s, "glb", glb::glb(solid, options.debug_voids));
+        }
+        if wants(Format::Scad) {
+            push(&s, "scad", scad::segment(seg, x, spec).into_bytes());
+        }
+        if wants(Format::Py) {
+            push(&s, "py", cadquery::segment(seg, x, spec).into_bytes());
+        }
+    }
+    for (body, solid) in model.bodies.iter().zip(&geometry.bodies) {
+        let (Some(seg), Some(x)) = (model.segments.get(body.segment), designs.get(body.segment)) else {
+            continue;
+        };
+        let s = stem(&body.name);
+        if wants(Format::Stl) {
+            push(&s, "stl", stl_bytes(&solid.mesh, &s, options.stl_ascii));
+        }
+        if wants(Format::Glb) {
+            push(&s, "glb", glb::glb(solid, options.debug_voids));
+        }
+        if wants(Format::Scad) {
+            push(&s, "scad", scad::body(body, seg, x, spec).into_bytes());
+        }
+        if wants(Format::Py) {
+            push(&s, "py", cadquery::body(body, seg, x, spec).into_bytes());
+        }
+    }
+    outputs
+}
+
+fn stl_bytes(mesh: &geometry::Mesh, name: &str, ascii: bool) -> Vec<u8> {
+    if ascii {
+        stl::ascii(mesh, name).into_bytes()
+    } else {
+        stl::binary(mesh)
+    }
+}
+
+/// Write every requested output of `compiled` into `out` (which must exist): report.json
+/// first, then the meshes and scripts once every solid has passed its checks. `spec` names
+/// the spec in the scripts' headers. Returns the paths written, in order.
+pub fn write(
+    model: &Model,
+    compiled: &Compiled,
+    spec: &str,
+    out: &Path,
+    options: &OutputOptions,
+) -> Result<Vec<PathBuf>, OutputError> {
+    let mut written = Vec::new();
+    let mut put = |file: &str, bytes: &[u8]| -> Result<(), OutputError> {
+        let path = out.join(file);
+        write_atomic(&path, bytes).map_err(|e| OutputError::Io(path.clone(), e))?;
+        written.push(path);
+        Ok(())
+    };
+    if options.formats.contains(&Format::Json) {
+        let json = serde_json::to_string_pretty(&compiled.report).expect("the report serializes") + "\n";
+        put("report.json", json.as_bytes())?;
+    }
+    if options.formats.iter().any(|f| f.needs_geometry()) {
+        let designs = designs(model, compiled);
+        let geometry = geometry::build(model, &designs).map_err(OutputError::Geometry)?;
+        for o in render(model, &designs, &geometry, spec, options) {
+            put(&o.file, &o.bytes)?;
+        }
+    }
+    Ok(written)
+}

@@ -1,0 +1,406 @@
+//! Stage 5 — geometry: the watertight solid of every segment and body of a solved design.
+//!
+//! A segment's solid is the union of its positive prisms minus the union of its voids, mirror
+//! copies included (an open void runs the full length of its parent, so it cuts through the
+//! parent's ends). A body `{ segment = S; count = N; }` is N copies of S end to end: copy i is
+//! shifted by `(i − (N−1)/2) · length` along x, S spanning `[−length/2, length/2]`.
+//!
+//! * [`mesh`] — the mesh type (plain data, metres);
+//! * [`boolean`] — boxes → mesh with manifold-rust;
+//! * [`check`] — closed 2-manifold, outward, no degenerate triangle;
+//! * [`mass`] — volume, centroid and inertia tensor from the triangles;
+//! * [`cells`] — the exact cell decomposition the kernel's output is held to.
+//!
+//! [`build`] checks every mesh before anything is written: it must be a valid closed mesh,
+//! its volume and area must match the cell decomposition, and its mass properties must agree
+//! with the closed forms ([`physics::mass_properties`] at density 1) to [`AGREEMENT`]. The
+//! closed forms assume positive prisms do not overlap and voids stay in their parents; a
+//! design that breaks that fails with a diagnostic naming the prisms.
+
+pub mod boolean;
+pub mod cells;
+pub mod check;
+pub mod mass;
+pub mod mesh;
+
+pub use boolean::{Aabb, Part};
+pub use check::{Defect, Topology};
+pub use mesh::Mesh;
+
+use crate::diagnostic::{Error, ErrorKind, Span};
+use crate::model::{Model, PrismValues, Segment};
+use crate::physics::{self, MassProperties, ViolationKind};
+
+/// Relative agreement required between the mesh's mass properties and the closed forms (and
+/// between the mesh and the cell decomposition).
+pub const AGREEMENT: f64 = 1e-9;
+
+/// The checked solid of one segment or one body.
+#[derive(Debug, Clone)]
+pub struct Solid {
+    /// The segment's or the body's name.
+    pub name: String,
+    /// The material's name.
+    pub material: String,
+    pub mesh: Mesh,
+    /// The union of the voids (segment frame, or body frame for a body), for display.
+    pub voids: Mesh,
+    /// The name of each copy of the segment: one for a segment, N for a body.
+    pub copies: Vec<String>,
+    /// Which copy each triangle of [`Solid::mesh`] belongs to.
+    pub copy_of_triangle: Vec<u32>,
+    /// Which copy each triangle of [`Solid::voids`] belongs to.
+    pub copy_of_void_triangle: Vec<u32>,
+    /// From the triangles, density 1 (so `mass` is the volume, m³).
+    pub measured: MassProperties<f64>,
+    /// From the closed forms, density 1.
+    pub closed_form: MassProperties<f64>,
+    pub topology: Topology,
+}
+
+/// Every segment's and body's solid.
+#[derive(Debug, Clone)]
+pub struct Geometry {
+    /// In the order of [`Model::segments`].
+    pub segments: Vec<Solid>,
+    /// In the order of [`Model::bodies`].
+    pub bodies: Vec<Solid>,
+}
+
+/// Build and check the solids of `model` at the design points `designs` (one vector of free
+/// variables per segment, in SI). Errors point into the spec.
+pub fn build(model: &Model, designs: &[Vec<f64>]) -> Result<Geometry, Vec<Error>> {
+    let mut errors = Vec::new();
+    let mut segments = Vec::new();
+    for (seg, x) in model.segments.iter().zip(designs) {
+        match segment_solid(seg, x) {
+            Ok(s) => segments.push(s),
+            Err(mut e) => errors.append(&mut e),
+        }
+    }
+    if designs.len() < model.segments.len() {
+        errors.push(Error::new(ErrorKind::Geometry, Span::default(), "internal: a segment has no design point"));
+    }
+    let mut bodies = Vec::new();
+    if errors.is_empty() {
+        for body in &model.bodies {
+            let (Some(seg), Some(x)) = (model.segments.get(body.segment), designs.get(body.segment)) else {
+                errors.push(Error::new(ErrorKind::Geometry, body.span, "internal: the body names no segment"));
+                continue;
+            };
+            match body_solid(&body.name, body.span, body.count, seg, x) {
+                Ok(s) => bodies.push(s),
+                Err(e) => errors.push(e),
+            }
+        }
+    }
+    if errors.is_empty() {
+        Ok(Geometry { segments, bodies })
+    } else {
+        Err(errors)
+    }
+}
+
+/// The parts of a segment: one, its positives and its voids.
+fn segment_part(values: &[PrismValues<f64>], shift: f64) -> Part {
+    let mut part = Part::default();
+    for p in values {
+        let b = Aabb::of_prism(p).translated([shift, 0.0, 0.0]);
+        if p.sign > 0.0 {
+            part.positive.push(b);
+        } else {
+            part.voids.push(b);
+        }
+    }
+    part
+}
+
+/// Prisms that cannot be built: a non-finite or non-positive dimension.
+fn unbuildable(seg: &Segment, values: &[PrismValues<f64>]) -> Vec<Error> {
+    let mut errors = Vec::new();
+    for (p, v) in seg.prisms.iter().zip(values) {
+        let fields = [("h", v.h), ("w", v.w), ("l", v.l), ("xc", v.xc), ("yc", v.yc), ("zc", v.zc)];
+        let bad = fields.iter().find(|(name, value)| !value.is_finite() || (name.len() == 1 && *value <= 0.0));
+        if let Some((field, value)) = bad {
+            errors.push(
+                Error::new(
+                    ErrorKind::Geometry,
+                    p.span,
+                    format!(
+                        "prism `{}` of segment `{}` has {field} = {} mm at the design: it cannot be built",
+                        p.name,
+                        seg.name,
+                        value * 1e3
+                    ),
+                )
+                .label("this prism")
+                .hint("the design breaks a constraint (see the report's notes); a prism needs positive, finite dimensions"),
+            );
+        }
+    }
+    errors
+}
+
+fn segment_solid(seg: &Segment, x: &[f64]) -> Result<Solid, Vec<Error>> {
+    let values = seg.prism_values(x);
+    let bad = unbuildable(seg, &values);
+    if !bad.is_empty() {
+        return Err(bad);
+    }
+    let part = segment_part(&values, 0.0);
+    let closed_form = physics::mass_properties(&values, 1.0);
+    let kernel = |e: boolean::KernelFailure| vec![internal(seg.span, &seg.name, &e.to_string())];
+    let mesh = boolean::solid(std::slice::from_ref(&part)).map_err(kernel)?;
+    let voids = boolean::union(&part.voids).map_err(kernel)?;
+    let (topology, measured) =
+        verify(&mesh, std::slice::from_ref(&part)).map_err(|e| vec![internal(seg.span, &seg.name, &e)])?;
+    if let Some(what) = disagreement(&measured, &closed_form, &mesh) {
+        return Err(overlap_errors(seg, &values, &measured, &closed_form, &what));
+    }
+    let copy_of_triangle = vec![0; mesh.triangles.len()];
+    let copy_of_void_triangle = vec![0; voids.triangles.len()];
+    Ok(Solid {
+        name: seg.name.clone(),
+        material: seg.material.name.clone(),
+        mesh,
+        voids,
+        copies: vec![seg.name.clone()],
+        copy_of_triangle,
+        copy_of_void_triangle,
+        measured,
+        closed_form,
+        topology,
+    })
+}
+
+/// The shift of copy `i` of `count` along x.
+pub fn copy_shift(i: u32, count: u32, length: f64) -> f64 {
+    (f64::from(i) - 0.5 * f64::from(count.saturating_sub(1))) * length
+}
+
+fn body_solid(name: &str, span: Span, count: u32, seg: &Segment, x: &[f64]) -> Result<Solid, Error> {
+    let values = seg.prism_values(x);
+    let mut parts = Vec::new();
+    let mut all_values = Vec::new();
+    for i in 0..count {
+        let shift = copy_shift(i, count, seg.length);
+        parts.push(segment_part(&values, shift));
+        all_values.extend(values.iter().map(|v| PrismValues { xc: v.xc + shift, ..*v }));
+    }
+    let closed_form = physics::mass_properties(&all_values, 1.0);
+    let kernel = |e: boolean::KernelFailure| internal(span, name, &e.to_string());
+    let mesh = boolean::solid(&parts).map_err(kernel)?;
+    let void_boxes: Vec<Aabb> = parts.iter().flat_map(|p| p.voids.iter().copied()).collect();
+    let voids = boolean::union(&void_boxes).map_err(kernel)?;
+    let (topology, measured) = verify(&mesh, &parts).map_err(|e| internal(span, name, &e))?;
+    if let Some(what) = disagreement(&measured, &closed_form, &mesh) {
+        let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v.xc - 0.5 * v.l), hi.max(v.xc + 0.5 * v.l))
+        });
+        return Err(Error::new(
+            ErrorKind::Geometry,
+            span,
+            format!("the copies of segment `{}` in body `{name}` overlap: {what}", seg.name),
+        )
+        .label(format!("{count} copies, {} mm apart", seg.length * 1e3))
+        .related(seg.span, format!("its prisms reach x = {:.4} .. {:.4} mm", lo * 1e3, hi * 1e3))
+        .hint(format!(
+            "copies are placed end to end, so every prism must stay within x = ±length/2 = ±{:.4} mm",
+            seg.length * 5e2
+        )));
+    }
+    let names: Vec<String> = (1..=count).map(|i| format!("{}_{i}", seg.name)).collect();
+    let copy_of =
+        |m: &Mesh| -> Vec<u32> { (0..m.triangles.len()).map(|t| copy_index(m, t, count, seg.length)).collect() };
+    Ok(Solid {
+        name: name.to_string(),
+        material: seg.material.name.clone(),
+        copy_of_triangle: copy_of(&mesh),
+        copy_of_void_triangle: copy_of(&voids),
+        mesh,
+        voids,
+        copies: names,
+        measured,
+        closed_form,
+        topology,
+    })
+}
+
+/// Which copy triangle `t` of a body's mesh belongs to: by its centroid's x; a triangle in a
+/// joint's plane goes to the copy whose end face it is (by its normal).
+fn copy_index(mesh: &Mesh, t: usize, count: u32, length: f64) -> u32 {
+    if count <= 1 || length <= 0.0 {
+        return 0;
+    }
+    let [a, b, c] = mesh.corners(t);
+    let cx = (a[0] + b[0] + c[0]) / 3.0;
+    let start = -0.5 * f64::from(count) * length;
+    let u = (cx - start) / length;
+    let nearest = u.round();
+    let n = mesh.normal(t);
+    let i = if (u - nearest).abs() < 1e-9 && n[0].abs() > 0.5 {
+        if n[0] > 0.0 {
+            nearest - 1.0
+        } else {
+            nearest
+        }
+    } else {
+        u.floor()
+    };
+    i.clamp(0.0, f64::from(count - 1)) as u32
+}
+
+/// Check a mesh and hold it to the cell decomposition; its topology and mass properties.
+fn verify(mesh: &Mesh, parts: &[Part]) -> Result<(Topology, MassProperties<f64>), String> {
+    let topology = check::check(mesh).map_err(|d| format!("the mesh is not a valid solid: {d}"))?;
+    let exact = cells::measures(parts);
+    let area = mesh.area();
+    let measured = mass::mass_properties(mesh);
+    if (measured.mass - exact.volume).abs() > AGREEMENT * exact.volume {
+        return Err(format!(
+            "the mesh's volume {} mm^3 differs from the cell decomposition's {} mm^3",
+            measured.mass * 1e9,
+            exact.volume * 1e9
+        ));
+    }
+    if (area - exact.area).abs() > AGREEMENT * exact.area {
+        return Err(format!(
+            "the mesh's area {} mm^2 differs from the cell decomposition's {} mm^2",
+            area * 1e6,
+            exact.area * 1e6
+        ));
+    }
+    Ok((topology, measured))
+}
+
+/// The first mass property where `measured` and `closed` differ by more than [`AGREEMENT`]:
+/// the volume relative to itself, the centroid relative to the mesh's size, the inertia
+/// tensor relative to its largest moment.
+pub fn disagreement(measured: &MassProperties<f64>, closed: &MassProperties<f64>, mesh: &Mesh) -> Option<String> {
+    // Not within the tolerance, NaN included.
+    let off = |a: f64, b: f64, scale: f64| {
+        !matches!(
+            (a - b).abs().partial_cmp(&(AGREEMENT * scale)),
+            Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+        )
+    };
+    if off(measured.mass, closed.mass, closed.mass.abs()) {
+        return Some(format!(
+            "the solid's volume is {:.6} mm^3, the closed forms' {:.6} mm^3",
+            measured.mass * 1e9,
+            closed.mass * 1e9
+        ));
+    }
+    let size = mesh.bounds().map_or(0.0, |(lo, hi)| (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max));
+    for k in 0..3 {
+        if off(measured.com[k], closed.com[k], size) {
+            return Some(format!(
+                "the solid's centre of mass is at {} = {:.6} mm, the closed forms' at {:.6} mm",
+                ["x", "y", "z"][k],
+                measured.com[k] * 1e3,
+                closed.com[k] * 1e3
+            ));
+        }
+    }
+    let largest = (0..3).map(|k| closed.inertia[k][k].abs()).fold(0.0, f64::max);
+    for i in 0..3 {
+        for j in 0..3 {
+            if off(measured.inertia[i][j], closed.inertia[i][j], largest) {
+                let axes = ["x", "y", "z"];
+                return Some(format!(
+                    "the solid's inertia I{}{} per unit density is {:.6e} m^5, the closed forms' {:.6e} m^5",
+                    axes[i], axes[j], measured.inertia[i][j], closed.inertia[i][j]
+                ));
+            }
+        }
+    }
+    None
+}
+
+/// The diagnostics of a segment whose solid disagrees with its closed forms: one per broken
+/// assumption that matters, naming the prisms.
+fn overlap_errors(
+    seg: &Segment,
+    values: &[PrismValues<f64>],
+    measured: &MassProperties<f64>,
+    closed: &MassProperties<f64>,
+    what: &str,
+) -> Vec<Error> {
+    let parents: Vec<Option<usize>> = seg.prisms.iter().map(|p| p.parent).collect();
+    let mut violations = physics::check_assumptions(values, &parents);
+    violations.sort_by(|a, b| b.volume.total_cmp(&a.volume));
+    let significant = violations.iter().filter(|v| v.volume > AGREEMENT * closed.mass.abs()).count().max(1);
+    let name = |i: usize| seg.prisms.get(i).map_or("?", |p| p.name.as_str());
+    let span = |i: usize| seg.prisms.get(i).map_or(seg.span, |p| p.span);
+    let volumes = format!(
+        "the solid has volume {:.6} mm^3; the closed forms, which count shared volume twice, say {:.6} mm^3",
+        measured.mass * 1e9,
+        closed.mass * 1e9
+    );
+    let mut errors: Vec<Error> = violations
+        .iter()
+        .take(significant)
+        .map(|v| {
+            let mm3 = v.volume * 1e9;
+            let (message, label, other, hint) = match v.kind {
+                ViolationKind::Overlap => (
+                    format!(
+                        "prisms `{}` and `{}` of segment `{}` overlap by {mm3:.6} mm^3",
+                        name(v.a),
+                        name(v.b),
+                        seg.name
+                    ),
+                    "this prism",
+                    "overlaps this one",
+                    "make the prisms touch face to face instead (the closed forms need disjoint material), \
+                     or add a constraint that keeps them apart",
+                ),
+                ViolationKind::VoidsOverlap => (
+                    format!(
+                        "voids `{}` and `{}` of segment `{}` overlap by {mm3:.6} mm^3",
+                        name(v.a),
+                        name(v.b),
+                        seg.name
+                    ),
+                    "this void",
+                    "overlaps this one",
+                    "voids must not share volume: add a constraint that keeps them apart",
+                ),
+                ViolationKind::VoidOutsideParent => (
+                    format!(
+                        "void `{}` of segment `{}` reaches {mm3:.6} mm^3 outside its parent `{}`",
+                        name(v.a),
+                        seg.name,
+                        name(v.b)
+                    ),
+                    "this void",
+                    "its parent",
+                    "a void must stay inside the prism it is cut from: add `wall` constraints",
+                ),
+            };
+            let mut e = Error::new(ErrorKind::Geometry, span(v.a), message).label(label);
+            if v.b != v.a {
+                e = e.related(span(v.b), other);
+            }
+            e.hint(format!("{volumes}; {what}")).hint(hint)
+        })
+        .collect();
+    if errors.is_empty() {
+        errors.push(
+            Error::new(
+                ErrorKind::Geometry,
+                seg.span,
+                format!("the solid of segment `{}` does not match its closed-form mass properties: {what}", seg.name),
+            )
+            .label("this segment")
+            .hint(volumes),
+        );
+    }
+    errors
+}
+
+fn internal(span: Span, name: &str, what: &str) -> Error {
+    Error::new(ErrorKind::Geometry, span, format!("internal error building the solid of `{name}`: {what}"))
+        .label("here")
+        .hint("this is a bug in softbot's geometry stage; please report it with the spec")
+}
