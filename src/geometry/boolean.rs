@@ -3,11 +3,12 @@
 //!
 //! A part is the union of its positive boxes minus the union of its voids; a solid is the
 //! union of its parts (one part for a segment, one per copy for a body). Before any boolean
-//! the box faces are snapped: along each axis, coordinates closer than [`SNAP`] times the
-//! solid's extent become one, so faces that should touch (a foot's top at `yc + h/2` and the
-//! body's bottom at `yc − h/2`, computed with different roundings) touch exactly, and the
-//! kernel merges them instead of leaving a sliver gap or overlap of a few ulps. Boxes are
-//! handed to the kernel as exact eight-vertex meshes, so every output vertex lies on snapped
+//! the caller snaps the box faces with [`snap`]: along each axis, coordinates closer than
+//! [`SNAP`] times the largest coordinate become one, so faces that should touch (a foot's top
+//! at `yc + h/2` and the body's bottom at `yc − h/2`, computed with different roundings, or
+//! two walls the solver left 1e-13 m apart) touch exactly, and the kernel merges them instead
+//! of leaving a sliver gap or overlap that no f32 output could represent. Boxes are handed to
+//! the kernel as exact eight-vertex meshes, so every output vertex lies on snapped
 //! coordinates.
 
 use manifold_rust::manifold::Manifold;
@@ -16,11 +17,11 @@ use manifold_rust::types::{Error as KernelError, MeshGL64, OpType};
 use super::mesh::Mesh;
 use crate::model::PrismValues;
 
-/// Relative distance (of the solid's largest extent) under which two face coordinates on
-/// one axis are the same coordinate: far above rounding (about 1e-16), far below any wall
-/// (4e-14 m on a 40 mm segment). Snapping moves a face by at most this, so the volume moves
-/// by well under the 1e-9 the mesh check allows.
-pub const SNAP: f64 = 1e-12;
+/// Relative distance (of the largest |coordinate|) under which two face coordinates on one
+/// axis are the same coordinate: 2^-20, eight f32 ulps, so faces that stay apart also stay
+/// apart in the f32 STL and glTF files (no degenerate facet), and far below any wall (4e-8 m
+/// on a 40 mm segment). The closed forms the mesh is held to are those of the snapped boxes.
+pub const SNAP: f64 = 1.0 / (1u64 << 20) as f64;
 
 /// An axis-aligned box, `lo < hi` on each axis, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -65,71 +66,48 @@ impl std::fmt::Display for KernelFailure {
     }
 }
 
-/// Snap every face coordinate of `parts` in place (see the module doc). Boxes thinner than
-/// the tolerance collapse and are dropped.
-pub fn snap(parts: &mut [Part]) {
-    let boxes = || parts.iter().flat_map(|p| p.positive.iter().chain(&p.voids));
-    let mut lo = [f64::INFINITY; 3];
-    let mut hi = [f64::NEG_INFINITY; 3];
-    for b in boxes() {
-        for k in 0..3 {
-            lo[k] = lo[k].min(b.lo[k]);
-            hi[k] = hi[k].max(b.hi[k]);
-        }
-    }
-    let extent = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
-    let tol = SNAP * extent;
-    let mut reps: [Vec<(f64, f64)>; 3] = Default::default();
-    for (k, rep) in reps.iter_mut().enumerate() {
-        let mut coords: Vec<f64> = boxes().flat_map(|b| [b.lo[k], b.hi[k]]).collect();
+/// Snap every face coordinate of `boxes` in place (see the module doc). A box thinner than
+/// the tolerance collapses to zero thickness; [`solid`] ignores it.
+pub fn snap(boxes: &mut [Aabb]) {
+    let largest = boxes.iter().flat_map(|b| b.lo.iter().chain(&b.hi)).fold(0.0f64, |m, c| m.max(c.abs()));
+    let tol = SNAP * largest;
+    for k in 0..3 {
+        let mut coords: Vec<f64> = boxes.iter().flat_map(|b| [b.lo[k], b.hi[k]]).collect();
         coords.sort_by(f64::total_cmp);
         coords.dedup();
-        let mut current = f64::NAN;
-        let mut previous = f64::NAN;
+        // Each coordinate's representative: the first of its run of close neighbours.
+        let mut reps: Vec<(f64, f64)> = Vec::with_capacity(coords.len());
         for c in coords {
-            if previous.is_nan() || c - previous > tol {
-                current = c;
-            }
-            previous = c;
-            rep.push((c, current));
+            let rep = match reps.last() {
+                Some(&(previous, rep)) if c - previous <= tol => rep,
+                _ => c,
+            };
+            reps.push((c, rep));
         }
-    }
-    let snap_one = |k: usize, v: f64| -> f64 {
-        let r = &reps[k];
-        match r.binary_search_by(|(c, _)| c.total_cmp(&v)) {
-            Ok(i) => r[i].1,
+        let snapped = |v: f64| match reps.binary_search_by(|(c, _)| c.total_cmp(&v)) {
+            Ok(i) => reps[i].1,
             Err(_) => v,
+        };
+        for b in boxes.iter_mut() {
+            b.lo[k] = snapped(b.lo[k]);
+            b.hi[k] = snapped(b.hi[k]);
         }
-    };
-    for part in parts.iter_mut() {
-        for b in part.positive.iter_mut().chain(part.voids.iter_mut()) {
-            for k in 0..3 {
-                b.lo[k] = snap_one(k, b.lo[k]);
-                b.hi[k] = snap_one(k, b.hi[k]);
-            }
-        }
-        part.positive.retain(Aabb::is_solid);
-        part.voids.retain(Aabb::is_solid);
     }
 }
 
-/// The solid of `parts`: the union over the parts of (union of positives − union of voids).
-/// Snaps first. An empty result (no positive box) is an empty mesh.
+/// The solid of `parts` (snapped by the caller): the union over the parts of (union of
+/// positives − union of voids). Boxes without volume are ignored; no positive box at all
+/// gives an empty mesh.
 pub fn solid(parts: &[Part]) -> Result<Mesh, KernelFailure> {
-    let mut parts = parts.to_vec();
-    snap(&mut parts);
     let mut pieces = Vec::new();
-    for part in &parts {
-        if part.positive.is_empty() {
+    for part in parts {
+        let positive: Vec<Aabb> = part.positive.iter().copied().filter(Aabb::is_solid).collect();
+        let voids: Vec<Aabb> = part.voids.iter().copied().filter(Aabb::is_solid).collect();
+        if positive.is_empty() {
             continue;
         }
-        let material = union_of(&part.positive)?;
-        pieces.push(if part.voids.is_empty() {
-            material
-        } else {
-            let voids = union_of(&part.voids)?;
-            checked(material.difference(&voids))?
-        });
+        let material = union_of(&positive)?;
+        pieces.push(if voids.is_empty() { material } else { checked(material.difference(&union_of(&voids)?))? });
     }
     if pieces.is_empty() {
         return Ok(Mesh::default());
@@ -138,7 +116,7 @@ pub fn solid(parts: &[Part]) -> Result<Mesh, KernelFailure> {
     Ok(to_mesh(&all))
 }
 
-/// The union of `boxes` alone (snapped), e.g. every void of a segment for display.
+/// The union of `boxes` alone (snapped by the caller), e.g. every void of a segment.
 pub fn union(boxes: &[Aabb]) -> Result<Mesh, KernelFailure> {
     solid(&[Part { positive: boxes.to_vec(), voids: Vec::new() }])
 }

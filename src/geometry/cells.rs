@@ -8,7 +8,7 @@
 //! mesh with them, which catches what a volume cannot: a zero-thickness skin left by a flush
 //! cut, or two touching pieces left unmerged.
 
-use super::boolean::{snap, Aabb, Part};
+use super::boolean::{Aabb, Part};
 
 /// Volume (m³) and surface area (m²) of a solid.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,11 +17,16 @@ pub struct Measures {
     pub area: f64,
 }
 
-/// Volume and area of `parts` (union over the parts of positives minus voids), snapped as
-/// the kernel snaps them.
+/// Volume and area of `parts` (union over the parts of positives minus voids). Boxes
+/// without volume are ignored.
 pub fn measures(parts: &[Part]) -> Measures {
-    let mut parts = parts.to_vec();
-    snap(&mut parts);
+    let parts: Vec<Part> = parts
+        .iter()
+        .map(|p| Part {
+            positive: p.positive.iter().copied().filter(Aabb::is_solid).collect(),
+            voids: p.voids.iter().copied().filter(Aabb::is_solid).collect(),
+        })
+        .collect();
     let boxes = || parts.iter().flat_map(|p| p.positive.iter().chain(&p.voids));
     let mut axes: [Vec<f64>; 3] = Default::default();
     for (k, axis) in axes.iter_mut().enumerate() {

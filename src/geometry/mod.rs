@@ -101,18 +101,39 @@ pub fn build(model: &Model, designs: &[Vec<f64>]) -> Result<Geometry, Vec<Error>
     }
 }
 
-/// The parts of a segment: one, its positives and its voids.
-fn segment_part(values: &[PrismValues<f64>], shift: f64) -> Part {
-    let mut part = Part::default();
-    for p in values {
-        let b = Aabb::of_prism(p).translated([shift, 0.0, 0.0]);
-        if p.sign > 0.0 {
-            part.positive.push(b);
-        } else {
-            part.voids.push(b);
+/// The boxes of `values` placed at each of `shifts` along x, snapped together (see
+/// [`boolean::snap`]): the snapped prisms (copy after copy, each in the model's order), whose
+/// closed forms the mesh is held to, and one part per copy.
+fn snapped(values: &[PrismValues<f64>], shifts: &[f64]) -> (Vec<PrismValues<f64>>, Vec<Part>) {
+    let mut boxes: Vec<Aabb> = shifts
+        .iter()
+        .flat_map(|&shift| values.iter().map(move |v| Aabb::of_prism(v).translated([shift, 0.0, 0.0])))
+        .collect();
+    boolean::snap(&mut boxes);
+    let mut prisms = Vec::with_capacity(boxes.len());
+    let mut parts = Vec::with_capacity(shifts.len());
+    for copy in boxes.chunks(values.len().max(1)) {
+        let mut part = Part::default();
+        for (v, b) in values.iter().zip(copy) {
+            let mid = |k: usize| 0.5 * (b.lo[k] + b.hi[k]);
+            prisms.push(PrismValues {
+                l: b.hi[0] - b.lo[0],
+                h: b.hi[1] - b.lo[1],
+                w: b.hi[2] - b.lo[2],
+                xc: mid(0),
+                yc: mid(1),
+                zc: mid(2),
+                ..*v
+            });
+            if v.sign > 0.0 {
+                part.positive.push(*b);
+            } else {
+                part.voids.push(*b);
+            }
         }
+        parts.push(part);
     }
-    part
+    (prisms, parts)
 }
 
 /// Prisms that cannot be built: a non-finite or non-positive dimension.
@@ -147,15 +168,14 @@ fn segment_solid(seg: &Segment, x: &[f64]) -> Result<Solid, Vec<Error>> {
     if !bad.is_empty() {
         return Err(bad);
     }
-    let part = segment_part(&values, 0.0);
-    let closed_form = physics::mass_properties(&values, 1.0);
+    let (prisms, parts) = snapped(&values, &[0.0]);
+    let closed_form = physics::mass_properties(&prisms, 1.0);
     let kernel = |e: boolean::KernelFailure| vec![internal(seg.span, &seg.name, &e.to_string())];
-    let mesh = boolean::solid(std::slice::from_ref(&part)).map_err(kernel)?;
-    let voids = boolean::union(&part.voids).map_err(kernel)?;
-    let (topology, measured) =
-        verify(&mesh, std::slice::from_ref(&part)).map_err(|e| vec![internal(seg.span, &seg.name, &e)])?;
+    let mesh = boolean::solid(&parts).map_err(kernel)?;
+    let voids = boolean::union(&parts[0].voids).map_err(kernel)?;
+    let (topology, measured) = verify(&mesh, &parts).map_err(|e| vec![internal(seg.span, &seg.name, &e)])?;
     if let Some(what) = disagreement(&measured, &closed_form, &mesh) {
-        return Err(overlap_errors(seg, &values, &measured, &closed_form, &what));
+        return Err(overlap_errors(seg, &prisms, &measured, &closed_form, &what));
     }
     let copy_of_triangle = vec![0; mesh.triangles.len()];
     let copy_of_void_triangle = vec![0; voids.triangles.len()];
@@ -180,14 +200,9 @@ pub fn copy_shift(i: u32, count: u32, length: f64) -> f64 {
 
 fn body_solid(name: &str, span: Span, count: u32, seg: &Segment, x: &[f64]) -> Result<Solid, Error> {
     let values = seg.prism_values(x);
-    let mut parts = Vec::new();
-    let mut all_values = Vec::new();
-    for i in 0..count {
-        let shift = copy_shift(i, count, seg.length);
-        parts.push(segment_part(&values, shift));
-        all_values.extend(values.iter().map(|v| PrismValues { xc: v.xc + shift, ..*v }));
-    }
-    let closed_form = physics::mass_properties(&all_values, 1.0);
+    let shifts: Vec<f64> = (0..count).map(|i| copy_shift(i, count, seg.length)).collect();
+    let (prisms, parts) = snapped(&values, &shifts);
+    let closed_form = physics::mass_properties(&prisms, 1.0);
     let kernel = |e: boolean::KernelFailure| internal(span, name, &e.to_string());
     let mesh = boolean::solid(&parts).map_err(kernel)?;
     let void_boxes: Vec<Aabb> = parts.iter().flat_map(|p| p.voids.iter().copied()).collect();

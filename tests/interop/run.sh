@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# Interop checks of every spec's outputs with the real tools: OpenSCAD and admesh (Debian),
+# the Khronos glTF validator (npm, in $SOFTBOT_TOOLS/node_modules), numpy + trimesh + CadQuery
+# (a venv at $SOFTBOT_VENV). .ci/run installs them and calls this after `cargo test`.
+# A missing tool is a failure, not a skip. Prints an ok/FAIL line per check and a closing
+# `interop: N passed, M failed`; exits 1 if anything failed.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+VENV=${SOFTBOT_VENV:-/opt/softbot-venv}
+TOOLS=${SOFTBOT_TOOLS:-/opt/softbot-tools}
+
+missing=()
+for tool in openscad admesh node; do
+  command -v "$tool" >/dev/null || missing+=("$tool")
+done
+[ -f "$TOOLS/node_modules/gltf-validator/package.json" ] || missing+=("gltf-validator (npm, in $TOOLS)")
+if [ ! -x "$VENV/bin/python" ] || ! "$VENV/bin/python" -c "import numpy, trimesh, cadquery" 2>/dev/null; then
+  missing+=("numpy/trimesh/cadquery (venv $VENV)")
+fi
+if [ ${#missing[@]} -gt 0 ]; then
+  printf 'interop: missing tool: %s\n' "${missing[@]}" >&2
+  echo "interop: 0 passed, 1 failed"
+  exit 1
+fi
+
+cargo build --release --locked --quiet
+bin=target/release/softbot
+out=$(mktemp -d /tmp/softbot-interop.XXXXXX)
+trap 'rm -rf "$out"' EXIT
+log="$out/checks.log"
+: >"$log"
+start=$SECONDS
+for spec in specs/*.softbot; do
+  name=$(basename "$spec" .softbot)
+  echo "== $spec"
+  rc=0
+  "$bin" compile "$spec" -o "$out/$name" >"$out/$name.compile.log" 2>&1 || rc=$?
+  # 3: targets not met; the best design is still written (and must still be a valid solid).
+  if [ "$rc" != 0 ] && [ "$rc" != 3 ]; then
+    cat "$out/$name.compile.log"
+    echo "FAIL $spec: softbot compile exited $rc" | tee -a "$log"
+    continue
+  fi
+  echo "ok   $spec: softbot compile exited $rc" | tee -a "$log"
+  rc=0
+  "$bin" compile "$spec" -o "$out/$name.voids" --format glb --debug-voids >/dev/null 2>&1 || rc=$?
+  [ "$rc" = 0 ] || [ "$rc" = 3 ] || echo "FAIL $spec: softbot compile --debug-voids exited $rc" | tee -a "$log"
+  "$bin" check --json "$spec" >"$out/$name.model.json"
+  NODE_PATH="$TOOLS/node_modules" node tests/interop/validate_gltf.js "$out/$name"/*.glb "$out/$name.voids"/*.glb \
+    | tee -a "$log" || true
+  "$VENV/bin/python" tests/interop/check.py "$out/$name" "$out/$name.model.json" | tee -a "$log" || true
+done
+passed=$(grep -c '^ok ' "$log" || true)
+failed=$(grep -c '^FAIL' "$log" || true)
+echo "interop: $passed passed, $failed failed ($((SECONDS - start)) s)"
+[ "$failed" = 0 ] && [ "$passed" -gt 0 ]
