@@ -61,6 +61,10 @@ pub enum ErrorKind {
     Limit,
     /// Bad command-line input (`-D`, `--target`).
     Input,
+    /// An external tool (gmsh, ccx) is missing or failed.
+    Tool,
+    /// The run was stopped by Ctrl-C.
+    Interrupted,
 }
 
 impl ErrorKind {
@@ -76,6 +80,8 @@ impl ErrorKind {
             ErrorKind::Constraint => "softbot::constraint",
             ErrorKind::Limit => "softbot::limit",
             ErrorKind::Input => "softbot::input",
+            ErrorKind::Tool => "softbot::tool",
+            ErrorKind::Interrupted => "softbot::interrupted",
         }
     }
 }

@@ -9,6 +9,7 @@
 //!   → semantic  names, units, expressions, symmetry, checks → model::Model (SI, plain data)
 //!   → physics   closed-form mass properties, inertia and stiffness
 //!   → solve     lower each segment to a constrained problem and match its targets (SLSQP)
+//!   → fea       verify the stiffness by FEA (gmsh + CalculiX subprocesses), FEA-in-the-loop
 //!   → emit      report.json, the target-vs-achieved table, the check summary
 //! ```
 //!
@@ -18,6 +19,7 @@
 pub mod compile;
 pub mod diagnostic;
 pub mod emit;
+pub mod fea;
 pub mod frontend;
 pub mod model;
 pub mod physics;

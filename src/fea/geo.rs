@@ -1,0 +1,266 @@
+//! The solid of a segment as a gmsh `.geo` script: OpenCASCADE boxes, the union of the
+//! positive prisms minus the union of the voids, and the mesh-size fields of one refinement
+//! level.
+//!
+//! Lengths in the script are millimetres. The mesh is second-order tetrahedra with straight
+//! edges (C3D10), from gmsh's Delaunay 3-D mesher: its HXT mesher was seen to leave duplicate
+//! nodes, which crack the mesh (the mesh check in [`super::mesh`] catches that).
+
+use std::fmt::Write;
+
+use crate::model::PrismValues;
+
+/// An axis-aligned box of the solid, in mm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SolidBox {
+    pub name: String,
+    /// +1 material, −1 a void.
+    pub sign: f64,
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+    /// For a void: the index of the box it is cut from.
+    pub parent: Option<usize>,
+}
+
+impl SolidBox {
+    pub fn from_prism(name: &str, p: &PrismValues<f64>, parent: Option<usize>) -> SolidBox {
+        let mm = 1e3;
+        let c = [p.xc * mm, p.yc * mm, p.zc * mm];
+        let d = [p.l.abs() * mm, p.h.abs() * mm, p.w.abs() * mm];
+        SolidBox {
+            name: name.to_string(),
+            sign: p.sign,
+            lo: [c[0] - d[0] / 2.0, c[1] - d[1] / 2.0, c[2] - d[2] / 2.0],
+            hi: [c[0] + d[0] / 2.0, c[1] + d[1] / 2.0, c[2] + d[2] / 2.0],
+            parent,
+        }
+    }
+    pub fn size(&self, axis: usize) -> f64 {
+        self.hi[axis] - self.lo[axis]
+    }
+    /// The box moved by `dx` mm along x.
+    pub fn shifted(&self, dx: f64) -> SolidBox {
+        let mut b = self.clone();
+        b.lo[0] += dx;
+        b.hi[0] += dx;
+        b
+    }
+}
+
+/// A mesh-refinement level: element size `a / n_thin` around each thin prism (`a` its smaller
+/// cross-section edge) and `t / n_wall` elsewhere (`t` the thinnest wall).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Level {
+    pub index: u32,
+    pub n_thin: f64,
+    pub n_wall: f64,
+}
+
+impl Level {
+    /// Level 1 is (2, 1); each level adds 1 to `n_thin` and 1/3 to `n_wall`.
+    pub fn new(index: u32) -> Level {
+        let i = f64::from(index.max(1) - 1);
+        Level { index: index.max(1), n_thin: 2.0 + i, n_wall: 1.0 + i / 3.0 }
+    }
+}
+
+/// A region (mm) meshed finer than the rest.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refinement {
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+    /// element size inside, mm
+    pub size: f64,
+    /// the transition layer around it, mm
+    pub thickness: f64,
+}
+
+/// The element sizes of one level.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sizes {
+    /// The thinnest wall (or half the thinnest solid section), mm.
+    pub wall: f64,
+    /// The element size away from thin prisms, mm.
+    pub h: f64,
+    pub refinements: Vec<Refinement>,
+}
+
+/// The thinnest wall of the solid (mm): the least distance from a void's face to its parent's
+/// face on the same side, over the sides where the void does not run through (open ends); half
+/// the smaller cross-section edge of the thinnest positive box when there is no void.
+pub fn thinnest_wall(boxes: &[SolidBox]) -> f64 {
+    let mut wall = f64::INFINITY;
+    for b in boxes.iter().filter(|b| b.sign < 0.0) {
+        let Some(parent) = b.parent.and_then(|i| boxes.get(i)) else { continue };
+        for axis in 0..3 {
+            let tol = 1e-6 * parent.size(axis);
+            for t in [b.lo[axis] - parent.lo[axis], parent.hi[axis] - b.hi[axis]] {
+                if t > tol {
+                    wall = wall.min(t);
+                }
+            }
+        }
+    }
+    if wall.is_finite() {
+        return wall;
+    }
+    boxes.iter().filter(|b| b.sign > 0.0).map(|b| 0.5 * b.size(1).min(b.size(2))).fold(f64::INFINITY, f64::min)
+}
+
+/// The element sizes of `level`: a positive box whose smaller cross-section edge `a` is below
+/// the thinnest wall is thin, and is meshed at `a / n_thin` within `a` of it.
+pub fn sizes(boxes: &[SolidBox], level: Level) -> Sizes {
+    let wall = thinnest_wall(boxes);
+    let h = wall / level.n_wall;
+    let refinements = boxes
+        .iter()
+        .filter(|b| b.sign > 0.0)
+        .filter_map(|b| {
+            let a = b.size(1).min(b.size(2));
+            (a < wall).then(|| Refinement {
+                lo: [b.lo[0] - a, b.lo[1] - a, b.lo[2] - a],
+                hi: [b.hi[0] + a, b.hi[1] + a, b.hi[2] + a],
+                size: a / level.n_thin,
+                thickness: a,
+            })
+        })
+        .collect();
+    Sizes { wall, h, refinements }
+}
+
+fn num(v: f64) -> String {
+    // Shortest round-trip form: the geometry is exactly the solved design.
+    let s = format!("{v:?}");
+    if s == "-0.0" {
+        "0.0".into()
+    } else {
+        s
+    }
+}
+
+/// The `.geo` script of the solid `boxes` meshed at `sizes`.
+pub fn script(title: &str, boxes: &[SolidBox], sizes: &Sizes, level: Level) -> String {
+    let mut g = String::new();
+    let _ = writeln!(g, "// {title}: generated by softbot; open in gmsh, or mesh with `gmsh -3 -format inp FILE`.");
+    let _ =
+        writeln!(g, "// Lengths in mm. Mesh level {} (n_thin {}, n_wall {}).", level.index, level.n_thin, level.n_wall);
+    let _ = writeln!(g, "SetFactory(\"OpenCASCADE\");");
+    let _ = writeln!(g, "General.NumThreads = 1; // deterministic meshes");
+    let (mut plus, mut minus) = (Vec::new(), Vec::new());
+    for (i, b) in boxes.iter().enumerate() {
+        let id = i + 1;
+        let _ = writeln!(
+            g,
+            "Box({id}) = {{{}, {}, {}, {}, {}, {}}}; // {} {}",
+            num(b.lo[0]),
+            num(b.lo[1]),
+            num(b.lo[2]),
+            num(b.size(0)),
+            num(b.size(1)),
+            num(b.size(2)),
+            if b.sign > 0.0 { "+" } else { "-" },
+            b.name
+        );
+        if b.sign > 0.0 {
+            plus.push(id);
+        } else {
+            minus.push(id);
+        }
+    }
+    let list = |v: &[usize]| v.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(", ");
+    if plus.len() > 1 {
+        let _ = writeln!(
+            g,
+            "solid() = BooleanUnion{{ Volume{{{}}}; Delete; }}{{ Volume{{{}}}; Delete; }};",
+            plus[0],
+            list(&plus[1..])
+        );
+    } else {
+        let _ = writeln!(g, "solid() = {{{}}};", list(&plus));
+    }
+    if !minus.is_empty() {
+        let _ = writeln!(
+            g,
+            "solid() = BooleanDifference{{ Volume{{solid()}}; Delete; }}{{ Volume{{{}}}; Delete; }};",
+            list(&minus)
+        );
+    }
+    let _ = writeln!(g, "Physical Volume(\"solid\", 1) = {{solid()}};");
+    let _ = writeln!(g, "// Element size: the thinnest wall {} mm / n_wall.", num(sizes.wall));
+    let _ = writeln!(g, "Mesh.CharacteristicLengthMax = {};", num(sizes.h));
+    if !sizes.refinements.is_empty() {
+        let mut ids = Vec::new();
+        for (i, r) in sizes.refinements.iter().enumerate() {
+            let id = i + 1;
+            ids.push(id);
+            let _ = writeln!(g, "Field[{id}] = Box; // a thin prism, meshed at a / n_thin");
+            let _ = writeln!(g, "Field[{id}].VIn = {};", num(r.size));
+            let _ = writeln!(g, "Field[{id}].VOut = {};", num(sizes.h));
+            for (k, axis) in ["X", "Y", "Z"].iter().enumerate() {
+                let _ = writeln!(g, "Field[{id}].{axis}Min = {};", num(r.lo[k]));
+                let _ = writeln!(g, "Field[{id}].{axis}Max = {};", num(r.hi[k]));
+            }
+            let _ = writeln!(g, "Field[{id}].Thickness = {};", num(r.thickness));
+        }
+        let min = ids.len() + 1;
+        let _ = writeln!(g, "Field[{min}] = Min;");
+        let _ = writeln!(g, "Field[{min}].FieldsList = {{{}}};", list(&ids));
+        let _ = writeln!(g, "Background Field = {min};");
+    }
+    let _ = writeln!(g, "Mesh.Algorithm = 6; // Frontal-Delaunay surfaces");
+    let _ = writeln!(g, "Mesh.Algorithm3D = 1; // Delaunay (HXT left duplicate nodes)");
+    let _ = writeln!(g, "Mesh.ElementOrder = 2; // C3D10");
+    let _ = writeln!(g, "Mesh.SecondOrderLinear = 1; // straight edges");
+    let _ = writeln!(g, "Mesh.SaveAll = 0; // only the physical volume");
+    g
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn bx(name: &str, sign: f64, lo: [f64; 3], hi: [f64; 3], parent: Option<usize>) -> SolidBox {
+        SolidBox { name: name.into(), sign, lo, hi, parent }
+    }
+
+    #[test]
+    fn walls_and_thin_prisms() {
+        // a 20 × 10 × 10 box with a closed void leaving walls of 2 (x), 3 (y) and 4 (z), and a
+        // 1 × 1.5 hitch on its +x face
+        let boxes = vec![
+            bx("body", 1.0, [-10.0, 0.0, -5.0], [10.0, 10.0, 5.0], None),
+            bx("cavity", -1.0, [-8.0, 3.0, -1.0], [8.0, 7.0, 1.0], Some(0)),
+            bx("hitch", 1.0, [10.0, 4.0, -0.75], [12.0, 5.0, 0.75], None),
+        ];
+        assert_eq!(thinnest_wall(&boxes), 2.0);
+        let s = sizes(&boxes, Level::new(1));
+        assert_eq!(s.h, 2.0);
+        assert_eq!(s.refinements.len(), 1);
+        assert_eq!(s.refinements[0].size, 0.5);
+        assert_eq!(s.refinements[0].lo, [9.0, 3.0, -1.75]);
+        let s3 = sizes(&boxes, Level::new(4));
+        assert_eq!((s3.h, s3.refinements[0].size), (1.0, 0.2));
+        let g = script("t", &boxes, &s, Level::new(1));
+        assert!(g.contains("Box(2) = {-8.0, 3.0, -1.0, 16.0, 4.0, 2.0}; // - cavity"), "{g}");
+        assert!(g.contains("BooleanUnion{ Volume{1}; Delete; }{ Volume{3}; Delete; }"), "{g}");
+        assert!(g.contains("BooleanDifference{ Volume{solid()}; Delete; }{ Volume{2}; Delete; }"), "{g}");
+        assert!(g.contains("Field[1].VIn = 0.5;"), "{g}");
+        assert!(g.contains("Mesh.Algorithm3D = 1;"), "{g}");
+    }
+
+    #[test]
+    fn an_open_void_has_no_end_walls_and_a_solid_box_uses_half_its_section() {
+        let tube = vec![
+            bx("tube", 1.0, [0.0, 0.0, 0.0], [30.0, 10.0, 8.0], None),
+            bx("bore", -1.0, [0.0, 2.5, 2.0], [30.0, 7.5, 6.0], Some(0)),
+        ];
+        assert_eq!(thinnest_wall(&tube), 2.0);
+        let solid = vec![bx("box", 1.0, [0.0; 3], [40.0, 10.0, 10.0], None)];
+        assert_eq!(thinnest_wall(&solid), 5.0);
+        assert!(sizes(&solid, Level::new(1)).refinements.is_empty());
+        let g = script("box", &solid, &sizes(&solid, Level::new(1)), Level::new(1));
+        assert!(g.contains("solid() = {1};"), "{g}");
+        assert!(!g.contains("Boolean"), "{g}");
+        assert!(!g.contains("Field"), "{g}");
+    }
+}

@@ -1,0 +1,1 @@
+//! FEA-in-the-loop matching (placeholder).
