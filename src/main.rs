@@ -2,13 +2,14 @@
 //!
 //! Exit codes: 0 success, 1 invalid spec (diagnostics on stderr), 2 usage error or
 //! unreadable file, 3 targets not met or constraints unsatisfiable (the best design is still
-//! written).
+//! written; for `--fea-loop` also: the FEA stiffness did not converge to its target), 4 the
+//! FEA could not run (gmsh or ccx missing or failing), 130 interrupted by Ctrl-C.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 
 use softbot::frontend;
 
@@ -55,6 +56,40 @@ enum Command {
         /// Record solve times in report.json (they make reports differ from run to run).
         #[arg(long)]
         timings: bool,
+        /// Verify each solved segment's stiffness by FEA (gmsh + CalculiX); files in OUTDIR/fea.
+        #[arg(long)]
+        fea: bool,
+        /// Match k_axial by FEA: re-solve with the target corrected by k_FEA / k_model until the
+        /// FEA stiffness is within --fea-loop-tolerance of the target.
+        #[arg(long)]
+        fea_loop: bool,
+        #[command(flatten)]
+        fea_args: FeaArgs,
+    },
+    /// Solve every segment, then verify its stiffness by FEA (gmsh + CalculiX): k_FEA beside the
+    /// closed forms and the target; report.json and the FEA files in OUTDIR.
+    Verify {
+        spec: PathBuf,
+        /// Output folder (created if missing).
+        #[arg(short = 'o', long = "out", value_name = "OUTDIR", default_value = "softbot-out")]
+        out: PathBuf,
+        /// Override a top-level parameter (repeatable).
+        #[arg(short = 'D', value_name = "NAME=VALUE")]
+        define: Vec<String>,
+        /// Override or add a target (repeatable).
+        #[arg(long = "target", value_name = "[SEGMENT.]QUANTITY=VALUE")]
+        targets: Vec<String>,
+        /// Seed of the multistart's Latin hypercube.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Number of starts.
+        #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=100000))]
+        starts: u64,
+        /// Record solve and FEA times in report.json.
+        #[arg(long)]
+        timings: bool,
+        #[command(flatten)]
+        fea_args: FeaArgs,
     },
     /// Print the quantities at the spec's fixed and start values, without solving.
     Eval {
@@ -75,13 +110,66 @@ enum Command {
     },
 }
 
+/// Settings of the FEA (`verify`, `compile --fea`, `--fea-loop`).
+#[derive(Args, Clone, Debug)]
+struct FeaArgs {
+    /// The coarsest mesh level to solve.
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=20))]
+    fea_min_level: u32,
+    /// The finest mesh level to try (refinement stops earlier once k changes by < 1 %).
+    #[arg(long, default_value_t = 5, value_parser = clap::value_parser!(u32).range(1..=20))]
+    fea_max_level: u32,
+    /// Also solve bending about y and z.
+    #[arg(long)]
+    fea_bending: bool,
+    /// Mesh the whole segment, feet included (default: the prisms that count for stiffness).
+    #[arg(long)]
+    fea_whole: bool,
+    /// The largest mesh to solve, in nodes (default: what the free memory allows).
+    #[arg(long)]
+    fea_max_nodes: Option<usize>,
+    /// --fea-loop: the relative tolerance on the FEA stiffness.
+    #[arg(long, default_value_t = 0.02)]
+    fea_loop_tolerance: f64,
+    /// --fea-loop: the most re-solves.
+    #[arg(long, default_value_t = 8)]
+    fea_loop_iterations: usize,
+}
+
+impl FeaArgs {
+    fn options(&self) -> softbot::fea::Options {
+        let mut o = softbot::fea::Options {
+            min_level: self.fea_min_level,
+            max_level: self.fea_max_level.max(self.fea_min_level),
+            bending: self.fea_bending,
+            solid: if self.fea_whole { softbot::fea::Solid::Whole } else { softbot::fea::Solid::Body },
+            ..Default::default()
+        };
+        if let Some(n) = self.fea_max_nodes {
+            o.max_nodes = n;
+        }
+        o
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Check { spec, define, json } => check(&spec, &define, json),
         Command::Fmt { spec, check, write } => fmt(&spec, check, write),
-        Command::Compile { spec, out, define, targets, seed, starts, format, timings } => {
-            compile(&spec, &out, &define, &targets, seed, starts as usize, &format, timings)
+        Command::Compile { spec, out, define, targets, seed, starts, format, timings, fea, fea_loop, fea_args } => {
+            let mode = if fea_loop {
+                Fea::Loop(fea_args)
+            } else if fea {
+                Fea::Verify(fea_args)
+            } else {
+                Fea::Off
+            };
+            compile(&spec, &out, &define, &targets, seed, starts as usize, &format, timings, mode)
+        }
+        Command::Verify { spec, out, define, targets, seed, starts, timings, fea_args } => {
+            let format = ["json".to_string()];
+            compile(&spec, &out, &define, &targets, seed, starts as usize, &format, timings, Fea::Verify(fea_args))
         }
         Command::Eval { spec, define } => eval(&spec, &define),
     }
@@ -98,6 +186,24 @@ fn load(path: &Path, define: &[String]) -> Result<softbot::model::Model, ExitCod
     }
 }
 
+/// Whether and how `compile` runs the FEA.
+enum Fea {
+    Off,
+    Verify(FeaArgs),
+    Loop(FeaArgs),
+}
+
+/// Print FEA errors (a missing tool, a failed run, Ctrl-C) and return the exit code.
+fn fea_failed(errors: &[softbot::diagnostic::Error]) -> ExitCode {
+    let d = softbot::diagnostic::Diagnostics::new("softbot", String::new(), errors.to_vec());
+    eprint!("{}", d.render(color()));
+    if errors.iter().any(|e| e.kind == softbot::diagnostic::ErrorKind::Interrupted) {
+        ExitCode::from(130)
+    } else {
+        ExitCode::from(4)
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn compile(
     path: &Path,
@@ -108,6 +214,7 @@ fn compile(
     starts: usize,
     format: &[String],
     timings: bool,
+    fea: Fea,
 ) -> ExitCode {
     for f in format {
         if f != "json" {
@@ -145,12 +252,61 @@ fn compile(
         targets: overrides,
         timings,
     };
+    if !matches!(fea, Fea::Off) {
+        // Ctrl-C stops the FEA tools and removes their files instead of ending at once.
+        softbot::fea::tools::install_interrupt_handler();
+    }
     let mut bar = progress::Bar::new();
-    let compiled = softbot::compile::compile(&model, &path.display().to_string(), &options, &mut |seg, done, total| {
-        bar.update(seg, done, total)
-    });
-    bar.finish();
+    let mut fea_met = true;
+    let mut compiled = if let Fea::Loop(args) = &fea {
+        let settings = softbot::fea::matching::LoopOptions {
+            tolerance: args.fea_loop_tolerance,
+            max_iterations: args.fea_loop_iterations,
+            fea: args.options(),
+        };
+        let spinner = progress::Spinner::new();
+        let result = softbot::fea::matching::compile_loop(
+            &model,
+            &path.display().to_string(),
+            &options,
+            &settings,
+            out,
+            &|seg: &str, msg: &str| spinner.set(seg, msg),
+        );
+        spinner.finish();
+        match result {
+            Ok((c, met)) => {
+                fea_met = met;
+                c
+            }
+            Err(e) => return fea_failed(&e),
+        }
+    } else {
+        let c = softbot::compile::compile(&model, &path.display().to_string(), &options, &mut |seg, done, total| {
+            bar.update(seg, done, total)
+        });
+        bar.finish();
+        c
+    };
+    if let Fea::Verify(args) = &fea {
+        let spinner = progress::Spinner::new();
+        let r = softbot::fea::verify(
+            &model,
+            &mut compiled.report,
+            &args.options(),
+            out,
+            timings,
+            &|seg: &str, msg: &str| spinner.set(seg, msg),
+        );
+        spinner.finish();
+        if let Err(e) = r {
+            return fea_failed(&e);
+        }
+    }
     print!("{}", softbot::emit::table::table(&compiled.report, &compiled.seconds));
+    if !matches!(fea, Fea::Off) {
+        print!("\n{}", softbot::fea::report::table(&compiled.report.segments));
+    }
     if let Err(e) = std::fs::create_dir_all(out) {
         eprintln!("error: cannot create {}: {e}", out.display());
         return ExitCode::from(2);
@@ -162,6 +318,10 @@ fn compile(
         return ExitCode::from(2);
     }
     println!("wrote {}", file.display());
+    if !fea_met {
+        eprintln!("softbot: the FEA stiffness did not converge to its target (see the FEA loop above)");
+        return ExitCode::from(3);
+    }
     if compiled.all_met() {
         ExitCode::SUCCESS
     } else {
@@ -216,6 +376,44 @@ mod progress {
         }
         pub fn finish(&mut self) {
             if let Some(b) = self.bar.take() {
+                b.finish_and_clear();
+            }
+        }
+    }
+
+    /// A one-line status of the FEA on stderr (a terminal), updated from any thread; on a
+    /// non-terminal, each new stage is printed once as a plain line.
+    pub struct Spinner {
+        bar: Option<indicatif::ProgressBar>,
+        last: std::sync::Mutex<String>,
+    }
+
+    impl Spinner {
+        pub fn new() -> Spinner {
+            let bar = std::io::stderr().is_terminal().then(|| {
+                let b = indicatif::ProgressBar::with_draw_target(None, indicatif::ProgressDrawTarget::stderr());
+                b.enable_steady_tick(Duration::from_millis(200));
+                b
+            });
+            Spinner { bar, last: std::sync::Mutex::new(String::new()) }
+        }
+        pub fn set(&self, segment: &str, status: &str) {
+            let line = format!("FEA {segment}: {status}");
+            match &self.bar {
+                Some(b) => b.set_message(line),
+                None => {
+                    // Without a terminal, print stage changes only (not the running seconds).
+                    let stage = line.split(" (").next().unwrap_or(&line).to_string();
+                    let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+                    if *last != stage {
+                        eprintln!("{stage}");
+                        *last = stage;
+                    }
+                }
+            }
+        }
+        pub fn finish(&self) {
+            if let Some(b) = &self.bar {
                 b.finish_and_clear();
             }
         }

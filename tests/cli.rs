@@ -129,3 +129,28 @@ fn hostile_files_are_diagnosed_not_crashed_on() {
     assert_eq!(softbot(&["check", dir.to_str().unwrap()]).status.code(), Some(2));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn verify_without_the_fea_tools_says_how_to_install_them() {
+    let empty = std::env::temp_dir().join(format!("softbot-no-tools-{}", std::process::id()));
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = empty.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_softbot"))
+        .args(["verify", "specs/simple_pyramidal.softbot", "--starts", "1", "-o"])
+        .arg(&out)
+        .env("PATH", &empty)
+        .env_remove("SOFTBOT_GMSH")
+        .env_remove("SOFTBOT_CCX")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let e = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(4), "{e}");
+    assert!(e.contains("gmsh is not installed") && e.contains("apt-get install -y gmsh"), "{e}");
+    assert!(e.contains("ccx is not installed") && e.contains("apt-get install -y calculix-ccx"), "{e}");
+    assert!(!out.join("fea").exists() && !out.join("report.json").exists());
+    // Everything that needs no tool still works.
+    let c = softbot(&["check", "specs/simple_pyramidal.softbot"]);
+    assert_eq!(c.status.code(), Some(0));
+    let _ = std::fs::remove_dir_all(&empty);
+}

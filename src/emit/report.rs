@@ -138,6 +138,10 @@ pub struct SegmentReport {
     pub solver: Option<SolverReport>,
     /// Plain-language findings: unmet targets and what limits them, broken assumptions.
     pub notes: Vec<String>,
+    /// The finite-element check of the stiffness (`softbot verify`, `compile --fea`,
+    /// `--fea-loop`); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fea: Option<crate::fea::report::FeaReport>,
 }
 
 fn kind_name(k: &ConstraintKind) -> &'static str {
@@ -420,5 +424,6 @@ pub fn segment(
         constraints,
         solver,
         notes,
+        fea: None,
     }
 }

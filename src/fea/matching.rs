@@ -1,1 +1,237 @@
-//! FEA-in-the-loop matching (placeholder).
+//! FEA in the loop (`compile --fea-loop`): match `k_axial` as the finite-element model sees
+//! it, while mass, centre of mass and inertias stay matched by their exact closed forms.
+//!
+//! 1. Solve the segment with its closed forms (the segment's stiffness model).
+//! 2. Run the FEA of the solved design (the first time with the mesh-convergence study; after
+//!    that at the level it settled on) and take `c = k_FEA / k_model`.
+//! 3. If k_FEA is not within the tolerance (2 %) of the target, re-solve — warm-started from
+//!    the last design, so the design and with it `c` change little — with the stiffness
+//!    target divided by `c`, and go to 2.
+//!
+//! `c` depends on the design only through how well the closed form captures it, so the loop
+//! is a fixed-point iteration that usually settles in a few steps. When it does not within the
+//! allowed iterations, the outcome says so and `softbot` exits with code 3.
+
+use std::path::Path;
+
+use super::report::{self, LoopReport, LoopStep};
+use super::{analyse, tools, Job, Options, Staging, Tools};
+use crate::compile::{targets_for, CompileOptions, Compiled};
+use crate::diagnostic::{Error, ErrorKind, Span};
+use crate::emit::report::{segment as segment_report, Report, SegmentReport};
+use crate::model::{Model, Quantity, Segment, Target, Tolerance};
+use crate::solve::{self, Solution, SolveError};
+
+/// Settings of the loop.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoopOptions {
+    /// |k_FEA − target| / target at which the loop stops.
+    pub tolerance: f64,
+    /// The most FEA runs.
+    pub max_iterations: usize,
+    pub fea: Options,
+}
+
+impl Default for LoopOptions {
+    fn default() -> LoopOptions {
+        LoopOptions { tolerance: 0.02, max_iterations: 8, fea: Options::default() }
+    }
+}
+
+/// The largest relative error of the targets other than k_axial at `x`.
+fn others_error(seg: &Segment, targets: &[Target], x: &[f64]) -> f64 {
+    let q = solve::evaluate(seg, x);
+    targets
+        .iter()
+        .filter(|t| t.quantity != Quantity::KAxial)
+        .filter_map(|t| solve::check_target(t, &q).rel_error)
+        .fold(0.0, f64::max)
+}
+
+fn with_k(targets: &[Target], k: f64) -> Vec<Target> {
+    targets
+        .iter()
+        .map(|t| if t.quantity == Quantity::KAxial { Target { value: k, ..t.clone() } } else { t.clone() })
+        .collect()
+}
+
+/// Re-solve from `x` (one warm start and its polish); a full multistart when that does not
+/// meet the targets as well.
+fn resolve(seg: &Segment, targets: &[Target], x: &[f64], options: &solve::Options) -> Result<Solution, SolveError> {
+    let mut warm = seg.clone();
+    for (v, xi) in warm.variables.iter_mut().zip(x) {
+        v.start = xi.clamp(v.min, v.max);
+    }
+    let one = solve::Options { starts: 1, ..*options };
+    let w = solve::solve(&warm, targets, &one, &mut |_, _| {})?;
+    if w.feasible && w.objective < 1e-12 {
+        return Ok(w);
+    }
+    let full = solve::solve(seg, targets, options, &mut |_, _| {})?;
+    Ok(if full.feasible && (!w.feasible || full.objective < w.objective) { full } else { w })
+}
+
+/// The loop for one segment. Returns its report and whether the FEA stiffness met its target.
+fn segment_loop(
+    seg: &Segment,
+    targets: &[Target],
+    options: &CompileOptions,
+    settings: &LoopOptions,
+    tools: &Tools,
+    versions: &str,
+    staging: &Staging,
+    progress: &(dyn Fn(&str, &str) + Sync),
+) -> Result<(SegmentReport, bool, Option<f64>), Error> {
+    let fail = |m: String| Error::new(ErrorKind::Tool, Span::default(), m);
+    let Some(kt) = targets.iter().find(|t| t.quantity == Quantity::KAxial).map(|t| t.value) else {
+        return Err(Error::new(
+            ErrorKind::Input,
+            Span::default(),
+            format!("segment `{}` has no k_axial target", seg.name),
+        )
+        .hint("--fea-loop matches k_axial by FEA: add `target k_axial = ...;` or --target k_axial=..."));
+    };
+    progress(&seg.name, "solving with the closed forms");
+    let mut solved_for = kt;
+    let mut sol = solve::solve(seg, targets, &options.solve, &mut |_, _| {}).map_err(|e| match e {
+        SolveError::NothingFree => fail(format!("segment `{}` has no free variable to adjust", seg.name)),
+        SolveError::Lower(e) => fail(format!("segment `{}` cannot be solved: {e:?}", seg.name)),
+    })?;
+    let mut fea = settings.fea.clone();
+    let mut steps: Vec<LoopStep> = Vec::new();
+    let mut seconds = sol.seconds;
+    let cores = fea.cores.max(1);
+    let dir = staging.dir().join(Job::from_segment(seg, &sol.x, fea.solid).name);
+    let mut last;
+    loop {
+        if tools::interrupted() {
+            return Err(tools::interrupted_error());
+        }
+        let job = Job::from_segment(seg, &sol.x, fea.solid);
+        let iteration = steps.len() + 1;
+        let r =
+            analyse(&job, tools, &fea, cores, &dir, &|m| progress(&seg.name, &format!("iteration {iteration}, {m}")))?;
+        seconds += r.seconds();
+        // Later iterations solve at the level the convergence study settled on.
+        fea.min_level = r.last().level;
+        fea.max_level = r.last().level;
+        let k_fea = r.k_axial();
+        let k_model = solve::evaluate(seg, &sol.x).k_axial.map_err(|e| fail(format!("{}: {e}", seg.name)))?;
+        let c = k_fea / k_model;
+        let rel_error = (k_fea - kt) / kt;
+        steps.push(LoopStep {
+            iteration,
+            solved_for,
+            k_model,
+            k_fea,
+            level: r.last().level,
+            c,
+            rel_error,
+            others_max_rel_error: others_error(seg, targets, &sol.x),
+        });
+        last = r;
+        if rel_error.abs() <= settings.tolerance || steps.len() >= settings.max_iterations {
+            break;
+        }
+        solved_for = kt / c;
+        progress(&seg.name, &format!("re-solving for k_axial = {solved_for:.3} N/m (c = {c:.4})"));
+        sol = resolve(seg, &with_k(targets, solved_for), &sol.x, &options.solve)
+            .map_err(|e| fail(format!("segment `{}`: re-solve failed: {e:?}", seg.name)))?;
+        seconds += sol.seconds;
+    }
+    let step = steps.last().expect("one step at least").clone();
+    let converged = step.rel_error.abs() <= settings.tolerance;
+    let account = if converged {
+        format!(
+            "k_FEA {:.3} N/m is within {:.2} % of the target {kt} N/m after {} FEA run(s); the closed form was solved for {:.3} N/m",
+            step.k_fea,
+            100.0 * step.rel_error.abs(),
+            steps.len(),
+            step.solved_for
+        )
+    } else {
+        let cs: Vec<String> = steps.iter().map(|s| format!("{:.4}", s.c)).collect();
+        format!(
+            "did not converge: after {} FEA run(s) k_FEA is {:.3} N/m, {:+.2} % off the target {kt} N/m (tolerance {} %); \
+             c = k_FEA / k_model went {}. The design space may not reach the stiffness the FEA needs \
+             with the other targets held, or the mesh level is too coarse for the loop to settle",
+            steps.len(),
+            step.k_fea,
+            100.0 * step.rel_error,
+            100.0 * settings.tolerance,
+            cs.join(" → ")
+        )
+    };
+
+    // The report of what was solved (the adjusted target, so the constraints' multipliers mean
+    // what they say), with k_axial's entry judged by FEA against the real target.
+    let adjusted = with_k(targets, step.solved_for);
+    let mut s = segment_report(seg, &adjusted, &sol.x, Some(&sol), options.timings);
+    let tolerance = settings.tolerance;
+    if let Some((_, t)) = s.targets.0.iter_mut().find(|(n, _)| n == Quantity::KAxial.name()) {
+        t.target = kt;
+        t.achieved = Some(step.k_fea);
+        t.rel_error = Some(step.rel_error.abs());
+        t.tolerance_kind = "relative";
+        t.tolerance = tolerance;
+        t.met = converged;
+    }
+    let errors: Vec<f64> = s.targets.0.iter().filter_map(|(_, t)| t.rel_error).collect();
+    s.mean_rel_error = (!errors.is_empty()).then(|| errors.iter().sum::<f64>() / errors.len() as f64);
+    let all_met = s.targets.0.iter().all(|(_, t)| t.met);
+    s.met = all_met && s.feasible;
+    s.notes.retain(|n| !(n.starts_with("targets not met") && all_met));
+    s.notes.push(format!(
+        "k_axial is matched by FEA (--fea-loop): its target {kt} N/m is judged against k_FEA = {:.3} N/m (mesh level {}) \
+         within {} %; the closed form ({}) gives {:.3} N/m here, solved for the corrected target {:.3} N/m",
+        step.k_fea,
+        step.level,
+        100.0 * tolerance,
+        seg.stiffness_model.name(),
+        step.k_model,
+        step.solved_for
+    ));
+    let prefix = format!("fea/{}", last.job);
+    let mut f = report::fea_report(seg, &sol.x, Some(kt), &last, fea.solid, versions, &prefix, options.timings);
+    f.fea_loop = Some(LoopReport { target: kt, tolerance, converged, iterations: steps, account });
+    s.fea = Some(f);
+    let _ = Tolerance::Relative(tolerance);
+    Ok((s, converged, Some(seconds)))
+}
+
+/// `compile --fea-loop`: every segment solved with its k_axial matched by FEA. Returns the
+/// compiled report and whether every segment's FEA stiffness converged to its target; the
+/// FEA files of the last iteration are left in `OUTDIR/fea/<segment>/`.
+pub fn compile_loop(
+    model: &Model,
+    spec_name: &str,
+    options: &CompileOptions,
+    settings: &LoopOptions,
+    out: &Path,
+    progress: &(dyn Fn(&str, &str) + Sync),
+) -> Result<(Compiled, bool), Vec<Error>> {
+    let tools = Tools::find()?;
+    let versions = tools.versions();
+    let staging = Staging::new(out).map_err(|e| vec![e])?;
+    let mut segments = Vec::new();
+    let mut seconds = Vec::new();
+    let mut all = true;
+    let mut errors = Vec::new();
+    for seg in &model.segments {
+        let targets = targets_for(seg, &options.targets);
+        match segment_loop(seg, &targets, options, settings, &tools, &versions, &staging, progress) {
+            Ok((s, met, t)) => {
+                all &= met;
+                segments.push(s);
+                seconds.push(t);
+            }
+            Err(e) if e.kind == ErrorKind::Interrupted => return Err(vec![e]),
+            Err(e) => errors.push(e),
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    staging.commit().map_err(|e| vec![e])?;
+    Ok((Compiled { report: Report { spec: spec_name.to_string(), segments }, seconds }, all))
+}

@@ -20,6 +20,7 @@ pub mod ccx;
 pub mod geo;
 pub mod matching;
 pub mod mesh;
+pub mod report;
 pub mod tools;
 
 use std::path::{Path, PathBuf};
@@ -29,7 +30,8 @@ use std::sync::Mutex;
 use serde::Serialize;
 
 use crate::diagnostic::{Error, ErrorKind, Span};
-use crate::model::Segment;
+use crate::emit::report::Report;
+use crate::model::{Model, Segment};
 use geo::{Level, SolidBox};
 use tools::Tool;
 
@@ -488,4 +490,63 @@ impl Drop for Staging {
             let _ = std::fs::remove_dir_all(&self.tmp);
         }
     }
+}
+
+/// The design point of a segment report (its variables' values).
+pub fn design_of(s: &crate::emit::report::SegmentReport) -> Vec<f64> {
+    s.variables.iter().map(|v| v.value).collect()
+}
+
+/// Run the FEA of every segment of `report` (solved by `compile`) whose closed-form stiffness
+/// is defined, attach an `fea` entry to each, and leave the files in `OUTDIR/fea/<segment>/`.
+/// On any error — a missing tool, a failed run, Ctrl-C — no file is left and every error is
+/// returned.
+pub fn verify(
+    model: &Model,
+    report: &mut Report,
+    options: &Options,
+    out: &Path,
+    timings: bool,
+    progress: &(dyn Fn(&str, &str) + Sync),
+) -> Result<(), Vec<Error>> {
+    let tools = Tools::find()?;
+    let versions = tools.versions();
+    let staging = Staging::new(out).map_err(|e| vec![e])?;
+    let mut jobs = Vec::new();
+    let mut owners = Vec::new();
+    for (i, s) in report.segments.iter().enumerate() {
+        let Some(seg) = model.segments.iter().find(|g| g.name == s.name) else { continue };
+        if s.quantities.as_ref().and_then(|q| q.k_axial).is_none() {
+            continue;
+        }
+        jobs.push(Job::from_segment(seg, &design_of(s), options.solid));
+        owners.push((i, seg));
+    }
+    let results = analyse_all(&jobs, &tools, options, staging.dir(), progress);
+    if tools::interrupted() {
+        return Err(vec![tools::interrupted_error()]);
+    }
+    let mut errors = Vec::new();
+    let mut entries = Vec::new();
+    for ((i, seg), (job, r)) in owners.into_iter().zip(jobs.iter().zip(results)) {
+        match r {
+            Ok(r) => {
+                let s = &report.segments[i];
+                let x = design_of(s);
+                let prefix = format!("fea/{}", job.name);
+                let f =
+                    report::fea_report(seg, &x, report::k_target(s), &r, options.solid, &versions, &prefix, timings);
+                entries.push((i, f));
+            }
+            Err(e) => errors.push(e),
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    staging.commit().map_err(|e| vec![e])?;
+    for (i, f) in entries {
+        report.segments[i].fea = Some(f);
+    }
+    Ok(())
 }

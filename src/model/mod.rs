@@ -59,6 +59,34 @@ pub struct Symmetry {
     pub bilateral: bool,
 }
 
+/// The closed form of a segment's axial stiffness (the segment setting `stiffness_model`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub enum StiffnessModel {
+    /// The paper's springs in series: `1/k = Σ l_i / (E A_i)` over slices along x.
+    #[serde(rename = "series")]
+    Series,
+    /// Springs in series plus the compliance of every junction where a small section feeds a
+    /// larger one (a rigid punch on a half-space): the default, much closer to FEA.
+    #[default]
+    #[serde(rename = "series+junction")]
+    SeriesJunction,
+}
+
+impl StiffnessModel {
+    pub const ALL: [StiffnessModel; 2] = [StiffnessModel::Series, StiffnessModel::SeriesJunction];
+    /// The name in the language and the report: `series`, `series+junction`.
+    pub fn name(self) -> &'static str {
+        match self {
+            StiffnessModel::Series => "series",
+            StiffnessModel::SeriesJunction => "series+junction",
+        }
+    }
+    pub fn from_name(name: &str) -> Option<StiffnessModel> {
+        let name: String = name.chars().filter(|c| !c.is_whitespace()).collect();
+        StiffnessModel::ALL.into_iter().find(|m| m.name() == name)
+    }
+}
+
 /// One body segment: signed prisms over free variables, with constraints and targets.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Segment {
@@ -67,6 +95,8 @@ pub struct Segment {
     /// m, along x
     pub length: f64,
     pub symmetry: Symmetry,
+    /// How the closed form computes `k_axial`.
+    pub stiffness_model: StiffnessModel,
     pub variables: Vec<Variable>,
     /// Declared prisms, each followed by its mirror copies.
     pub prisms: Vec<Prism>,

@@ -12,6 +12,9 @@
 //!   the whole term;
 //! * axial stiffness by springs in series: the x-extent of the non-foot prisms is cut at
 //!   every x-face into slices of constant section, `1/k = Σ l_i / (E A_i)`;
+//! * optionally ([`StiffnessModel::SeriesJunction`], the default) plus the compliance of every
+//!   junction where a small section feeds a larger one ([`junction_compliance`]), which the
+//!   slice sum ignores and FEA shows to be as large as a short hitch's own `l/(EA)`;
 //! * bending stiffness by the same rule with each slice's second moment of area about its own
 //!   neutral axis, `1/k = Σ l_i / (E I_i)` (N·m per radian).
 //!
@@ -28,7 +31,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{PrismValues, Quantity, Scalar};
+use crate::model::{PrismValues, Quantity, Scalar, StiffnessModel};
 
 /// Slices of the body shorter than this (m) are ignored: they are rounding between faces
 /// that should coincide.
@@ -208,6 +211,24 @@ fn series<T: Scalar, const K: usize>(
     youngs: f64,
     sections: [Section; K],
 ) -> [Result<T, SliceError>; K] {
+    series_with_areas(prisms, youngs, sections).0
+}
+
+/// A slice's section as the junction model sees it: its net area and the extent of its
+/// material along y and z (the footprint of the positive prisms spanning it).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SliceSection<T> {
+    pub area: T,
+    pub extent_y: T,
+    pub extent_z: T,
+}
+
+/// [`series`], and the section of every slice of positive length in order along x.
+fn series_with_areas<T: Scalar, const K: usize>(
+    prisms: &[PrismValues<T>],
+    youngs: f64,
+    sections: [Section; K],
+) -> ([Result<T, SliceError>; K], Vec<SliceSection<T>>) {
     let zero = T::constant(0.0);
     let twelve = T::constant(12.0);
     let body = || prisms.iter().filter(|p| !p.foot);
@@ -225,6 +246,7 @@ fn series<T: Scalar, const K: usize>(
     let mut compliance = [zero; K];
     let mut failed: [Option<SliceError>; K] = [None; K];
     let mut any_slice = false;
+    let mut areas: Vec<SliceSection<T>> = Vec::new();
     for pair in faces.windows(2) {
         let (x0, x1) = (pair[0], pair[1]);
         let len = x1 - x0;
@@ -253,6 +275,23 @@ fn series<T: Scalar, const K: usize>(
         }
         let error = |value: T| SliceError { x0: x0.value(), x1: x1.value(), area: value.value() };
         let positive_area = area.value() > 0.0;
+        // The footprint of the material: the extreme faces of the positive prisms, by value.
+        let (mut y_lo, mut y_hi, mut z_lo, mut z_hi): (Option<T>, Option<T>, Option<T>, Option<T>) =
+            (None, None, None, None);
+        let half = T::constant(0.5);
+        let lower = |cur: Option<T>, v: T| Some(cur.filter(|c| c.value() <= v.value()).unwrap_or(v));
+        let upper = |cur: Option<T>, v: T| Some(cur.filter(|c| c.value() >= v.value()).unwrap_or(v));
+        for p in spanning().filter(|p| p.sign > 0.0) {
+            y_lo = lower(y_lo, p.yc - half * p.h);
+            y_hi = upper(y_hi, p.yc + half * p.h);
+            z_lo = lower(z_lo, p.zc - half * p.w);
+            z_hi = upper(z_hi, p.zc + half * p.w);
+        }
+        let extent = |lo: Option<T>, hi: Option<T>| match (lo, hi) {
+            (Some(l), Some(h)) => h - l,
+            _ => zero,
+        };
+        areas.push(SliceSection { area, extent_y: extent(y_lo, y_hi), extent_z: extent(z_lo, z_hi) });
         let (mut i_y, mut i_z) = (zero, zero);
         if bending && positive_area {
             let (ybar, zbar) = (first_y / area, first_z / area);
@@ -283,11 +322,69 @@ fn series<T: Scalar, const K: usize>(
 
     let youngs = T::constant(youngs);
     let empty = faces.first().map_or(0.0, |f| f.value());
-    std::array::from_fn(|k| match failed[k] {
+    let k = std::array::from_fn(|k| match failed[k] {
         Some(e) => Err(e),
         None if !any_slice => Err(SliceError { x0: empty, x1: empty, area: 0.0 }),
         None => Ok(youngs / compliance[k]),
-    })
+    });
+    (k, areas)
+}
+
+/// The extra compliance, times E (1/m), of the junctions between consecutive slices
+/// `sections` (in order along x): where a small section `s` feeds into a larger one of area
+/// `A_l`,
+///
+/// `C_s · (1 − √(A_s/A_l))`, with `C_s = (1 − ν²) / (L (0.73 + 1.54 χ^0.75))`,
+///
+/// `C_s` the compliance (times E) of a rigid flat punch of the small section's footprint on an
+/// elastic half-space: `L` half the longer side of its footprint, `χ = A_s / (4 L²)` (Gazetas'
+/// fit for rectangles, within a few per cent of the exact values; for a circle of radius a it
+/// is Boussinesq's `(1 − ν²) / (2a)`). The large section cannot take up the load at once over
+/// its whole area, so the material near the junction deforms more than the slice sum says. The
+/// second factor makes the term vanish smoothly for a step that is no step (`A_s = A_l`) and
+/// tend to the half-space value for a small section feeding a much larger one; it keeps the
+/// stiffness differentiable for the solver.
+pub fn junction_compliance<T: Scalar>(sections: &[SliceSection<T>], poisson: f64) -> T {
+    let one = T::constant(1.0);
+    let mut c = T::constant(0.0);
+    for pair in sections.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        if !(a.area.value() > 0.0 && b.area.value() > 0.0) {
+            continue;
+        }
+        let (small, large) = if a.area.value() <= b.area.value() { (a, b) } else { (b, a) };
+        let long = if small.extent_y.value() >= small.extent_z.value() { small.extent_y } else { small.extent_z };
+        if long.value() <= 0.0 {
+            continue;
+        }
+        let half = T::constant(0.5) * long;
+        let chi = small.area / (T::constant(4.0) * half * half);
+        let shape = T::constant(0.73) + T::constant(1.54) * chi.powf(T::constant(0.75));
+        let punch = T::constant(1.0 - poisson * poisson) / (half * shape);
+        c = c + punch * (one - (small.area / large.area).sqrt());
+    }
+    c
+}
+
+/// Axial stiffness (N/m) of the non-foot prisms by `model`: [`StiffnessModel::Series`] is
+/// [`axial_stiffness`] (the paper's springs in series); [`StiffnessModel::SeriesJunction`]
+/// adds [`junction_compliance`] at every step of the section,
+/// `1/k = Σ l_i / (E A_i) + Σ_junctions C_s (1 − √(A_s/A_l)) / E`.
+pub fn axial_stiffness_model<T: Scalar>(
+    prisms: &[PrismValues<T>],
+    youngs: f64,
+    poisson: f64,
+    model: StiffnessModel,
+) -> Result<T, SliceError> {
+    let ([k], areas) = series_with_areas(prisms, youngs, [Section::Axial]);
+    match model {
+        StiffnessModel::Series => k,
+        StiffnessModel::SeriesJunction => {
+            let k = k?;
+            let extra = junction_compliance(&areas, poisson) / T::constant(youngs);
+            Ok(T::constant(1.0) / (T::constant(1.0) / k + extra))
+        }
+    }
 }
 
 /// Every closed-form quantity of a segment at one design point.
@@ -817,6 +914,53 @@ mod tests {
         assert!(axial_stiffness::<f64>(&[], E).is_err());
     }
 
+    #[test]
+    fn the_junction_model_adds_a_punch_per_step() {
+        // a 2 × 2 × 10 mm bar between two 20 × 20 × 10 mm blocks: two junctions of a square
+        // 2 × 2 mm punch (L = 1 mm, χ = 1) into a 400 mm² section
+        let a = mm(1.0, [20.0, 20.0, 10.0], [-10.0, 0.0, 0.0]);
+        let b = mm(1.0, [2.0, 2.0, 10.0], [0.0, 0.0, 0.0]);
+        let c = mm(1.0, [20.0, 20.0, 10.0], [10.0, 0.0, 0.0]);
+        let nu: f64 = 0.49;
+        let series = 10.0 / 400.0 + 10.0 / 4.0 + 10.0 / 400.0; // mm⁻¹
+        let punch = (1.0 - nu * nu) / (1.0 * (0.73 + 1.54)) * (1.0 - (4.0f64 / 400.0).sqrt());
+        let k = axial_stiffness_model(&[a, b, c], E, nu, StiffnessModel::SeriesJunction).unwrap();
+        assert_close(k, E * MM / (series + 2.0 * punch), 1e-12);
+        let plain = axial_stiffness_model(&[a, b, c], E, nu, StiffnessModel::Series).unwrap();
+        assert_eq!(plain, axial_stiffness(&[a, b, c], E).unwrap());
+        // a circle's punch is Boussinesq's (1 − ν²)/(2a): Gazetas' fit is within 1 % of it for
+        // the square of the same area, and a slender 1 × 4 punch is stiffer than a square
+        let square = (1.0 - nu * nu) / (1.0 * 2.27);
+        let circle = (1.0 - nu * nu) / (2.0 * (4.0 / std::f64::consts::PI).sqrt());
+        assert_close(square, circle, 1e-2);
+        let slender = [
+            SliceSection { area: 4.0, extent_y: 1.0, extent_z: 4.0 },
+            SliceSection { area: 1e12, extent_y: 1e6, extent_z: 1e6 },
+        ];
+        let c_slender = junction_compliance(&slender, nu);
+        assert!(c_slender < square && c_slender > 0.8 * square, "{c_slender} vs {square}");
+        // no step, no junction; the order along x does not matter
+        let d = mm(1.0, [2.0, 2.0, 10.0], [10.0, 0.0, 0.0]);
+        let k_uniform = axial_stiffness_model(&[b, d], E, nu, StiffnessModel::SeriesJunction).unwrap();
+        assert_close(k_uniform, axial_stiffness(&[b, d], E).unwrap(), 1e-14);
+        let k_rev = axial_stiffness_model(&[c, b, a], E, nu, StiffnessModel::SeriesJunction).unwrap();
+        assert_close(k_rev, k, 1e-14);
+        // a gap is still a gap
+        assert!(axial_stiffness_model(&[a, c], E, nu, StiffnessModel::SeriesJunction).is_err());
+        let gap = mm(1.0, [2.0, 2.0, 10.0], [30.0, 0.0, 0.0]);
+        assert!(axial_stiffness_model(&[a, gap], E, nu, StiffnessModel::SeriesJunction).is_err());
+    }
+
+    #[test]
+    fn stiffness_models_have_names() {
+        for m in StiffnessModel::ALL {
+            assert_eq!(StiffnessModel::from_name(m.name()), Some(m));
+        }
+        assert_eq!(StiffnessModel::from_name("series + junction"), Some(StiffnessModel::SeriesJunction));
+        assert_eq!(StiffnessModel::from_name("junction"), None);
+        assert_eq!(StiffnessModel::default(), StiffnessModel::SeriesJunction);
+    }
+
     // ---- exact gradients ----
 
     #[test]
@@ -859,6 +1003,9 @@ mod tests {
             "k_bend_y" => q.k_bend_y.unwrap(),
             "k_bend_z" => q.k_bend_z.unwrap(),
             "axial_stiffness" => axial_stiffness(prisms, E).unwrap(),
+            "axial_stiffness_junction" => {
+                axial_stiffness_model(prisms, E, 0.49, StiffnessModel::SeriesJunction).unwrap()
+            }
             "mass_properties.Izz" => mass_properties(prisms, RHO).inertia[2][2],
             _ => unreachable!("{name}"),
         }
@@ -879,6 +1026,7 @@ mod tests {
             "k_bend_y",
             "k_bend_z",
             "axial_stiffness",
+            "axial_stiffness_junction",
             "mass_properties.Izz",
         ];
         for name in names {

@@ -6,8 +6,8 @@ use std::collections::HashMap;
 use super::{Checker, State, Typed, MAX_DEFINITION_DEPTH};
 use crate::diagnostic::{did_you_mean, Error, ErrorKind, Span};
 use crate::model::{
-    self, ConstraintKind, Dim, Expr, Mirror, Quantity, Relation, Symmetry, Tolerance, Variable, WallSide,
-    DEFAULT_TOLERANCE,
+    self, ConstraintKind, Dim, Expr, Mirror, Quantity, Relation, StiffnessModel, Symmetry, Tolerance, Variable,
+    WallSide, DEFAULT_TOLERANCE,
 };
 use crate::syntax::ast;
 
@@ -87,6 +87,7 @@ impl<'a> Checker<'a> {
         let errors_before = self.error_count();
         let mut material = None;
         let mut length = None;
+        let mut stiffness = None;
         let mut symmetry = Symmetry::default();
         let mut lets = Vec::new();
         let mut let_index: HashMap<&'a str, usize> = HashMap::new();
@@ -111,11 +112,12 @@ impl<'a> Checker<'a> {
                     match key {
                         "material" => material = Some(set),
                         "length" => length = Some(&set.value),
+                        "stiffness_model" => stiffness = Some(set),
                         _ => {
                             let mut e =
                                 Error::new(ErrorKind::Name, set.key.span, format!("a segment has no setting `{key}`"))
                                     .label("unknown setting");
-                            e = match did_you_mean(key, ["material", "length"]) {
+                            e = match did_you_mean(key, ["material", "length", "stiffness_model"]) {
                                 Some(m) => e.hint(format!("did you mean `{m}`?")),
                                 None => e.hint(
                                     "a segment has `material = NAME;` and `length = ...;`; values of its own are `let NAME = ...;`",
@@ -165,6 +167,10 @@ impl<'a> Checker<'a> {
         }
 
         let material = material.and_then(|set| self.segment_material(set));
+        let stiffness_model = match stiffness {
+            Some(set) => self.stiffness_model(set),
+            None => Some(StiffnessModel::default()),
+        };
         if !settings_seen.contains_key("material") {
             self.err(
                 Error::new(ErrorKind::Name, s.name.span, format!("segment `{}` has no material", s.name.name))
@@ -287,6 +293,7 @@ impl<'a> Checker<'a> {
             material: material?,
             length: length_value?,
             symmetry,
+            stiffness_model: stiffness_model?,
             variables,
             prisms,
             constraints,
@@ -499,6 +506,44 @@ impl<'a> Checker<'a> {
             e = e.hint(format!("did you mean `{m}`?"));
         }
         self.err(e);
+    }
+
+    /// `stiffness_model = series;` or `= series + junction;` (which parses as a sum of names).
+    fn stiffness_model(&mut self, set: &ast::Setting) -> Option<StiffnessModel> {
+        fn words(e: &ast::Expr, out: &mut String) -> bool {
+            match &e.kind {
+                ast::ExprKind::Path(parts) if parts.len() == 1 => {
+                    out.push_str(&parts[0].name);
+                    true
+                }
+                ast::ExprKind::Binary(ast::BinOp::Add, a, b) => {
+                    let ok = words(a, out);
+                    out.push('+');
+                    ok && words(b, out)
+                }
+                _ => false,
+            }
+        }
+        let mut name = String::new();
+        let is_name = words(&set.value, &mut name);
+        if let Some(m) = StiffnessModel::from_name(&name).filter(|_| is_name) {
+            return Some(m);
+        }
+        let models: Vec<&str> = StiffnessModel::ALL.iter().map(|m| m.name()).collect();
+        let mut e = Error::new(ErrorKind::Name, set.value.span, "unknown stiffness model").label(if is_name {
+            "not a stiffness model"
+        } else {
+            "expected the name of a stiffness model"
+        });
+        if let Some(m) = did_you_mean(&name, models.iter().copied()).filter(|_| is_name) {
+            e = e.hint(format!("did you mean `{}`?", m.replace('+', " + ")));
+        }
+        e = e.hint(
+            "`series` is the paper's springs in series; `series + junction` (the default) adds the compliance \
+             where a small section feeds a large one",
+        );
+        self.err(e);
+        None
     }
 
     fn segment_material(&mut self, set: &ast::Setting) -> Option<model::Material> {

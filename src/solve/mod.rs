@@ -318,8 +318,12 @@ pub enum ActiveRow {
     },
 }
 
-/// Evaluate every closed-form quantity at model point `x`.
+/// Evaluate every closed-form quantity at model point `x`, `k_axial` by the segment's
+/// stiffness model.
 pub fn evaluate(segment: &Segment, x: &[f64]) -> Quantities<f64> {
     let prisms = segment.prism_values(x);
-    physics::quantities(&prisms, segment.material.density, segment.material.youngs_modulus)
+    let m = &segment.material;
+    let mut q = physics::quantities(&prisms, m.density, m.youngs_modulus);
+    q.k_axial = physics::axial_stiffness_model(&prisms, m.youngs_modulus, m.poisson, segment.stiffness_model);
+    q
 }

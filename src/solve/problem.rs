@@ -250,7 +250,12 @@ impl<'a> Problem<'a> {
     fn target_values<T: Scalar>(&self, x: &[T]) -> Option<Vec<T>> {
         let prisms = self.segment.prism_values(x);
         let mp = physics::mass_properties(&prisms, self.density);
-        let axial = if self.needs_axial { physics::axial_stiffness(&prisms, self.youngs).ok() } else { None };
+        let axial = if self.needs_axial {
+            let m = &self.segment.material;
+            physics::axial_stiffness_model(&prisms, self.youngs, m.poisson, self.segment.stiffness_model).ok()
+        } else {
+            None
+        };
         let bend_y =
             if self.needs_bend[0] { physics::bending_stiffness(&prisms, self.youngs, BendAxis::Y).ok() } else { None };
         let bend_z =

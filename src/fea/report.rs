@@ -1,0 +1,305 @@
+//! The `fea` entry of a segment in report.json, and the FEA table `verify` and `compile --fea`
+//! print: k_FEA beside both closed forms and the target, with the mesh levels.
+
+use std::fmt::Write;
+
+use serde::Serialize;
+
+use super::{FeaResult, LevelResult, Solid};
+use crate::emit::report::SegmentReport;
+use crate::model::{Quantity, Segment, StiffnessModel};
+use crate::physics::{self, BendAxis};
+
+/// How the FEA was set up, in words (the same for every segment).
+pub const METHOD: &str = "solid = union of the + prisms minus the - prisms (OpenCASCADE); second-order tetrahedra \
+    C3D10 (gmsh Delaunay, straight edges), refined around thin prisms; linear elasticity (CalculiX, SPOOLES)";
+pub const BOUNDARY_CONDITIONS: &str = "u_x = 0 on the x_min face and u_x = delta on the x_max face, both faces free \
+    in y and z (held to planes, as in the paper's FEA), plus 3 dofs against rigid-body motion; k_axial = sum RF_x / delta";
+pub const BENDING: &str = "x_max face turned by theta about a line parallel to z (k_bend_z) or y (k_bend_y), \
+    u_x = theta (y - y0) resp. theta (z - z0), x_min face held at u_x = 0; the moment per radian condensed to zero \
+    net axial force, k = K_tt - K_td^2 / K_dd (rotation about the neutral axis)";
+
+/// One mesh level in the report (times only with `--timings`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LevelReport {
+    #[serde(flatten)]
+    pub level: LevelResult,
+    pub mesh_seconds: Option<f64>,
+    pub solve_seconds: Option<f64>,
+}
+
+/// The closed forms of the same design.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ClosedForms {
+    /// The paper's springs in series, N/m.
+    pub series: Option<f64>,
+    /// Springs in series plus the junction compliance, N/m.
+    #[serde(rename = "series+junction")]
+    pub series_junction: Option<f64>,
+    pub k_bend_y: Option<f64>,
+    pub k_bend_z: Option<f64>,
+}
+
+/// One step of `--fea-loop`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LoopStep {
+    pub iteration: usize,
+    /// The k_axial target the closed form was solved for, N/m.
+    pub solved_for: f64,
+    /// The closed form at the solved design, N/m.
+    pub k_model: f64,
+    /// The FEA at the solved design, N/m, and its mesh level.
+    pub k_fea: f64,
+    pub level: u32,
+    /// k_fea / k_model: the correction of the next step.
+    pub c: f64,
+    /// (k_fea − target) / target.
+    pub rel_error: f64,
+    /// The largest relative error of the other targets (exact closed forms).
+    pub others_max_rel_error: f64,
+}
+
+/// The outcome of `--fea-loop`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LoopReport {
+    pub target: f64,
+    pub tolerance: f64,
+    pub converged: bool,
+    pub iterations: Vec<LoopStep>,
+    pub account: String,
+}
+
+/// The `fea` entry of a segment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct FeaReport {
+    pub solid: Solid,
+    pub tools: String,
+    pub method: &'static str,
+    pub boundary_conditions: &'static str,
+    pub youngs_modulus: f64,
+    pub poisson: f64,
+    /// k_axial by FEA at the finest level solved, N/m.
+    pub k_axial: f64,
+    /// The mesh level of `k_axial`.
+    pub level: u32,
+    pub k_axial_target: Option<f64>,
+    /// (k_FEA − target) / target.
+    pub target_rel_error: Option<f64>,
+    /// The segment's stiffness model, and k_FEA over its closed form.
+    pub stiffness_model: StiffnessModel,
+    pub ratio: Option<f64>,
+    pub closed_form: ClosedForms,
+    /// k_FEA / closed form, each model.
+    pub ratio_series: Option<f64>,
+    #[serde(rename = "ratio_series+junction")]
+    pub ratio_series_junction: Option<f64>,
+    /// How bending was loaded, when it was solved.
+    pub bending: Option<&'static str>,
+    pub k_bend_y: Option<f64>,
+    pub k_bend_z: Option<f64>,
+    pub converged: bool,
+    pub change: Option<f64>,
+    pub stop: String,
+    pub levels: Vec<LevelReport>,
+    /// The final level's files, relative to OUTDIR: open the .geo in gmsh, the .frd in cgx.
+    pub files: Vec<String>,
+    /// Wall-clock seconds of all levels, with `--timings`.
+    pub seconds: Option<f64>,
+    #[serde(rename = "loop", skip_serializing_if = "Option::is_none")]
+    pub fea_loop: Option<LoopReport>,
+}
+
+fn ratio(a: f64, b: Option<f64>) -> Option<f64> {
+    b.filter(|b| *b > 0.0).map(|b| a / b)
+}
+
+/// The `fea` entry of segment `seg` at design `x` from its FEA `result`; `files_prefix` is
+/// the folder of its files relative to OUTDIR.
+pub fn fea_report(
+    seg: &Segment,
+    x: &[f64],
+    target: Option<f64>,
+    result: &FeaResult,
+    solid: Solid,
+    tools: &str,
+    files_prefix: &str,
+    timings: bool,
+) -> FeaReport {
+    let prisms = seg.prism_values(x);
+    let m = &seg.material;
+    let k_of = |model| physics::axial_stiffness_model(&prisms, m.youngs_modulus, m.poisson, model).ok();
+    let closed_form = ClosedForms {
+        series: k_of(StiffnessModel::Series),
+        series_junction: k_of(StiffnessModel::SeriesJunction),
+        k_bend_y: physics::bending_stiffness(&prisms, m.youngs_modulus, BendAxis::Y).ok(),
+        k_bend_z: physics::bending_stiffness(&prisms, m.youngs_modulus, BendAxis::Z).ok(),
+    };
+    let last = result.last();
+    let k = last.k_axial;
+    FeaReport {
+        solid,
+        tools: tools.to_string(),
+        method: METHOD,
+        boundary_conditions: BOUNDARY_CONDITIONS,
+        youngs_modulus: m.youngs_modulus,
+        poisson: m.poisson,
+        k_axial: k,
+        level: last.level,
+        k_axial_target: target,
+        target_rel_error: target.filter(|t| *t != 0.0).map(|t| (k - t) / t),
+        stiffness_model: seg.stiffness_model,
+        ratio: ratio(k, k_of(seg.stiffness_model)),
+        closed_form,
+        ratio_series: ratio(k, closed_form.series),
+        ratio_series_junction: ratio(k, closed_form.series_junction),
+        bending: last.k_bend_y.is_some().then_some(BENDING),
+        k_bend_y: last.k_bend_y,
+        k_bend_z: last.k_bend_z,
+        converged: result.converged,
+        change: result.change,
+        stop: result.stop.clone(),
+        levels: result
+            .levels
+            .iter()
+            .map(|l| LevelReport {
+                level: l.clone(),
+                mesh_seconds: timings.then_some(l.mesh_seconds),
+                solve_seconds: timings.then_some(l.solve_seconds),
+            })
+            .collect(),
+        files: result.files.iter().map(|f| format!("{files_prefix}/{f}")).collect(),
+        seconds: timings.then(|| result.seconds()),
+        fea_loop: None,
+    }
+}
+
+/// The k_axial target of a segment report, if it has one.
+pub fn k_target(s: &SegmentReport) -> Option<f64> {
+    s.targets.0.iter().find(|(n, _)| n == Quantity::KAxial.name()).map(|(_, t)| t.target)
+}
+
+fn n(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".into(), |v| format!("{v:.digits$}"))
+}
+
+/// The FEA table of every segment that has an `fea` entry.
+pub fn table(segments: &[SegmentReport]) -> String {
+    let mut out = String::new();
+    for s in segments {
+        let Some(f) = &s.fea else { continue };
+        let _ = writeln!(
+            out,
+            "FEA of {} ({} solid; {}; E {} MPa, nu {})",
+            s.name,
+            if f.solid == Solid::Body { "body" } else { "whole" },
+            f.tools,
+            f.youngs_modulus * 1e-6,
+            f.poisson
+        );
+        let target = match (f.k_axial_target, f.target_rel_error) {
+            (Some(t), Some(e)) => format!("; target {t:.3} N/m ({:+.2} %)", 100.0 * e),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            out,
+            "  k_axial FEA {:.3} N/m at mesh level {} ({}){target}",
+            f.k_axial,
+            f.level,
+            match f.change {
+                Some(c) if f.converged => format!("converged: {:.2} % change", 100.0 * c),
+                Some(c) => format!("NOT converged: {:.2} % change; {}", 100.0 * c, f.stop),
+                None => format!("one level; {}", f.stop),
+            }
+        );
+        for model in StiffnessModel::ALL {
+            let (k, r) = match model {
+                StiffnessModel::Series => (f.closed_form.series, f.ratio_series),
+                StiffnessModel::SeriesJunction => (f.closed_form.series_junction, f.ratio_series_junction),
+            };
+            let _ = writeln!(
+                out,
+                "  closed form {:<16} {:>10} N/m   k_FEA / k = {}{}",
+                model.name(),
+                n(k, 3),
+                n(r, 4),
+                if model == f.stiffness_model { "   (the segment's model)" } else { "" }
+            );
+        }
+        if f.k_bend_y.is_some() {
+            let _ = writeln!(
+                out,
+                "  bending FEA: k_bend_y {} N m (closed form {}), k_bend_z {} N m (closed form {})",
+                f.k_bend_y.map_or("-".into(), |v| format!("{v:.4e}")),
+                f.closed_form.k_bend_y.map_or("-".into(), |v| format!("{v:.4e}")),
+                f.k_bend_z.map_or("-".into(), |v| format!("{v:.4e}")),
+                f.closed_form.k_bend_z.map_or("-".into(), |v| format!("{v:.4e}")),
+            );
+        }
+        let timed = f.levels.iter().any(|l| l.solve_seconds.is_some());
+        let _ = writeln!(
+            out,
+            "  {:>5} {:>6} {:>6} {:>9} {:>9} {:>8} {:>9} {:>12}{}",
+            "level",
+            "n_thin",
+            "n_wall",
+            "h mm",
+            "h_min mm",
+            "nodes",
+            "elements",
+            "k_axial N/m",
+            if timed { "   mesh s  solve s" } else { "" }
+        );
+        for l in &f.levels {
+            let v = &l.level;
+            let time = match (l.mesh_seconds, l.solve_seconds) {
+                (Some(m), Some(s)) => format!(" {m:>8.1} {s:>8.1}"),
+                _ => String::new(),
+            };
+            let _ = writeln!(
+                out,
+                "  {:>5} {:>6} {:>6.2} {:>9.3} {:>9.3} {:>8} {:>9} {:>12.3}{time}",
+                v.level,
+                v.n_thin,
+                v.n_wall,
+                v.element_size * 1e3,
+                v.h_min * 1e3,
+                v.nodes,
+                v.elements,
+                v.k_axial
+            );
+        }
+        if let Some(lp) = &f.fea_loop {
+            let _ = writeln!(
+                out,
+                "  FEA loop ({}): target {:.3} N/m within {} %",
+                if lp.converged { "converged" } else { "NOT converged" },
+                lp.target,
+                100.0 * lp.tolerance
+            );
+            let _ = writeln!(
+                out,
+                "  {:>4} {:>14} {:>12} {:>12} {:>5} {:>8} {:>9} {:>12}",
+                "iter", "solved for N/m", "k_model N/m", "k_FEA N/m", "level", "c", "error", "others max"
+            );
+            for st in &lp.iterations {
+                let _ = writeln!(
+                    out,
+                    "  {:>4} {:>14.3} {:>12.3} {:>12.3} {:>5} {:>8.4} {:>8.3} % {:>10.2e} %",
+                    st.iteration,
+                    st.solved_for,
+                    st.k_model,
+                    st.k_fea,
+                    st.level,
+                    st.c,
+                    100.0 * st.rel_error,
+                    100.0 * st.others_max_rel_error
+                );
+            }
+            let _ = writeln!(out, "  {}", lp.account);
+        }
+        if let Some(file) = f.files.iter().find(|p| p.ends_with(".frd")) {
+            let _ = writeln!(out, "  files: {} (and .geo, .inp, .dat beside it)", file);
+        }
+    }
+    out
+}
