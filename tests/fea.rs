@@ -63,3 +63,188 @@ fn patch_test_a_box_with_sliding_ends_gives_ea_over_l() {
         let _ = std::fs::remove_dir_all(&dir);
     }
 }
+
+/// A small segment made for the series test: a 12 × 8 × 8 mm block with a 2 × 2 × 2 mm
+/// hitch centred on each end face, 16 mm long in all.
+fn hitch_block() -> Job {
+    use softbot::fea::geo::SolidBox;
+    let b = |name: &str, lo: [f64; 3], hi: [f64; 3]| SolidBox { name: name.into(), sign: 1.0, lo, hi, parent: None };
+    Job {
+        name: "block".into(),
+        boxes: vec![
+            b("block", [-6.0, 0.0, -4.0], [6.0, 8.0, 4.0]),
+            b("hitch", [6.0, 3.0, -1.0], [8.0, 5.0, 1.0]),
+            b("hitch[-x]", [-8.0, 3.0, -1.0], [-6.0, 5.0, 1.0]),
+        ],
+        youngs: 0.15e6,
+        poisson: 0.49,
+    }
+}
+
+#[test]
+fn segments_in_series_give_k_over_n() {
+    // The paper's Eq. 2 (Fig. 8): N segments joined end to end, hitch to hitch, are N springs
+    // in series, k_N = k_1 / N; the FEA agrees to within its mesh accuracy.
+    let Some(tools) = tools() else { return };
+    let one = hitch_block();
+    let o = options(1, 1);
+    let dir = scratch("series");
+    let k1 = fea::analyse(&one, &tools, &o, 2, &dir.join("1"), &|_| {}).unwrap().k_axial();
+    for n in [2usize, 4] {
+        let chain = one.chain(n, 16e-3);
+        assert_eq!(chain.boxes.len(), 3 * n);
+        let kn = fea::analyse(&chain, &tools, &o, 2, &dir.join(n.to_string()), &|_| {}).unwrap().k_axial();
+        let ratio = kn / (k1 / n as f64);
+        eprintln!("N = {n}: k_N = {kn} N/m, k_1/N = {}, ratio {ratio}", k1 / n as f64);
+        assert!((ratio - 1.0).abs() < 0.01, "k_N / (k_1/N) = {ratio}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn mesh_refinement_converges_and_the_junction_model_is_closer_than_the_series_model() {
+    let Some(tools) = tools() else { return };
+    let job = hitch_block();
+    let dir = scratch("converge");
+    let mut o = options(1, 2);
+    o.tolerance = 1e-9; // solve both levels
+    let r = fea::analyse(&job, &tools, &o, 2, &dir, &|_| {}).unwrap();
+    for l in &r.levels {
+        eprintln!("level {}: {} nodes, h_min {:.3} mm, k {} N/m", l.level, l.nodes, l.h_min * 1e3, l.k_axial);
+    }
+    assert_eq!(r.levels.len(), 2);
+    assert!(!r.converged && r.change.is_some_and(|c| c < 0.03), "{:?}", r.change);
+    // A displacement FEM is too stiff on a coarse mesh: k falls as the mesh is refined.
+    assert!(r.levels.windows(2).all(|w| w[1].k_axial <= w[0].k_axial * 1.001), "{:?}", r.levels);
+    assert!(r.levels.windows(2).all(|w| w[1].nodes > w[0].nodes));
+    // Closed forms of the same solid (mm⁻¹ / E): block 12/64, hitches 2 × 2/4.
+    let e = 0.15e6 * 1e-3;
+    let series = e / (12.0 / 64.0 + 2.0 * 2.0 / 4.0);
+    let (nu, chi): (f64, f64) = (0.49, 1.0);
+    let punch = (1.0 - nu * nu) / (1.0 * (0.73 + 1.54 * chi.powf(0.75))) * (1.0 - (4.0f64 / 64.0).sqrt());
+    let junction = e / (12.0 / 64.0 + 2.0 * 2.0 / 4.0 + 2.0 * punch);
+    let k = r.k_axial();
+    eprintln!("k_FEA {k}, series {series} ({}), series+junction {junction} ({})", k / series, k / junction);
+    assert!(k < series * 0.9, "the series model is too stiff: {k} vs {series}");
+    assert!((k / junction - 1.0).abs() < (k / series - 1.0).abs());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn softbot(args: &[&str]) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_softbot"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn verify_writes_an_fea_entry_and_the_files() {
+    if tools().is_none() {
+        return;
+    }
+    let dir = scratch("verify");
+    let d = dir.display().to_string();
+    let out = softbot(&["verify", "specs/flexible_hitch.softbot", "--starts", "4", "--fea-max-level", "1", "-o", &d]);
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(0), "{stdout}\n{stderr}");
+    assert!(stdout.contains("FEA of hitch_segment") && stdout.contains("closed form series+junction"), "{stdout}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    let f = &report["segments"][0]["fea"];
+    let k = f["k_axial"].as_f64().unwrap();
+    let series = f["closed_form"]["series"].as_f64().unwrap();
+    let junction = f["closed_form"]["series+junction"].as_f64().unwrap();
+    eprintln!("k_FEA {k}, series {series}, series+junction {junction}");
+    assert!((junction - 152.0).abs() < 0.1, "solved with the default model: {junction}");
+    assert!(k / series < 0.8, "the paper's series form is far too stiff: {}", k / series);
+    assert!((k / junction - 1.0).abs() < 0.1, "the junction model is within 10 %: {}", k / junction);
+    assert_eq!(f["levels"][0]["level"], 1);
+    assert!(f["levels"][0]["nodes"].as_u64().unwrap() > 1000);
+    assert!(f["levels"][0]["solve_seconds"].is_null(), "times only with --timings");
+    for file in f["files"].as_array().unwrap() {
+        assert!(dir.join(file.as_str().unwrap()).is_file(), "{file}");
+    }
+    for ext in ["geo", "inp", "frd", "dat"] {
+        assert!(dir.join(format!("fea/hitch_segment/hitch_segment.{ext}")).is_file(), "{ext}");
+    }
+    let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).map(|e| e.file_name()).collect();
+    assert_eq!(leftovers.len(), 2, "only report.json and fea/: {leftovers:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn fea_loop_matches_the_fea_stiffness_within_two_percent() {
+    if tools().is_none() {
+        return;
+    }
+    let dir = scratch("loop");
+    let d = dir.display().to_string();
+    let args =
+        ["compile", "specs/flexible_hitch.softbot", "--fea-loop", "--starts", "4", "--fea-max-level", "1", "-o", &d];
+    let out = softbot(&args);
+    let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert_eq!(out.status.code(), Some(0), "{stdout}\n{stderr}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    let s = &report["segments"][0];
+    let lp = &s["fea"]["loop"];
+    assert_eq!(lp["converged"], true, "{lp}");
+    let steps = lp["iterations"].as_array().unwrap();
+    let last = steps.last().unwrap();
+    let k = last["k_fea"].as_f64().unwrap();
+    eprintln!("{} iterations, k_FEA {k}", steps.len());
+    assert!((k - 152.0).abs() <= 0.02 * 152.0, "k_FEA {k}");
+    assert_eq!(s["targets"]["k_axial"]["achieved"].as_f64(), Some(k));
+    for q in ["mass", "com_y", "Ixx", "Iyy", "Izz"] {
+        let e = s["targets"][q]["rel_error"].as_f64().unwrap();
+        assert!(e <= 1e-4, "{q} off by {e}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn ctrl_c_stops_the_tools_and_leaves_no_files() {
+    if tools().is_none() {
+        return;
+    }
+    let dir = scratch("interrupt");
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_softbot"))
+        .args(["verify", "specs/flexible_hitch.softbot", "--starts", "1", "--fea-min-level", "3", "-o"])
+        .arg(&dir)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Wait until ccx is running in the staging folder (its log exists), then press Ctrl-C.
+    let found = (0..1200).any(|_| {
+        std::thread::sleep(std::time::Duration::from_millis(100));
+        std::fs::read_dir(&dir)
+            .ok()
+            .into_iter()
+            .flatten()
+            .filter_map(|e| e.ok())
+            .any(|e| e.path().join("hitch_segment/.level3/ccx.log").exists())
+    });
+    assert!(found, "ccx never started");
+    unsafe { libc::kill(child.id() as libc::pid_t, libc::SIGINT) };
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
+    // No partial files, and no process left working in them.
+    let left: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).map(|e| e.file_name()).collect();
+    assert!(left.is_empty(), "left behind: {left:?}");
+    let dir_s = dir.display().to_string();
+    for p in std::fs::read_dir("/proc").unwrap().filter_map(|e| e.ok()) {
+        if let Ok(cwd) = std::fs::read_link(p.path().join("cwd")) {
+            assert!(
+                !cwd.display().to_string().starts_with(&dir_s),
+                "process {:?} still runs in {}",
+                p.file_name(),
+                cwd.display()
+            );
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -150,10 +150,13 @@ pub fn deck(title: &str, mesh: &Mesh, e_mpa: f64, nu: f64, cases: &[Case]) -> Re
     Ok(Deck { text: t, cases: cases.to_vec(), xmax, delta, xmin_nodes: xmin.len() })
 }
 
+/// The node-wise forces of one step: (node, [fx, fy, fz]).
+pub type NodeForces = Vec<(u64, [f64; 3])>;
+
 /// The node-wise forces of each `*NODE PRINT` block of a `.dat`, in order (one per step):
 /// (node, [fx, fy, fz]).
-pub fn parse_dat(text: &str) -> Result<Vec<Vec<(u64, [f64; 3])>>, String> {
-    let mut blocks: Vec<Vec<(u64, [f64; 3])>> = Vec::new();
+pub fn parse_dat(text: &str) -> Result<Vec<NodeForces>, String> {
+    let mut blocks: Vec<NodeForces> = Vec::new();
     let mut in_block = false;
     for (i, line) in text.lines().enumerate() {
         let l = line.trim();
@@ -194,7 +197,7 @@ pub struct Stiffness {
 }
 
 /// Evaluate the stiffnesses of `deck` from the node forces of its steps.
-pub fn stiffness(deck: &Deck, blocks: &[Vec<(u64, [f64; 3])>]) -> Result<Stiffness, String> {
+pub fn stiffness(deck: &Deck, blocks: &[NodeForces]) -> Result<Stiffness, String> {
     if blocks.len() != deck.cases.len() {
         return Err(format!("the .dat has {} force blocks for {} steps", blocks.len(), deck.cases.len()));
     }

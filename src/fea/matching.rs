@@ -19,7 +19,7 @@ use super::{analyse, tools, Job, Options, Staging, Tools};
 use crate::compile::{targets_for, CompileOptions, Compiled};
 use crate::diagnostic::{Error, ErrorKind, Span};
 use crate::emit::report::{segment as segment_report, Report, SegmentReport};
-use crate::model::{Model, Quantity, Segment, Target, Tolerance};
+use crate::model::{Model, Quantity, Segment, Target};
 use crate::solve::{self, Solution, SolveError};
 
 /// Settings of the loop.
@@ -71,17 +71,19 @@ fn resolve(seg: &Segment, targets: &[Target], x: &[f64], options: &solve::Option
     Ok(if full.feasible && (!w.feasible || full.objective < w.objective) { full } else { w })
 }
 
+/// What every segment's loop shares.
+struct Shared<'a> {
+    options: &'a CompileOptions,
+    settings: &'a LoopOptions,
+    tools: &'a Tools,
+    versions: &'a str,
+    staging: &'a Staging,
+    progress: &'a (dyn Fn(&str, &str) + Sync),
+}
+
 /// The loop for one segment. Returns its report and whether the FEA stiffness met its target.
-fn segment_loop(
-    seg: &Segment,
-    targets: &[Target],
-    options: &CompileOptions,
-    settings: &LoopOptions,
-    tools: &Tools,
-    versions: &str,
-    staging: &Staging,
-    progress: &(dyn Fn(&str, &str) + Sync),
-) -> Result<(SegmentReport, bool, Option<f64>), Error> {
+fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<(SegmentReport, bool, Option<f64>), Error> {
+    let Shared { options, settings, tools, versions, staging, progress } = *sh;
     let fail = |m: String| Error::new(ErrorKind::Tool, Span::default(), m);
     let Some(kt) = targets.iter().find(|t| t.quantity == Quantity::KAxial).map(|t| t.value) else {
         return Err(Error::new(
@@ -192,10 +194,10 @@ fn segment_loop(
         step.solved_for
     ));
     let prefix = format!("fea/{}", last.job);
-    let mut f = report::fea_report(seg, &sol.x, Some(kt), &last, fea.solid, versions, &prefix, options.timings);
+    let cx = report::Context { solid: fea.solid, tools: versions, files_prefix: &prefix, timings: options.timings };
+    let mut f = report::fea_report(seg, &sol.x, Some(kt), &last, cx);
     f.fea_loop = Some(LoopReport { target: kt, tolerance, converged, iterations: steps, account });
     s.fea = Some(f);
-    let _ = Tolerance::Relative(tolerance);
     Ok((s, converged, Some(seconds)))
 }
 
@@ -217,9 +219,10 @@ pub fn compile_loop(
     let mut seconds = Vec::new();
     let mut all = true;
     let mut errors = Vec::new();
+    let shared = Shared { options, settings, tools: &tools, versions: &versions, staging: &staging, progress };
     for seg in &model.segments {
         let targets = targets_for(seg, &options.targets);
-        match segment_loop(seg, &targets, options, settings, &tools, &versions, &staging, progress) {
+        match segment_loop(seg, &targets, &shared) {
             Ok((s, met, t)) => {
                 all &= met;
                 segments.push(s);

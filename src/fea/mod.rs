@@ -534,8 +534,8 @@ pub fn verify(
                 let s = &report.segments[i];
                 let x = design_of(s);
                 let prefix = format!("fea/{}", job.name);
-                let f =
-                    report::fea_report(seg, &x, report::k_target(s), &r, options.solid, &versions, &prefix, timings);
+                let cx = report::Context { solid: options.solid, tools: &versions, files_prefix: &prefix, timings };
+                let f = report::fea_report(seg, &x, report::k_target(s), &r, cx);
                 entries.push((i, f));
             }
             Err(e) => errors.push(e),

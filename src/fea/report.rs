@@ -113,18 +113,20 @@ fn ratio(a: f64, b: Option<f64>) -> Option<f64> {
     b.filter(|b| *b > 0.0).map(|b| a / b)
 }
 
-/// The `fea` entry of segment `seg` at design `x` from its FEA `result`; `files_prefix` is
-/// the folder of its files relative to OUTDIR.
-pub fn fea_report(
-    seg: &Segment,
-    x: &[f64],
-    target: Option<f64>,
-    result: &FeaResult,
-    solid: Solid,
-    tools: &str,
-    files_prefix: &str,
-    timings: bool,
-) -> FeaReport {
+/// What an `fea` entry says about how it was made.
+#[derive(Debug, Clone, Copy)]
+pub struct Context<'a> {
+    pub solid: Solid,
+    /// The tools' versions.
+    pub tools: &'a str,
+    /// The folder of the files relative to OUTDIR.
+    pub files_prefix: &'a str,
+    pub timings: bool,
+}
+
+/// The `fea` entry of segment `seg` at design `x` from its FEA `result`.
+pub fn fea_report(seg: &Segment, x: &[f64], target: Option<f64>, result: &FeaResult, cx: Context) -> FeaReport {
+    let Context { solid, tools, files_prefix, timings } = cx;
     let prisms = seg.prism_values(x);
     let m = &seg.material;
     let k_of = |model| physics::axial_stiffness_model(&prisms, m.youngs_modulus, m.poisson, model).ok();
