@@ -188,7 +188,8 @@ pub fn body_prisms(
     (offsets, prisms)
 }
 
-fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::BodyReport> {
+/// The body reports of `model` from its solved segments.
+pub fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::BodyReport> {
     use crate::physics;
     model
         .bodies
@@ -198,7 +199,13 @@ fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::Body
             let solved = &segments[b.segment];
             let (offsets, prisms) = body_prisms(model, b, segments);
             let mp = physics::mass_properties(&prisms, seg.material.density);
-            let k = physics::axial_stiffness(&prisms, seg.material.youngs_modulus).ok();
+            let k = physics::axial_stiffness_model(
+                &prisms,
+                seg.material.youngs_modulus,
+                seg.material.poisson,
+                seg.stiffness_model,
+            )
+            .ok();
             let k_seg = solved.quantities.as_ref().and_then(|q| q.k_axial);
             let mut notes = Vec::new();
             // The segment must span exactly [-length/2, length/2] along x to meet its neighbours.

@@ -64,6 +64,10 @@ pub enum ErrorKind {
     /// A solved design whose solid cannot be built as the closed forms describe it
     /// (overlapping prisms, a void outside its parent, a non-positive dimension).
     Geometry,
+    /// An external tool (gmsh, ccx) is missing or failed.
+    Tool,
+    /// The run was stopped by Ctrl-C.
+    Interrupted,
 }
 
 impl ErrorKind {
@@ -80,6 +84,8 @@ impl ErrorKind {
             ErrorKind::Limit => "softbot::limit",
             ErrorKind::Input => "softbot::input",
             ErrorKind::Geometry => "softbot::geometry",
+            ErrorKind::Tool => "softbot::tool",
+            ErrorKind::Interrupted => "softbot::interrupted",
         }
     }
 }

@@ -8,7 +8,8 @@
 //!   → syntax    text → AST with spans (and the canonical formatter)
 //!   → semantic  names, units, expressions, symmetry, checks → model::Model (SI, plain data)
 //!   → physics   closed-form mass properties, inertia and stiffness
-//!   → solve     lower each segment to a constrained problem and match its targets (SLSQP)
+//!   → solve     lower each segment to a constrained problem and match its targets (Gauss-Newton SQP, SLSQP)
+//!   → fea       verify the stiffness by FEA (gmsh + CalculiX subprocesses), FEA-in-the-loop
 //!   → geometry  watertight meshes of the solved segments and bodies, checked against the physics
 //!   → emit      report.json, the target-vs-achieved table, the check summary; STL, glTF, OpenSCAD, CadQuery
 //! ```
@@ -19,6 +20,7 @@
 pub mod compile;
 pub mod diagnostic;
 pub mod emit;
+pub mod fea;
 pub mod frontend;
 pub mod geometry;
 pub mod model;

@@ -217,6 +217,32 @@ fn eval_prints_the_quantities_at_the_start_point() {
     assert_eq!(out.status.code(), Some(0));
     let s = text(&out.stdout);
     assert!(s.contains("evaluated at the spec's start point"), "{s}");
-    // The reference's golden hitch design: 21.191544 g, k = 158.5956922 N/m.
-    assert!(s.contains("21.1915 g") && s.contains("158.596 N/m"), "{s}");
+    // The reference's golden hitch design: 21.191544 g, y_cm = 27.20687704 mm (its stiffness
+    // differs: the spec's default model adds the junction compliance; see tests/solve.rs).
+    assert!(s.contains("21.1915 g") && s.contains("27.2069 mm"), "{s}");
+}
+
+#[test]
+fn verify_without_the_fea_tools_says_how_to_install_them() {
+    let empty = std::env::temp_dir().join(format!("softbot-no-tools-{}", std::process::id()));
+    std::fs::create_dir_all(&empty).unwrap();
+    let out = empty.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_softbot"))
+        .args(["verify", "specs/simple_pyramidal.softbot", "--starts", "1", "-o"])
+        .arg(&out)
+        .env("PATH", &empty)
+        .env_remove("SOFTBOT_GMSH")
+        .env_remove("SOFTBOT_CCX")
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let e = text(&o.stderr);
+    assert_eq!(o.status.code(), Some(4), "{e}");
+    assert!(e.contains("gmsh is not installed") && e.contains("apt-get install -y gmsh"), "{e}");
+    assert!(e.contains("ccx is not installed") && e.contains("apt-get install -y calculix-ccx"), "{e}");
+    assert!(!out.join("fea").exists() && !out.join("report.json").exists());
+    // Everything that needs no tool still works.
+    let c = softbot(&["check", "specs/simple_pyramidal.softbot"]);
+    assert_eq!(c.status.code(), Some(0));
+    let _ = std::fs::remove_dir_all(&empty);
 }

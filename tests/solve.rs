@@ -4,6 +4,16 @@ use softbot::model::{Model, Quantity};
 use softbot::solve::{self, Options};
 use softbot::{frontend, physics};
 
+/// The spec's model with every segment on the paper's plain springs-in-series stiffness (the
+/// Python reference's model), for comparisons with the reference.
+fn series_model(spec: &str, defines: &[&str]) -> Model {
+    let mut m = model(spec, defines);
+    for s in &mut m.segments {
+        s.stiffness_model = softbot::model::StiffnessModel::Series;
+    }
+    m
+}
+
 fn model(spec: &str, defines: &[&str]) -> Model {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs").join(spec);
     let text = std::fs::read_to_string(path).unwrap();
@@ -58,7 +68,7 @@ fn spec_start_points_reproduce_the_references_golden_values() {
         ),
     ];
     for (spec, want) in golden {
-        let m = model(spec, &["rho=1080kg/m^3", "E=0.15MPa"]);
+        let m = series_model(spec, &["rho=1080kg/m^3", "E=0.15MPa"]);
         let seg = &m.segments[0];
         let q = solve::evaluate(seg, &seg.start());
         let got = [q.mass, q.com[1], q.k_axial.unwrap(), q.inertia[0][0], q.inertia[1][1], q.inertia[2][2]];
@@ -146,7 +156,7 @@ fn target_override_errors_are_diagnosed() {
 #[test]
 fn pyramidal_designs_report_their_best_and_what_limits_them() {
     for spec in ["simple_pyramidal.softbot", "detailed_pyramidal.softbot"] {
-        let m = model(spec, &["rho=1080kg/m^3", "E=0.15MPa"]);
+        let m = series_model(spec, &["rho=1080kg/m^3", "E=0.15MPa"]);
         let opts = softbot::compile::CompileOptions::default();
         let c = softbot::compile::compile(&m, spec, &opts, &mut |_, _, _| {});
         let s = &c.report.segments[0];
@@ -256,8 +266,9 @@ fn a_body_whose_segments_do_not_meet_is_reported() {
 
 #[test]
 fn bending_stiffness_is_a_usable_target() {
-    // The paper left bending to the human designer; here it is a seventh target.
-    let m = model("flexible_hitch.softbot", &[]);
+    // The paper left bending to the human designer; here it is a seventh target (with the
+    // paper's series stiffness; with the junction term these seven are not all reachable).
+    let m = series_model("flexible_hitch.softbot", &[]);
     let seg = &m.segments[0];
     let o = softbot::compile::parse_target("k_bend_z=2e-5N*m").unwrap();
     let targets = softbot::compile::targets_for(seg, &[o]);

@@ -32,8 +32,8 @@ pub struct BodyReport {
     /// kg m² about the body's centre of mass
     pub inertia_tensor: [[f64; 3]; 3],
     pub principal_inertia: [f64; 3],
-    /// N/m, springs in series over the joined body's slices (= k_segment / count when the
-    /// segments meet face to face)
+    /// N/m, the segment's stiffness model over the joined body's slices (= k_segment / count
+    /// when the segments meet face to face)
     pub k_axial: Option<f64>,
     /// N/m, 1 / Σ 1/k_i over the segments (the paper's Eq. 1–2)
     pub k_axial_series_of_segments: Option<f64>,
@@ -165,6 +165,10 @@ pub struct SegmentReport {
     pub solver: Option<SolverReport>,
     /// Plain-language findings: unmet targets and what limits them, broken assumptions.
     pub notes: Vec<String>,
+    /// The finite-element check of the stiffness (`softbot verify`, `compile --fea`,
+    /// `--fea-loop`); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fea: Option<crate::fea::report::FeaReport>,
 }
 
 fn kind_name(k: &ConstraintKind) -> &'static str {
@@ -449,5 +453,6 @@ pub fn segment(
         constraints,
         solver,
         notes,
+        fea: None,
     }
 }
