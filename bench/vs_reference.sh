@@ -16,13 +16,17 @@ fi
 cargo build --release --quiet
 OUT=$(mktemp -d)
 trap 'rm -rf "$OUT"' EXIT
+# The reference uses the paper's plain springs-in-series stiffness: pose softbot the same problem.
+SPEC="$OUT/flexible_hitch_series.softbot"
+sed 's/^\(    length = 2 \* Lga;\)$/\1\n    stiffness_model = series;/' specs/flexible_hitch.softbot > "$SPEC"
+grep -q "stiffness_model = series;" "$SPEC" || { echo "could not set the series model in $SPEC" >&2; exit 1; }
 
 # softbot: best of 3 runs of the whole solve (all starts + the polish of the winner), from
 # report.json's timing, for each of its two methods.
 softbot_run() {
   local best=""
   for _ in 1 2 3; do
-    ./target/release/softbot compile specs/flexible_hitch.softbot -o "$OUT" --timings --starts "$STARTS" \
+    ./target/release/softbot compile "$SPEC" -o "$OUT" --format json --timings --starts "$STARTS" \
         --method "$1" -D rho=1080kg/m^3 -D E=0.15MPa >/dev/null
     local s
     s=$($PY -c "import json;r=json.load(open('$OUT/report.json'))['segments'][0];print(r['solver']['seconds'])")
