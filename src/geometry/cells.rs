@@ -1,12 +1,13 @@
-//! An exact reference for the boolean kernel: the cell decomposition of a union of boxes.
+//! The cell decomposition of a union of boxes, exact for any overlap, touching face or flush
+//! cut.
 //!
 //! The distinct face coordinates on each axis cut space into a grid of cells; each cell is
 //! wholly inside or outside every box, so a cell is material when its centre is in some
-//! positive box of a part and in none of that part's voids. Volume is the sum of the material
-//! cells, surface area the sum of the cell faces between material and not. Both are exact up
-//! to rounding, for any overlap, touching or flush cut; the mesh check compares the kernel's
-//! mesh with them, which catches what a volume cannot: a zero-thickness skin left by a flush
-//! cut, or two touching pieces left unmerged.
+//! positive box of a part and in none of that part's voids. The mesher ([`super::boolean`])
+//! triangulates the faces between material and empty cells. Volume is the sum of the
+//! material cells and surface area the sum of those faces, both exact up to rounding; the
+//! mesh check holds the triangles to them, and the material cells are disjoint boxes, so the
+//! closed forms hold for them exactly (the tests' reference for overlapping prisms).
 
 use super::boolean::{Aabb, Part};
 
@@ -17,9 +18,25 @@ pub struct Measures {
     pub area: f64,
 }
 
-/// Volume and area of `parts` (union over the parts of positives minus voids). Boxes
-/// without volume are ignored.
-pub fn measures(parts: &[Part]) -> Measures {
+/// The grid of face coordinates and which of its cells are material.
+pub(crate) struct Grid {
+    /// The sorted distinct face coordinates on each axis, m.
+    pub axes: [Vec<f64>; 3],
+    /// Cells per axis.
+    pub n: [usize; 3],
+    /// Indexed `(i * n[1] + j) * n[2] + k`.
+    pub solid: Vec<bool>,
+}
+
+impl Grid {
+    /// Whether cell `c` is material; cells outside the grid are not.
+    pub fn at(&self, c: [isize; 3]) -> bool {
+        (0..3).all(|k| c[k] >= 0 && (c[k] as usize) < self.n[k])
+            && self.solid[(c[0] as usize * self.n[1] + c[1] as usize) * self.n[2] + c[2] as usize]
+    }
+}
+
+pub(crate) fn grid(parts: &[Part]) -> Grid {
     let parts: Vec<Part> = parts
         .iter()
         .map(|p| Part {
@@ -36,9 +53,6 @@ pub fn measures(parts: &[Part]) -> Measures {
     }
     let n = [axes[0].len().saturating_sub(1), axes[1].len().saturating_sub(1), axes[2].len().saturating_sub(1)];
     let cells = n[0] * n[1] * n[2];
-    if cells == 0 {
-        return Measures { volume: 0.0, area: 0.0 };
-    }
     let index = |i: usize, j: usize, k: usize| (i * n[1] + j) * n[2] + k;
     let range = |b: &Aabb, k: usize| -> (usize, usize) {
         let find = |v: f64| axes[k].binary_search_by(|c| c.total_cmp(&v)).unwrap_or_else(|i| i);
@@ -85,6 +99,34 @@ pub fn measures(parts: &[Part]) -> Measures {
         }
         cells_of(&mut |c| solid[c] |= in_part[c] == 1);
     }
+    Grid { axes, n, solid }
+}
+
+/// The material cells of `parts` (union over the parts of positives minus voids): disjoint
+/// boxes whose union is the solid, so the closed forms hold for them exactly.
+pub fn material_cells(parts: &[Part]) -> Vec<Aabb> {
+    let Grid { axes, n, solid } = grid(parts);
+    let mut out = Vec::new();
+    for i in 0..n[0] {
+        for j in 0..n[1] {
+            for k in 0..n[2] {
+                if solid[(i * n[1] + j) * n[2] + k] {
+                    out.push(Aabb {
+                        lo: [axes[0][i], axes[1][j], axes[2][k]],
+                        hi: [axes[0][i + 1], axes[1][j + 1], axes[2][k + 1]],
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Volume and area of `parts` (union over the parts of positives minus voids). Boxes
+/// without volume are ignored.
+pub fn measures(parts: &[Part]) -> Measures {
+    let Grid { axes, n, solid } = grid(parts);
+    let index = |i: usize, j: usize, k: usize| (i * n[1] + j) * n[2] + k;
     let size = |k: usize, i: usize| axes[k][i + 1] - axes[k][i];
     let mut volume = 0.0;
     let mut area = 0.0;

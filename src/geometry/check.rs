@@ -12,6 +12,15 @@ use super::mesh::{cross_of, norm, Mesh};
 /// edge squared (a sliver ten orders of magnitude thinner than the geometry's own scale).
 pub const DEGENERATE_RATIO: f64 = 1e-14;
 
+/// Whether a triangle has no area: twice its area at most [`DEGENERATE_RATIO`] of its longest
+/// edge squared.
+pub fn is_degenerate(corners: [[f64; 3]; 3]) -> bool {
+    let [a, b, c] = corners;
+    let longest =
+        [(a, b), (b, c), (c, a)].iter().map(|(p, q)| norm([q[0] - p[0], q[1] - p[1], q[2] - p[2]])).fold(0.0, f64::max);
+    norm(cross_of(corners)) <= DEGENERATE_RATIO * longest * longest
+}
+
 /// What is wrong with a mesh.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Defect {
@@ -75,12 +84,7 @@ pub fn check(mesh: &Mesh) -> Result<Topology, Defect> {
         if tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0] {
             return Err(Defect::Degenerate { triangle: t });
         }
-        let [a, b, c] = mesh.corners(t);
-        let longest = [(a, b), (b, c), (c, a)]
-            .iter()
-            .map(|(p, q)| norm([q[0] - p[0], q[1] - p[1], q[2] - p[2]]))
-            .fold(0.0, f64::max);
-        if norm(cross_of([a, b, c])) <= DEGENERATE_RATIO * longest * longest {
+        if is_degenerate(mesh.corners(t)) {
             return Err(Defect::Degenerate { triangle: t });
         }
     }

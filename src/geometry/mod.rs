@@ -6,16 +6,16 @@
 //! shifted by `(i − (N−1)/2) · length` along x, S spanning `[−length/2, length/2]`.
 //!
 //! * [`mesh`] — the mesh type (plain data, metres);
-//! * [`boolean`] — boxes → mesh with manifold-rust;
+//! * [`boolean`] — boxes → mesh, exactly, on the cell decomposition of [`cells`];
 //! * [`check`] — closed 2-manifold, outward, no degenerate triangle;
-//! * [`mass`] — volume, centroid and inertia tensor from the triangles;
-//! * [`cells`] — the exact cell decomposition the kernel's output is held to.
+//! * [`mass`] — volume, centroid and inertia tensor from the triangles.
 //!
 //! [`build`] checks every mesh before anything is written: it must be a valid closed mesh,
 //! its volume and area must match the cell decomposition, and its mass properties must agree
 //! with the closed forms ([`physics::mass_properties`] at density 1) to [`AGREEMENT`]. The
 //! closed forms assume positive prisms do not overlap and voids stay in their parents; a
-//! design that breaks that fails with a diagnostic naming the prisms.
+//! design that breaks that fails with a diagnostic naming the prisms, and so does a solid that
+//! touches itself only along an edge or at a corner (it has no manifold surface).
 
 pub mod boolean;
 pub mod cells;
@@ -170,10 +170,13 @@ fn segment_solid(seg: &Segment, x: &[f64]) -> Result<Solid, Vec<Error>> {
     }
     let (prisms, parts) = snapped(&values, &[0.0]);
     let closed_form = physics::mass_properties(&prisms, 1.0);
-    let kernel = |e: boolean::KernelFailure| vec![internal(seg.span, &seg.name, &e.to_string())];
-    let mesh = boolean::solid(&parts).map_err(kernel)?;
-    let voids = boolean::union(&parts[0].voids).map_err(kernel)?;
-    let (topology, measured) = verify(&mesh, &parts).map_err(|e| vec![internal(seg.span, &seg.name, &e)])?;
+    let mesh = boolean::solid(&parts);
+    let voids = boolean::union(&parts[0].voids);
+    let names: Vec<&str> = seg.prisms.iter().map(|p| p.name.as_str()).collect();
+    let spans: Vec<Span> = seg.prisms.iter().map(|p| p.span).collect();
+    let what = format!("segment `{}`", seg.name);
+    let (topology, measured) =
+        verify(&mesh, &parts).map_err(|e| vec![e.into_error(&what, seg.span, &prisms, &names, &spans)])?;
     if let Some(what) = disagreement(&measured, &closed_form, &mesh) {
         return Err(overlap_errors(seg, &prisms, &measured, &closed_form, &what));
     }
@@ -203,11 +206,16 @@ fn body_solid(name: &str, span: Span, count: u32, seg: &Segment, x: &[f64]) -> R
     let shifts: Vec<f64> = (0..count).map(|i| copy_shift(i, count, seg.length)).collect();
     let (prisms, parts) = snapped(&values, &shifts);
     let closed_form = physics::mass_properties(&prisms, 1.0);
-    let kernel = |e: boolean::KernelFailure| internal(span, name, &e.to_string());
-    let mesh = boolean::solid(&parts).map_err(kernel)?;
+    let joints: Vec<f64> = (1..count).map(|i| copy_shift(i, count, seg.length) - 0.5 * seg.length).collect();
+    let mesh = boolean::solid_split(&parts, &joints);
     let void_boxes: Vec<Aabb> = parts.iter().flat_map(|p| p.voids.iter().copied()).collect();
-    let voids = boolean::union(&void_boxes).map_err(kernel)?;
-    let (topology, measured) = verify(&mesh, &parts).map_err(|e| internal(span, name, &e))?;
+    let voids = boolean::solid_split(&[Part { positive: void_boxes, voids: Vec::new() }], &joints);
+    let names: Vec<String> =
+        (1..=count).flat_map(|i| seg.prisms.iter().map(move |p| format!("{} of copy {i}", p.name))).collect();
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    let spans: Vec<Span> = (0..count).flat_map(|_| seg.prisms.iter().map(|p| p.span)).collect();
+    let (topology, measured) =
+        verify(&mesh, &parts).map_err(|e| e.into_error(&format!("body `{name}`"), span, &prisms, &names, &spans))?;
     if let Some(what) = disagreement(&measured, &closed_form, &mesh) {
         let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
             (lo.min(v.xc - 0.5 * v.l), hi.max(v.xc + 0.5 * v.l))
@@ -265,25 +273,77 @@ fn copy_index(mesh: &Mesh, t: usize, count: u32, length: f64) -> u32 {
     i.clamp(0.0, f64::from(count - 1)) as u32
 }
 
+/// Why a mesh failed its checks.
+enum Failure {
+    /// The solid touches itself only along an edge or at a corner, near this point (m).
+    Pinched { at: [f64; 3], edge: bool },
+    /// Anything else: a bug.
+    Internal(String),
+}
+
+impl Failure {
+    /// The diagnostic, for the solid of `what` (spanning `span`) made of `prisms` (snapped,
+    /// named `names`, declared at `spans`).
+    fn into_error(self, what: &str, span: Span, prisms: &[PrismValues<f64>], names: &[&str], spans: &[Span]) -> Error {
+        match self {
+            Failure::Internal(e) => internal(span, what, &e),
+            Failure::Pinched { at, edge } => {
+                let near: Vec<usize> = (0..prisms.len())
+                    .filter(|&i| prisms[i].sign > 0.0 && Aabb::of_prism(&prisms[i]).touches(at))
+                    .collect();
+                let list: Vec<String> = near.iter().map(|&i| format!("`{}`", names[i])).collect();
+                let mm = at.map(|c| c * 1e3);
+                let mut e = Error::new(
+                    ErrorKind::Geometry,
+                    near.first().map_or(span, |&i| spans[i]),
+                    format!(
+                        "the solid of {what} touches itself only {} at ({:.4}, {:.4}, {:.4}) mm, where {} meet",
+                        if edge { "along an edge" } else { "at a corner" },
+                        mm[0],
+                        mm[1],
+                        mm[2],
+                        if list.is_empty() { "its prisms".to_string() } else { list.join(", ") }
+                    ),
+                )
+                .label("this prism");
+                for &i in near.iter().skip(1) {
+                    if spans[i] != e.span {
+                        e = e.related(spans[i], "meets it there");
+                    }
+                }
+                e.hint(
+                    "there the surface pinches (two prisms meeting at an edge or a corner, or a wall of zero \
+                     thickness between a void and the outside): no closed manifold mesh exists; make the prisms \
+                     share a face, or keep them apart",
+                )
+            }
+        }
+    }
+}
+
 /// Check a mesh and hold it to the cell decomposition; its topology and mass properties.
-fn verify(mesh: &Mesh, parts: &[Part]) -> Result<(Topology, MassProperties<f64>), String> {
-    let topology = check::check(mesh).map_err(|d| format!("the mesh is not a valid solid: {d}"))?;
+fn verify(mesh: &Mesh, parts: &[Part]) -> Result<(Topology, MassProperties<f64>), Failure> {
+    let topology = check::check(mesh).map_err(|d| match d {
+        Defect::NonManifoldEdge { from, .. } => Failure::Pinched { at: mesh.vertices[from as usize], edge: true },
+        Defect::NonManifoldVertex { vertex } => Failure::Pinched { at: mesh.vertices[vertex as usize], edge: false },
+        d => Failure::Internal(format!("the mesh is not a valid solid: {d}")),
+    })?;
     let exact = cells::measures(parts);
     let area = mesh.area();
     let measured = mass::mass_properties(mesh);
     if (measured.mass - exact.volume).abs() > AGREEMENT * exact.volume {
-        return Err(format!(
+        return Err(Failure::Internal(format!(
             "the mesh's volume {} mm^3 differs from the cell decomposition's {} mm^3",
             measured.mass * 1e9,
             exact.volume * 1e9
-        ));
+        )));
     }
     if (area - exact.area).abs() > AGREEMENT * exact.area {
-        return Err(format!(
+        return Err(Failure::Internal(format!(
             "the mesh's area {} mm^2 differs from the cell decomposition's {} mm^2",
             area * 1e6,
             exact.area * 1e6
-        ));
+        )));
     }
     Ok((topology, measured))
 }
@@ -415,7 +475,7 @@ fn overlap_errors(
 }
 
 fn internal(span: Span, name: &str, what: &str) -> Error {
-    Error::new(ErrorKind::Geometry, span, format!("internal error building the solid of `{name}`: {what}"))
+    Error::new(ErrorKind::Geometry, span, format!("internal error building the solid of {name}: {what}"))
         .label("here")
         .hint("this is a bug in softbot's geometry stage; please report it with the spec")
 }

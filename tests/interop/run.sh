@@ -52,5 +52,6 @@ for spec in specs/*.softbot; do
 done
 passed=$(grep -c '^ok ' "$log" || true)
 failed=$(grep -c '^FAIL' "$log" || true)
-echo "interop: $passed passed, $failed failed ($((SECONDS - start)) s)"
+echo "interop checks took $((SECONDS - start)) s"
+echo "interop: $passed passed, $failed failed"
 [ "$failed" = 0 ] && [ "$passed" -gt 0 ]
