@@ -1,8 +1,8 @@
 //! The `softbot` command line: a thin shell over the library's stages.
 //!
-//! Exit codes: 0 success, 1 invalid spec (diagnostics on stderr), 2 usage error or
-//! unreadable file, 3 targets not met or constraints unsatisfiable (the best design is still
-//! written).
+//! Exit codes: 0 success, 1 invalid spec, or a solved design whose solid cannot be built
+//! (diagnostics on stderr), 2 usage error or unreadable file, 3 targets not met or constraints
+//! unsatisfiable (the best design is still written).
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -175,7 +175,10 @@ fn compile(
             eprintln!("error: cannot write {}: {e}", file.display());
             return ExitCode::from(2);
         }
-        Err(softbot::emit::outputs::OutputError::Geometry(errors)) => {
+        Err(softbot::emit::outputs::OutputError::Geometry { errors, written }) => {
+            for file in written {
+                println!("wrote {}", file.display());
+            }
             let d = softbot::diagnostic::Diagnostics::new(path.display().to_string(), text, errors);
             eprint!("{}", d.render(color()));
             return ExitCode::from(1);

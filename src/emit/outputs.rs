@@ -64,8 +64,8 @@ impl Default for OutputOptions {
 #[derive(Debug)]
 pub enum OutputError {
     /// The design's solid cannot be built as the closed forms describe it; the errors point
-    /// into the spec.
-    Geometry(Vec<Error>),
+    /// into the spec. `written`: what was written before (report.json).
+    Geometry { errors: Vec<Error>, written: Vec<PathBuf> },
     /// A file could not be written.
     Io(PathBuf, std::io::Error),
 }
@@ -180,7 +180,10 @@ pub fn write(
     }
     if options.formats.iter().any(|f| f.needs_geometry()) {
         let designs = designs(model, compiled);
-        let geometry = geometry::build(model, &designs).map_err(OutputError::Geometry)?;
+        let geometry = match geometry::build(model, &designs) {
+            Ok(g) => g,
+            Err(errors) => return Err(OutputError::Geometry { errors, written }),
+        };
         for o in render(model, &designs, &geometry, spec, options) {
             put(&o.file, &o.bytes)?;
         }

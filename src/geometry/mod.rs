@@ -361,7 +361,7 @@ pub fn disagreement(measured: &MassProperties<f64>, closed: &MassProperties<f64>
     };
     if off(measured.mass, closed.mass, closed.mass.abs()) {
         return Some(format!(
-            "the solid's volume is {:.6} mm^3, the closed forms' {:.6} mm^3",
+            "the solid's volume is {:.3} mm^3, the closed forms' {:.3} mm^3",
             measured.mass * 1e9,
             closed.mass * 1e9
         ));
@@ -407,11 +407,6 @@ fn overlap_errors(
     let significant = violations.iter().filter(|v| v.volume > AGREEMENT * closed.mass.abs()).count().max(1);
     let name = |i: usize| seg.prisms.get(i).map_or("?", |p| p.name.as_str());
     let span = |i: usize| seg.prisms.get(i).map_or(seg.span, |p| p.span);
-    let volumes = format!(
-        "the solid has volume {:.6} mm^3; the closed forms, which count shared volume twice, say {:.6} mm^3",
-        measured.mass * 1e9,
-        closed.mass * 1e9
-    );
     let mut errors: Vec<Error> = violations
         .iter()
         .take(significant)
@@ -420,7 +415,7 @@ fn overlap_errors(
             let (message, label, other, hint) = match v.kind {
                 ViolationKind::Overlap => (
                     format!(
-                        "prisms `{}` and `{}` of segment `{}` overlap by {mm3:.6} mm^3",
+                        "prisms `{}` and `{}` of segment `{}` overlap by {mm3:.3} mm^3",
                         name(v.a),
                         name(v.b),
                         seg.name
@@ -432,7 +427,7 @@ fn overlap_errors(
                 ),
                 ViolationKind::VoidsOverlap => (
                     format!(
-                        "voids `{}` and `{}` of segment `{}` overlap by {mm3:.6} mm^3",
+                        "voids `{}` and `{}` of segment `{}` overlap by {mm3:.3} mm^3",
                         name(v.a),
                         name(v.b),
                         seg.name
@@ -443,7 +438,7 @@ fn overlap_errors(
                 ),
                 ViolationKind::VoidOutsideParent => (
                     format!(
-                        "void `{}` of segment `{}` reaches {mm3:.6} mm^3 outside its parent `{}`",
+                        "void `{}` of segment `{}` reaches {mm3:.3} mm^3 outside its parent `{}`",
                         name(v.a),
                         seg.name,
                         name(v.b)
@@ -457,7 +452,7 @@ fn overlap_errors(
             if v.b != v.a {
                 e = e.related(span(v.b), other);
             }
-            e.hint(format!("{volumes}; {what}")).hint(hint)
+            e.hint(format!("{what}: the report's quantities are not those of the solid")).hint(hint)
         })
         .collect();
     if errors.is_empty() {
@@ -468,7 +463,11 @@ fn overlap_errors(
                 format!("the solid of segment `{}` does not match its closed-form mass properties: {what}", seg.name),
             )
             .label("this segment")
-            .hint(volumes),
+            .hint(format!(
+                "the solid has volume {:.3} mm^3, the closed forms {:.3} mm^3",
+                measured.mass * 1e9,
+                closed.mass * 1e9
+            )),
         );
     }
     errors
