@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{cadquery, glb, scad, stl, write_atomic};
+use super::{cadquery, glb, scad, stl, write_atomic_all};
 use crate::compile::Compiled;
 use crate::diagnostic::Error;
 use crate::geometry::{self, Geometry};
@@ -157,9 +157,9 @@ fn stl_bytes(mesh: &geometry::Mesh, name: &str, ascii: bool) -> Vec<u8> {
     }
 }
 
-/// Write every requested output of `compiled` into `out` (which must exist): report.json
-/// first, then the meshes and scripts once every solid has passed its checks. `spec` names
-/// the spec in the scripts' headers. Returns the paths written, in order.
+/// Write every requested output of `compiled` into `out` (which must exist), once every solid
+/// has passed its checks; if one fails, only report.json is written. `spec` names the spec in
+/// the scripts' headers. Returns the paths written, in order.
 pub fn write(
     model: &Model,
     compiled: &Compiled,
@@ -167,26 +167,25 @@ pub fn write(
     out: &Path,
     options: &OutputOptions,
 ) -> Result<Vec<PathBuf>, OutputError> {
-    let mut written = Vec::new();
-    let mut put = |file: &str, bytes: &[u8]| -> Result<(), OutputError> {
-        let path = out.join(file);
-        write_atomic(&path, bytes).map_err(|e| OutputError::Io(path.clone(), e))?;
-        written.push(path);
-        Ok(())
-    };
+    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     if options.formats.contains(&Format::Json) {
         let json = serde_json::to_string_pretty(&compiled.report).expect("the report serializes") + "\n";
-        put("report.json", json.as_bytes())?;
+        files.push((out.join("report.json"), json.into_bytes()));
     }
     if options.formats.iter().any(|f| f.needs_geometry()) {
         let designs = designs(model, compiled);
-        let geometry = match geometry::build(model, &designs) {
-            Ok(g) => g,
-            Err(errors) => return Err(OutputError::Geometry { errors, written }),
-        };
-        for o in render(model, &designs, &geometry, spec, options) {
-            put(&o.file, &o.bytes)?;
+        match geometry::build(model, &designs) {
+            Ok(geometry) => files.extend(
+                render(model, &designs, &geometry, spec, options).into_iter().map(|o| (out.join(o.file), o.bytes)),
+            ),
+            Err(errors) => {
+                // The report still says what the design is and why it fails.
+                write_atomic_all(&files).map_err(|(path, e)| OutputError::Io(path, e))?;
+                let written = files.into_iter().map(|(path, _)| path).collect();
+                return Err(OutputError::Geometry { errors, written });
+            }
         }
     }
-    Ok(written)
+    write_atomic_all(&files).map_err(|(path, e)| OutputError::Io(path, e))?;
+    Ok(files.into_iter().map(|(path, _)| path).collect())
 }

@@ -104,7 +104,7 @@ pub fn build(model: &Model, designs: &[Vec<f64>]) -> Result<Geometry, Vec<Error>
 /// The boxes of `values` placed at each of `shifts` along x, snapped together (see
 /// [`boolean::snap`]): the snapped prisms (copy after copy, each in the model's order), whose
 /// closed forms the mesh is held to, and one part per copy.
-fn snapped(values: &[PrismValues<f64>], shifts: &[f64]) -> (Vec<PrismValues<f64>>, Vec<Part>) {
+pub fn snapped(values: &[PrismValues<f64>], shifts: &[f64]) -> (Vec<PrismValues<f64>>, Vec<Part>) {
     let mut boxes: Vec<Aabb> = shifts
         .iter()
         .flat_map(|&shift| values.iter().map(move |v| Aabb::of_prism(v).translated([shift, 0.0, 0.0])))
