@@ -339,3 +339,48 @@ proptest! {
         assert_agree(&mass::mass_properties(&mesh), &physics::mass_properties(&values, 1.0), size_of(&mesh), "random design");
     }
 }
+
+/// The coplanar unions that made manifold-rust 0.19.6 fail (docs/geometry.md): the mesher
+/// gets each exactly.
+#[test]
+fn the_unions_manifold_rust_got_wrong_mesh_exactly() {
+    let mm = |lo: [f64; 3], hi: [f64; 3]| Aabb { lo: lo.map(|c| c * 1e-3), hi: hi.map(|c| c * 1e-3) };
+    let cases = [
+        // Two zero-area triangles and a split vertex.
+        vec![mm([3., 3., 2.], [4., 5., 4.]), mm([3., 2., 3.], [4., 6., 4.])],
+        // A degenerate triangle from the robust engine.
+        vec![mm([0., 4., 2.], [2., 7., 5.]), mm([0., 5., 3.], [4., 9., 4.]), mm([2., 3., 2.], [3., 6., 5.])],
+    ];
+    for positive in cases {
+        let parts = [Part { positive, voids: vec![] }];
+        let mesh = boolean::solid(&parts);
+        assert_eq!(check::check(&mesh).unwrap().shells, 1);
+        let exact = cells::measures(&parts);
+        assert!((mesh.area() - exact.area).abs() <= 1e-12 * exact.area);
+        let cell_values = values_of(&cells::material_cells(&parts), 1.0);
+        assert_agree(
+            &mass::mass_properties(&mesh),
+            &physics::mass_properties(&cell_values, 1.0),
+            size_of(&mesh),
+            "case",
+        );
+    }
+    // manifold-rust: 86.333 mm^2 of surface in two shells. The solid is 29 mm^3 with 84 mm^2
+    // of surface, and it pinches along the edge x = 4, z = 3 mm for y = 6 .. 7 mm, which the
+    // check reports.
+    let parts = [Part {
+        positive: vec![mm([1., 3., 3.], [5., 6., 4.]), mm([0., 5., 3.], [4., 8., 4.]), mm([4., 3., 0.], [5., 7., 3.])],
+        voids: vec![mm([4., 3., 0.], [5., 7., 1.])],
+    }];
+    let mesh = boolean::solid(&parts);
+    assert!((mesh.area() - 84e-6).abs() < 1e-15 && (mass::mass_properties(&mesh).mass - 29e-9).abs() < 1e-18);
+    let Err(check::Defect::NonManifoldEdge { from, to }) = check::check(&mesh) else { panic!("no pinch reported") };
+    for v in [from, to] {
+        let p = mesh.vertices[v as usize].map(|c| c * 1e3);
+        assert!(
+            (p[0] - 4.0).abs() < 1e-9 && (p[2] - 3.0).abs() < 1e-9 && (6.0 - 1e-9..=7.0 + 1e-9).contains(&p[1]),
+            "{p:?}"
+        );
+    }
+    assert!(pinched(&parts));
+}
