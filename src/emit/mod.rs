@@ -14,28 +14,31 @@ use std::io::Write;
 use std::path::Path;
 
 /// Write several files atomically, like [`write_atomic`] each, but syncing them to disk
-/// together (one thread per file, so the file system can commit them in one go): every
+/// together (a thread per file, so the file system can commit them in one go): every
 /// temporary file is written and synced before any is renamed into place. On an error nothing
 /// more is renamed and the temporary files are removed; files renamed before it stay.
 pub fn write_atomic_all(files: &[(std::path::PathBuf, Vec<u8>)]) -> Result<(), (std::path::PathBuf, std::io::Error)> {
     let tmp: Vec<std::path::PathBuf> = files.iter().map(|(path, _)| temporary(path)).collect();
-    let written: Vec<std::io::Result<()>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = files
-            .iter()
-            .zip(&tmp)
-            .map(|((_, bytes), t)| {
-                scope.spawn(move || {
-                    let mut f = std::fs::File::create(t)?;
-                    f.write_all(bytes)?;
-                    f.sync_all()
+    // At most 16 writers at a time.
+    let mut written: Vec<std::io::Result<()>> = Vec::with_capacity(files.len());
+    for (chunk, tmp_chunk) in files.chunks(16).zip(tmp.chunks(16)) {
+        std::thread::scope(|scope| {
+            let handles: Vec<_> = chunk
+                .iter()
+                .zip(tmp_chunk)
+                .map(|((_, bytes), t)| {
+                    scope.spawn(move || {
+                        let mut f = std::fs::File::create(t)?;
+                        f.write_all(bytes)?;
+                        f.sync_all()
+                    })
                 })
-            })
-            .collect();
-        handles
-            .into_iter()
-            .map(|h| h.join().unwrap_or_else(|_| Err(std::io::Error::other("writer panicked"))))
-            .collect()
-    });
+                .collect();
+            written.extend(
+                handles.into_iter().map(|h| h.join().unwrap_or_else(|_| Err(std::io::Error::other("writer panicked")))),
+            );
+        });
+    }
     let cleanup = |from: usize| {
         for t in &tmp[from..] {
             let _ = std::fs::remove_file(t);
