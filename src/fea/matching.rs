@@ -105,6 +105,7 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<(Segme
     let cores = fea.cores.max(1);
     let dir = staging.dir().join(Job::from_segment(seg, &sol.x, fea.solid).name);
     let mut last;
+    let mut study: Option<(bool, Option<f64>, String)> = None;
     loop {
         if tools::interrupted() {
             return Err(tools::interrupted_error());
@@ -114,9 +115,24 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<(Segme
         let r =
             analyse(&job, tools, &fea, cores, &dir, &|m| progress(&seg.name, &format!("iteration {iteration}, {m}")))?;
         seconds += r.seconds();
-        // Later iterations solve at the level the convergence study settled on.
-        fea.min_level = r.last().level;
-        fea.max_level = r.last().level;
+        let mut r = r;
+        match &study {
+            // Later iterations solve at the level the convergence study settled on.
+            Some((converged, change, _)) => {
+                r.converged = *converged;
+                r.change = *change;
+                r.stop = format!(
+                    "level {} fixed by the mesh-convergence study of iteration 1 ({})",
+                    r.last().level,
+                    study.as_ref().map_or(String::new(), |s| s.2.clone())
+                );
+            }
+            None => {
+                study = Some((r.converged, r.change, r.stop.clone()));
+                fea.min_level = r.last().level;
+                fea.max_level = r.last().level;
+            }
+        }
         let k_fea = r.k_axial();
         let k_model = solve::evaluate(seg, &sol.x).k_axial.map_err(|e| fail(format!("{}: {e}", seg.name)))?;
         let c = k_fea / k_model;
