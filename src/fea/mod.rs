@@ -550,3 +550,60 @@ pub fn verify(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn staging_is_removed_unless_committed() {
+        let out = std::env::temp_dir().join(format!("softbot-staging-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&out);
+        {
+            let s = Staging::new(&out).unwrap();
+            std::fs::write(s.dir().join("partial.frd"), "x").unwrap();
+        }
+        assert_eq!(std::fs::read_dir(&out).unwrap().count(), 0, "a dropped staging folder leaves nothing");
+        std::fs::create_dir_all(out.join("fea/old")).unwrap();
+        let s = Staging::new(&out).unwrap();
+        std::fs::write(s.dir().join("new.frd"), "x").unwrap();
+        s.commit().unwrap();
+        assert!(out.join("fea/new.frd").is_file() && !out.join("fea/old").exists());
+        let names: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("fea")]);
+        let _ = std::fs::remove_dir_all(&out);
+    }
+
+    #[test]
+    fn jobs_leave_out_the_feet_and_chain_end_to_end() {
+        let text =
+            std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/specs/flexible_hitch.softbot")).unwrap();
+        let model = crate::frontend::check("spec", &text, &[]).model.unwrap();
+        let seg = &model.segments[0];
+        let body = Job::from_segment(seg, &seg.start(), Solid::Body);
+        let names: Vec<&str> = body.boxes.iter().map(|b| b.name.as_str()).collect();
+        assert_eq!(names, ["body", "cavity", "hitch", "hitch[-x]"]);
+        assert_eq!(body.boxes[1].parent, Some(0));
+        assert_eq!((body.youngs, body.poisson), (0.26e6, 0.49));
+        let whole = Job::from_segment(seg, &seg.start(), Solid::Whole);
+        assert_eq!(whole.boxes.len(), seg.prisms.len());
+        assert_eq!(whole.name, "hitch_segment-whole");
+        // the hitches span the segment length, 38.6 mm
+        let (lo, hi) = body.boxes.iter().fold((f64::MAX, f64::MIN), |(l, h), b| (l.min(b.lo[0]), h.max(b.hi[0])));
+        assert!((hi - lo - 38.6).abs() < 1e-9);
+        let three = body.chain(3, seg.length);
+        assert_eq!(three.boxes.len(), 12);
+        assert_eq!(three.boxes[5].parent, Some(4));
+        let (lo3, hi3) = three.boxes.iter().fold((f64::MAX, f64::MIN), |(l, h), b| (l.min(b.lo[0]), h.max(b.hi[0])));
+        assert!((hi3 - lo3 - 3.0 * 38.6).abs() < 1e-9 && (lo3 + hi3).abs() < 1e-9);
+    }
+
+    #[test]
+    fn the_node_cap_follows_memory() {
+        assert_eq!(node_cap(6_750_000_000, 1), 150_000);
+        assert_eq!(node_cap(6_750_000_000, 2), 75_000);
+        assert_eq!(node_cap(0, 1), 5_000);
+        assert_eq!(file_stem("a b/c"), "a_b_c");
+        assert_eq!(file_stem(".x"), "s.x");
+    }
+}
