@@ -248,3 +248,28 @@ fn ctrl_c_stops_the_tools_and_leaves_no_files() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The same check on the solved flexible-hitch segment itself (31k nodes per segment at
+/// level 1, so ~5 minutes for N = 1, 2, 4): not part of CI; the figures are in docs/physics.md.
+/// `SOFTBOT_FEA_TESTS=1 cargo test --release --test fea -- --ignored --nocapture`
+#[test]
+#[ignore = "several minutes: run by hand"]
+fn flexible_hitch_segments_in_series_give_k_over_n() {
+    let Some(tools) = tools() else { return };
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/specs/flexible_hitch.softbot");
+    let model = softbot::frontend::check("spec", &std::fs::read_to_string(path).unwrap(), &[]).model.unwrap();
+    let seg = &model.segments[0];
+    let sol = softbot::solve::solve(seg, &seg.targets, &Default::default(), &mut |_, _| {}).unwrap();
+    let one = Job::from_segment(seg, &sol.x, fea::Solid::Body);
+    let o = options(1, 1);
+    let dir = scratch("hitch-series");
+    let k1 = fea::analyse(&one, &tools, &o, 2, &dir.join("1"), &|_| {}).unwrap().k_axial();
+    eprintln!("N = 1: k = {k1} N/m");
+    for n in [2usize, 4] {
+        let r = fea::analyse(&one.chain(n, seg.length), &tools, &o, 2, &dir.join(n.to_string()), &|_| {}).unwrap();
+        let ratio = r.k_axial() / (k1 / n as f64);
+        eprintln!("N = {n}: k_N = {} N/m ({} nodes), k_N / (k_1/N) = {ratio}", r.k_axial(), r.last().nodes);
+        assert!((ratio - 1.0).abs() < 0.01, "k_N / (k_1/N) = {ratio}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
