@@ -1,29 +1,26 @@
 //! FEA validation with the real tools: gmsh and CalculiX (`ccx`) as subprocesses.
 //!
-//! These tests need gmsh and ccx, so they run only when `SOFTBOT_FEA_TESTS=1` is set
-//! (`.ci/run` installs both tools and sets it): plain `cargo test` on a machine with only Rust
-//! skips them. With the variable set, a missing tool FAILS the test — it never skips silently.
+//! These tests need gmsh and ccx, so they are compiled only with the cargo feature
+//! `fea-tests` (`.ci/run` installs both tools and enables it): plain `cargo test` on a machine
+//! with only Rust does not build them at all, so no test passes without running. With the
+//! feature on, a missing tool FAILS the test.
 //! Meshes are coarse (levels 1–2) so the whole file runs in well under five minutes on two
 //! cores; the fine-mesh figures are in docs/physics.md.
 //!
 //! ```sh
-//! SOFTBOT_FEA_TESTS=1 cargo test --release --test fea
+//! cargo test --release --features fea-tests --test fea
 //! ```
+#![cfg(feature = "fea-tests")]
 
 use softbot::fea::{self, Job, Options, Tools};
 
-/// The tools, or `None` when the FEA tests are not asked for; a panic when they are asked for
-/// and a tool is missing.
+/// The tools; a missing one fails the test.
 fn tools() -> Option<Tools> {
-    if std::env::var("SOFTBOT_FEA_TESTS").map_or(true, |v| v.is_empty() || v == "0") {
-        eprintln!("SOFTBOT_FEA_TESTS is not set: skipping the FEA test (gmsh and ccx not required)");
-        return None;
-    }
     match Tools::find() {
         Ok(t) => Some(t),
         Err(errors) => {
             let msgs: Vec<String> = errors.iter().map(|e| format!("{} ({})", e.message, e.hints.join("; "))).collect();
-            panic!("SOFTBOT_FEA_TESTS is set but the FEA tools are missing: {}", msgs.join("; "));
+            panic!("the FEA tests need gmsh and ccx: {}", msgs.join("; "));
         }
     }
 }
@@ -251,7 +248,7 @@ fn ctrl_c_stops_the_tools_and_leaves_no_files() {
 
 /// The same check on the solved flexible-hitch segment itself (31k nodes per segment at
 /// level 1, so ~5 minutes for N = 1, 2, 4): not part of CI; the figures are in docs/physics.md.
-/// `SOFTBOT_FEA_TESTS=1 cargo test --release --test fea -- --ignored --nocapture`
+/// `cargo test --release --features fea-tests --test fea -- --ignored --nocapture`
 #[test]
 #[ignore = "several minutes: run by hand"]
 fn flexible_hitch_segments_in_series_give_k_over_n() {
