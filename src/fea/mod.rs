@@ -297,7 +297,7 @@ pub fn run_level(
         return Ok(None);
     }
     let (lo_e, hi_e) = mesh.edge_range();
-    let (lo, hi) = mesh.bounds();
+    let (_, hi) = mesh.bounds();
     let mut cases = vec![ccx::Case::Axial];
     if options.bending {
         // About the x_max face's mean node position; the condensation makes the choice moot.
@@ -308,7 +308,6 @@ pub fn run_level(
         cases.push(ccx::Case::BendZ { y0 });
         cases.push(ccx::Case::BendY { z0 });
     }
-    let _ = lo;
     let deck = ccx::deck(name, &mesh, job.youngs * 1e-6, job.poisson, &cases)
         .map_err(|_| tool_error(format!("the mesh of {name} has no end faces at x_min and x_max to hold")))?;
     let deck_path = dir.join(format!("{name}.inp"));

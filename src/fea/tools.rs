@@ -8,7 +8,7 @@
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicI32, AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 use crate::diagnostic::{Error, ErrorKind, Span};
@@ -96,17 +96,44 @@ fn missing(tool: Tool) -> Error {
 
 static INTERRUPTED: AtomicBool = AtomicBool::new(false);
 static SIGNALS: AtomicUsize = AtomicUsize::new(0);
+/// The process groups of the running tools (0: a free slot), for a second Ctrl-C to kill.
+static CHILDREN: [AtomicI32; 16] = [const { AtomicI32::new(0) }; 16];
 
 extern "C" fn on_sigint(_: libc::c_int) {
     INTERRUPTED.store(true, Ordering::SeqCst);
-    // A second Ctrl-C while the first is being handled ends the process at once.
+    // A second Ctrl-C while the first is being handled kills the tools and ends at once.
     if SIGNALS.fetch_add(1, Ordering::SeqCst) >= 1 {
+        for c in &CHILDREN {
+            let pid = c.load(Ordering::SeqCst);
+            if pid > 0 {
+                // SAFETY: kill and _exit are async-signal-safe.
+                unsafe { libc::kill(-pid, libc::SIGKILL) };
+            }
+        }
         unsafe { libc::_exit(130) };
     }
 }
 
+/// Remember a running tool's process group until the guard is dropped.
+struct Registered(Option<usize>);
+
+impl Registered {
+    fn new(pid: libc::pid_t) -> Registered {
+        Registered(CHILDREN.iter().position(|c| c.compare_exchange(0, pid, Ordering::SeqCst, Ordering::SeqCst).is_ok()))
+    }
+}
+
+impl Drop for Registered {
+    fn drop(&mut self) {
+        if let Some(i) = self.0 {
+            CHILDREN[i].store(0, Ordering::SeqCst);
+        }
+    }
+}
+
 /// Route SIGINT and SIGTERM to [`interrupted`] instead of ending the process, so a running
-/// FEA can kill its tools and remove its temporary files; a second signal ends at once.
+/// FEA can kill its tools and remove its temporary files; a second signal kills the tools and
+/// ends at once.
 pub fn install_interrupt_handler() {
     let handler = on_sigint as extern "C" fn(libc::c_int) as libc::sighandler_t;
     // SAFETY: the handler only touches atomics and calls the async-signal-safe `_exit`.
@@ -160,6 +187,7 @@ pub fn run(
     }
     let mut child = cmd.spawn().map_err(|e| fail(format!("cannot run {}: {e}", program.display())))?;
     let pid = child.id() as libc::pid_t;
+    let _registered = Registered::new(pid);
     loop {
         match child.try_wait() {
             Ok(Some(status)) => {
