@@ -31,6 +31,20 @@ fn trim(v: f64) -> String {
     s.trim_end_matches('0').trim_end_matches('.').to_string()
 }
 
+/// "mass … g, com (…) mm, principal inertia […] kg m^2", for a segment or a body.
+fn mass_line(mass: f64, com: &[f64; 3], principal: &[f64; 3]) -> String {
+    format!(
+        "mass {:.4} g, com ({:.3}, {:.3}, {:.3}) mm, principal inertia [{:.4e}, {:.4e}, {:.4e}] kg m^2",
+        mass * 1e3,
+        com[0] * 1e3,
+        com[1] * 1e3,
+        com[2] * 1e3,
+        principal[0],
+        principal[1],
+        principal[2]
+    )
+}
+
 fn pct(e: f64) -> String {
     format!("{:.4} %", 100.0 * e)
 }
@@ -74,17 +88,7 @@ fn segment(out: &mut String, s: &SegmentReport, seconds: Option<f64>) {
     }
     if let Some(q) = &s.quantities {
         let k = |v: Option<f64>, unit: &str| v.map_or("undefined".to_string(), |v| format!("{v:.4e} {unit}"));
-        let _ = writeln!(
-            out,
-            "  quantities: mass {:.4} g, com ({:.3}, {:.3}, {:.3}) mm, principal inertia [{:.4e}, {:.4e}, {:.4e}] kg m^2",
-            q.mass * 1e3,
-            q.com[0] * 1e3,
-            q.com[1] * 1e3,
-            q.com[2] * 1e3,
-            q.principal_inertia[0],
-            q.principal_inertia[1],
-            q.principal_inertia[2]
-        );
+        let _ = writeln!(out, "  quantities: {}", mass_line(q.mass, &q.com, &q.principal_inertia));
         let _ = writeln!(
             out,
             "              k_axial {}, k_bend_y {}, k_bend_z {}",
@@ -161,17 +165,7 @@ pub fn table(report: &Report, seconds: &[Option<f64>]) -> String {
     }
     for b in &report.body {
         let _ = writeln!(out, "\nbody {} — {} × segment {}, {:.3} mm long", b.name, b.count, b.segment, b.length * 1e3);
-        let _ = writeln!(
-            out,
-            "  mass {:.4} g, com ({:.3}, {:.3}, {:.3}) mm, principal inertia [{:.4e}, {:.4e}, {:.4e}] kg m^2",
-            b.mass * 1e3,
-            b.com[0] * 1e3,
-            b.com[1] * 1e3,
-            b.com[2] * 1e3,
-            b.principal_inertia[0],
-            b.principal_inertia[1],
-            b.principal_inertia[2]
-        );
+        let _ = writeln!(out, "  {}", mass_line(b.mass, &b.com, &b.principal_inertia));
         let k = |v: Option<f64>| v.map_or("undefined".to_string(), |v| format!("{v:.3} N/m"));
         let _ = writeln!(
             out,
