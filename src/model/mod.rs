@@ -102,7 +102,85 @@ pub struct Segment {
     pub prisms: Vec<Prism>,
     pub constraints: Vec<Constraint>,
     pub targets: Vec<Target>,
+    /// SMA attachment points, each followed by its mirror copies.
+    pub anchors: Vec<Anchor>,
+    /// How `softbot mold` casts this segment.
+    pub mold: MoldSettings,
     pub span: Span,
+}
+
+/// A named attachment point of a shape-memory-alloy spring, fixed relative to the segment's
+/// centre of mass (the paper's Table 1), with an optional hole for the spring's end.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Anchor {
+    /// `sma`, or a mirror copy's `sma[-x]`, `sma[-z]`, `sma[-x-z]`.
+    pub name: String,
+    /// Offset from the segment's centre of mass, m (mirror copies carry negated components).
+    pub offset: [f64; 3],
+    pub hole: Option<AnchorHole>,
+    /// Index of the declared anchor this one mirrors.
+    pub mirror_of: Option<usize>,
+    pub mirror: Mirror,
+    pub span: Span,
+}
+
+/// A square hole of side `diameter` (the mesher is exact on boxes), `depth` deep.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct AnchorHole {
+    /// m
+    pub diameter: f64,
+    /// m
+    pub depth: f64,
+}
+
+/// The mold of a segment or body: `mold { wall = 5 mm; ... }` in the spec, SI.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MoldSettings {
+    /// Block wall around the part's bounding box, m.
+    pub wall: f64,
+    /// Gap between a registration pin and its socket, and between a core and its socket, m.
+    pub clearance: f64,
+    /// Base width of a registration pin, m.
+    pub key: f64,
+    /// Side of the square pour sprue, m.
+    pub sprue: f64,
+    /// Side of a square vent, m.
+    pub vent: f64,
+    /// Side of the square print that holds the core of a closed void, m.
+    pub core_print: f64,
+    /// Height of the parting plane above the bottom of the feet, m; `None`: through the
+    /// widest section.
+    pub parting: Option<f64>,
+    /// Where each setting was written, for diagnostics (the block's span for defaults).
+    pub spans: MoldSpans,
+}
+
+/// Spans of the `mold { }` settings; `None` where the default applies.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct MoldSpans {
+    pub block: Option<Span>,
+    pub wall: Option<Span>,
+    pub clearance: Option<Span>,
+    pub key: Option<Span>,
+    pub sprue: Option<Span>,
+    pub vent: Option<Span>,
+    pub core_print: Option<Span>,
+    pub parting: Option<Span>,
+}
+
+impl Default for MoldSettings {
+    fn default() -> Self {
+        MoldSettings {
+            wall: 5e-3,
+            clearance: 0.2e-3,
+            key: 3e-3,
+            sprue: 6e-3,
+            vent: 1.5e-3,
+            core_print: 3e-3,
+            parting: None,
+            spans: MoldSpans::default(),
+        }
+    }
 }
 
 /// A free design variable `x[i]` with its bounds, in SI.
@@ -367,5 +445,7 @@ pub struct Body {
     /// Index into [`Model::segments`].
     pub segment: usize,
     pub count: u32,
+    /// How `softbot mold` casts this body.
+    pub mold: MoldSettings,
     pub span: Span,
 }

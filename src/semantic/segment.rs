@@ -298,6 +298,8 @@ impl<'a> Checker<'a> {
             prisms,
             constraints,
             targets,
+            anchors: Vec::new(),
+            mold: model::MoldSettings::default(),
             span: s.span,
         })
     }
