@@ -22,6 +22,7 @@ pub mod cells;
 pub mod check;
 pub mod mass;
 pub mod mesh;
+pub mod mold;
 
 pub use boolean::{Aabb, Part};
 pub use check::{Defect, Topology};

@@ -570,7 +570,13 @@ impl<'a> Checker<'a> {
         if !ok {
             return None;
         }
-        Some(Body { name: block.name.name.clone(), segment: segment?, count: count.unwrap_or(1), mold: crate::model::MoldSettings::default(), span: block.span })
+        Some(Body {
+            name: block.name.name.clone(),
+            segment: segment?,
+            count: count.unwrap_or(1),
+            mold: crate::model::MoldSettings::default(),
+            span: block.span,
+        })
     }
 }
 
