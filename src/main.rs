@@ -67,6 +67,9 @@ enum Command {
         /// Add the voids to the GLB files as translucent geometry.
         #[arg(long)]
         debug_voids: bool,
+        /// Also write a two-part casting mold of every segment and body (see `softbot mold`).
+        #[arg(long)]
+        mold: bool,
         /// Record solve times in report.json (they make reports differ from run to run).
         #[arg(long)]
         timings: bool,
@@ -107,6 +110,30 @@ enum Command {
         timings: bool,
         #[command(flatten)]
         fea_args: FeaArgs,
+    },
+    /// Solve every segment, then write a two-part casting mold of every segment and body:
+    /// per part NAME.mold.PART.{stl,glb,scad} laid flat for printing, NAME.mold.glb assembled,
+    /// and report.json with the silicone to mix.
+    Mold {
+        spec: PathBuf,
+        /// Output folder (created if missing).
+        #[arg(short = 'o', long = "out", value_name = "OUTDIR")]
+        out: PathBuf,
+        /// Override a top-level parameter (repeatable).
+        #[arg(short = 'D', value_name = "NAME=VALUE")]
+        define: Vec<String>,
+        /// Override or add a target (repeatable).
+        #[arg(long = "target", value_name = "[SEGMENT.]QUANTITY=VALUE")]
+        targets: Vec<String>,
+        /// Seed of the multistart's Latin hypercube.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Number of starts.
+        #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=100000))]
+        starts: u64,
+        /// Write ASCII STL instead of binary.
+        #[arg(long)]
+        stl_ascii: bool,
     },
     /// Print the quantities at the spec's fixed and start values, without solving.
     Eval {
@@ -186,6 +213,7 @@ fn main() -> ExitCode {
             method,
             stl_ascii,
             debug_voids,
+            mold,
             fea,
             fea_loop,
             fea_args,
@@ -202,7 +230,7 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            let outputs = softbot::emit::outputs::OutputOptions { formats, stl_ascii, debug_voids };
+            let outputs = softbot::emit::outputs::OutputOptions { formats, stl_ascii, debug_voids, molds: mold };
             let mode = if fea_loop {
                 Fea::Loop(fea_args)
             } else if fea {
@@ -218,8 +246,19 @@ fn main() -> ExitCode {
                 formats: vec![softbot::emit::outputs::Format::Json],
                 stl_ascii: false,
                 debug_voids: false,
+                molds: false,
             };
             compile(&spec, &out, &define, &targets, solve, &outputs, timings, Fea::Verify(fea_args))
+        }
+        Command::Mold { spec, out, define, targets, seed, starts, stl_ascii } => {
+            let solve = softbot::solve::Options { starts: starts as usize, seed, ..Default::default() };
+            let outputs = softbot::emit::outputs::OutputOptions {
+                formats: vec![softbot::emit::outputs::Format::Json],
+                stl_ascii,
+                debug_voids: false,
+                molds: true,
+            };
+            compile(&spec, &out, &define, &targets, solve, &outputs, false, Fea::Off)
         }
         Command::Eval { spec, define } => eval(&spec, &define),
     }
@@ -352,8 +391,11 @@ fn compile(
     }
     let spec_file = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
     match softbot::emit::outputs::write(&model, &compiled, &spec_file, out, outputs) {
-        Ok(files) => {
-            for file in files {
+        Ok(written) => {
+            if !written.molds.is_empty() {
+                print!("\n{}", softbot::emit::mold::table(&written.molds));
+            }
+            for file in written.files {
                 println!("wrote {}", file.display());
             }
         }

@@ -246,3 +246,36 @@ fn container(mut json_chunk: Vec<u8>, mut bin: Vec<u8>) -> Vec<u8> {
     }
     out
 }
+
+/// A .glb of named meshes under one root node `name`, each with its own colour (a
+/// translucent colour is blended, double-sided): a mold part laid flat, or a mold assembled.
+pub fn meshes(name: &str, parts: &[(String, &Mesh, [f32; 4])]) -> Vec<u8> {
+    let mut b = Builder { root: json::Root::default(), bin: Vec::new() };
+    b.root.asset.generator = Some(format!("softbot {}", env!("CARGO_PKG_VERSION")));
+    let mut children = Vec::new();
+    for (part, mesh, color) in parts {
+        let material = b.material(part.clone(), *color);
+        children.extend(b.node(part.clone(), mesh, material));
+    }
+    let root_node =
+        b.root.push(json::Node { name: Some(name.to_string()), children: Some(children), ..Default::default() });
+    let scene = b.root.push(json::Scene {
+        extensions: None,
+        extras: Default::default(),
+        name: Some(name.to_string()),
+        nodes: vec![root_node],
+    });
+    b.root.scene = Some(scene);
+    while b.bin.len() % 4 != 0 {
+        b.bin.push(0);
+    }
+    b.root.push(json::Buffer {
+        byte_length: USize64::from(b.bin.len()),
+        name: None,
+        uri: None,
+        extensions: None,
+        extras: Default::default(),
+    });
+    let text = json::serialize::to_string(&b.root).expect("the glTF document serializes");
+    container(text.into_bytes(), b.bin)
+}

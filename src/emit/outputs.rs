@@ -5,7 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
-use super::{cadquery, glb, scad, stl, write_atomic_all};
+use super::{cadquery, glb, mold, scad, stl, write_atomic_all};
 use crate::compile::Compiled;
 use crate::diagnostic::Error;
 use crate::geometry::{self, Geometry};
@@ -52,11 +52,13 @@ pub struct OutputOptions {
     pub stl_ascii: bool,
     /// Add the voids to the GLBs as translucent geometry.
     pub debug_voids: bool,
+    /// Also write a two-part casting mold of every segment and body (see [`super::mold`]).
+    pub molds: bool,
 }
 
 impl Default for OutputOptions {
     fn default() -> OutputOptions {
-        OutputOptions { formats: Format::ALL.to_vec(), stl_ascii: false, debug_voids: false }
+        OutputOptions { formats: Format::ALL.to_vec(), stl_ascii: false, debug_voids: false, molds: false }
     }
 }
 
@@ -149,6 +151,30 @@ pub fn render(
     outputs
 }
 
+/// The mold of every segment, then of every body, with the density it is cast in.
+pub fn molds(model: &Model, designs: &[Vec<f64>]) -> Result<Vec<(geometry::mold::Mold, f64)>, Vec<Error>> {
+    let mut out = Vec::new();
+    let mut errors = Vec::new();
+    for (seg, x) in model.segments.iter().zip(designs) {
+        match geometry::mold::mold(&seg.name, seg.span, seg, x, 1, &seg.mold) {
+            Ok(m) => out.push((m, seg.material.density)),
+            Err(mut e) => errors.append(&mut e),
+        }
+    }
+    for body in &model.bodies {
+        let (Some(seg), Some(x)) = (model.segments.get(body.segment), designs.get(body.segment)) else { continue };
+        match geometry::mold::mold(&body.name, body.span, seg, x, body.count, &body.mold) {
+            Ok(m) => out.push((m, seg.material.density)),
+            Err(mut e) => errors.append(&mut e),
+        }
+    }
+    if errors.is_empty() {
+        Ok(out)
+    } else {
+        Err(errors)
+    }
+}
+
 fn stl_bytes(mesh: &geometry::Mesh, name: &str, ascii: bool) -> Vec<u8> {
     if ascii {
         stl::ascii(mesh, name).into_bytes()
@@ -159,25 +185,49 @@ fn stl_bytes(mesh: &geometry::Mesh, name: &str, ascii: bool) -> Vec<u8> {
 
 /// Write every requested output of `compiled` into `out` (which must exist), once every solid
 /// has passed its checks; if one fails, only report.json is written. `spec` names the spec in
-/// the scripts' headers. Returns the paths written, in order.
+/// the scripts' headers. Returns the paths written, in order, and the molds' report.
 pub fn write(
     model: &Model,
     compiled: &Compiled,
     spec: &str,
     out: &Path,
     options: &OutputOptions,
-) -> Result<Vec<PathBuf>, OutputError> {
+) -> Result<Written, OutputError> {
+    let mut mold_reports = Vec::new();
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    let json = |report: &crate::emit::report::Report| {
+        (
+            out.join("report.json"),
+            (serde_json::to_string_pretty(report).expect("the report serializes") + "\n").into_bytes(),
+        )
+    };
     if options.formats.contains(&Format::Json) {
-        let json = serde_json::to_string_pretty(&compiled.report).expect("the report serializes") + "\n";
-        files.push((out.join("report.json"), json.into_bytes()));
+        files.push(json(&compiled.report));
     }
-    if options.formats.iter().any(|f| f.needs_geometry()) {
+    if options.formats.iter().any(|f| f.needs_geometry()) || options.molds {
         let designs = designs(model, compiled);
-        match geometry::build(model, &designs) {
-            Ok(geometry) => files.extend(
-                render(model, &designs, &geometry, spec, options).into_iter().map(|o| (out.join(o.file), o.bytes)),
-            ),
+        let built = geometry::build(model, &designs).and_then(|geometry| {
+            let molds = if options.molds { molds(model, &designs)? } else { Vec::new() };
+            Ok((geometry, molds))
+        });
+        match built {
+            Ok((geometry, molds)) => {
+                files.extend(
+                    render(model, &designs, &geometry, spec, options).into_iter().map(|o| (out.join(o.file), o.bytes)),
+                );
+                if !molds.is_empty() {
+                    let mut report = compiled.report.clone();
+                    for (m, density) in &molds {
+                        report.molds.push(mold::report(m, *density));
+                        mold_reports.push(mold::report(m, *density));
+                        files
+                            .extend(mold::files(m, spec, options.stl_ascii).into_iter().map(|(f, b)| (out.join(f), b)));
+                    }
+                    if let Some(slot) = files.iter_mut().find(|(p, _)| p.ends_with("report.json")) {
+                        *slot = json(&report);
+                    }
+                }
+            }
             Err(errors) => {
                 // The report still says what the design is and why it fails.
                 write_atomic_all(&files).map_err(|(path, e)| OutputError::Io(path, e))?;
@@ -187,5 +237,14 @@ pub fn write(
         }
     }
     write_atomic_all(&files).map_err(|(path, e)| OutputError::Io(path, e))?;
-    Ok(files.into_iter().map(|(path, _)| path).collect())
+    Ok(Written { files: files.into_iter().map(|(path, _)| path).collect(), molds: mold_reports })
+}
+
+/// What [`write`] wrote.
+#[derive(Debug)]
+pub struct Written {
+    /// In order.
+    pub files: Vec<PathBuf>,
+    /// The molds' report entries (also in report.json), when molds were asked for.
+    pub molds: Vec<mold::MoldReport>,
 }

@@ -15,6 +15,9 @@ pub struct Report {
     pub segments: Vec<SegmentReport>,
     /// One entry per `body` of the spec.
     pub body: Vec<BodyReport>,
+    /// The casting molds, when asked for (`softbot mold`, `compile --mold`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub molds: Vec<super::mold::MoldReport>,
 }
 
 /// A body: `count` solved segments joined end to end along x, centred on x = 0.

@@ -191,6 +191,10 @@ pub struct Mold {
     /// Whether the spec set the plane.
     pub parting_from_spec: bool,
     pub block: Aabb,
+    /// The part's positive prism boxes (what the halves are cut by, with the cores).
+    pub envelope: Vec<Aabb>,
+    /// The bounding box of [`Mold::envelope`].
+    pub bounds: Aabb,
     /// Lower half, upper half, then the cores.
     pub parts: Vec<MoldPart>,
     pub sprue: Aabb,
@@ -265,11 +269,20 @@ pub fn mold(
                 b: *b,
                 positive: values[p].sign > 0.0,
                 open_x: prism.open_x,
-                name: if count > 1 { format!("{}_{}", prism.name, copy + 1) } else { prism.name.clone() },
+                name: if count > 1 {
+                    format!("{}_{}", file_safe(&prism.name), copy + 1)
+                } else {
+                    file_safe(&prism.name)
+                },
             }
         })
         .collect();
     build(name, span, &pieces, settings)
+}
+
+/// A prism's name as part of a file name: `foot_cavity[-z]` → `foot_cavity_mz`.
+fn file_safe(name: &str) -> String {
+    name.replace("[-x-z]", "_mxmz").replace("[-x]", "_mx").replace("[-z]", "_mz").replace(['[', ']'], "_")
 }
 
 fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<Mold, Vec<Error>> {
@@ -435,6 +448,8 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         parting,
         parting_from_spec: s.parting.is_some(),
         block,
+        envelope: envelope.clone(),
+        bounds,
         parts,
         sprue,
         vents,

@@ -1,0 +1,415 @@
+//! The files of a mold (see [`crate::geometry::mold`]): per part an STL and a GLB laid flat
+//! for printing and a parametric OpenSCAD script, an assembled GLB of the whole mold, and the
+//! mold's entry in the report (what to print, where the plane is, how much silicone to mix).
+//!
+//! Files are named `NAME.mold.PART.EXT` (`hitch_segment.mold.lower.stl`), plus
+//! `NAME.mold.glb` for the assembly. The .scad rebuilds its part from the same boxes and
+//! formulas as softbot, with the mold settings as Customizer variables at the spec's values:
+//! `openscad -o part.stl NAME.mold.PART.scad` gives the STL softbot wrote, laid flat the same
+//! way. Other values are not checked there (re-run `softbot mold` after changing the spec).
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use super::script::number;
+use super::{glb, stl};
+use crate::geometry::mold::{Mold, MoldPart, Role, CONE_SIDES};
+use crate::geometry::Aabb;
+
+/// Colours of the assembled mold's parts: halves grey (the upper translucent), cores blue.
+const LOWER: [f32; 4] = [0.62, 0.64, 0.68, 1.0];
+const UPPER: [f32; 4] = [0.62, 0.64, 0.68, 0.35];
+const CORE: [f32; 4] = [0.25, 0.45, 0.9, 1.0];
+
+/// One mold in the report.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MoldReport {
+    /// The segment or body molded.
+    pub name: String,
+    /// Height of the parting plane above the bottom of the feet, m.
+    pub parting: f64,
+    /// `spec` or `widest section`.
+    pub parting_from: &'static str,
+    /// The block's size (x, y, z), m.
+    pub block_size: [f64; 3],
+    pub wall: f64,
+    pub clearance: f64,
+    pub key: f64,
+    pub parts: Vec<MoldPartReport>,
+    /// Where the sprue meets the part (x, y, z) and its side, m.
+    pub sprue: ChannelReport,
+    pub vents: Vec<ChannelReport>,
+    /// Holes the lost cores' prints leave in the part's walls: seal them with silicone after
+    /// removing the cores.
+    pub print_holes: Vec<PrintHoleReport>,
+    pub silicone: SiliconeReport,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MoldPartReport {
+    pub name: String,
+    /// `lower`, `upper`, `core` or `lost core`.
+    pub role: &'static str,
+    /// The files of this part, in the output folder.
+    pub stl: String,
+    pub glb: String,
+    pub scad: String,
+    /// m³ (of printing material)
+    pub volume: f64,
+    /// From the part's frame (m) to the print bed (m): a proper rotation and a shift,
+    /// row-major 4×4.
+    pub to_print_bed: [[f64; 4]; 4],
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ChannelReport {
+    pub at: [f64; 3],
+    pub side: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PrintHoleReport {
+    pub void: String,
+    /// Centre of the hole (x, y, z), m.
+    pub at: [f64; 3],
+    /// Its size (x, y, z), m.
+    pub size: [f64; 3],
+    pub volume: f64,
+}
+
+/// How much silicone: volumes in m³ and in ml, the mass to mix in kg and in g.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SiliconeReport {
+    /// The design (voids cut).
+    pub part_volume: f64,
+    /// The design less the print holes.
+    pub cast_volume: f64,
+    /// Sprue and vents.
+    pub channel_volume: f64,
+    /// What to mix: cast part + sprue + vents.
+    pub total_volume: f64,
+    pub total_ml: f64,
+    pub density: f64,
+    pub total_mass: f64,
+    pub total_g: f64,
+}
+
+fn file(mold: &Mold, part: &MoldPart, ext: &str) -> String {
+    format!("{}.mold.{}.{ext}", mold.name, part.name)
+}
+
+fn centre(b: &Aabb) -> [f64; 3] {
+    [0, 1, 2].map(|k| 0.5 * (b.lo[k] + b.hi[k]))
+}
+
+fn size(b: &Aabb) -> [f64; 3] {
+    [0, 1, 2].map(|k| b.hi[k] - b.lo[k])
+}
+
+/// The report entry of `mold`, cast in a material of `density` (kg/m³).
+pub fn report(mold: &Mold, density: f64) -> MoldReport {
+    let channel =
+        |c: &crate::geometry::mold::Channel| ChannelReport { at: [c.centre[0], c.bottom, c.centre[1]], side: c.side };
+    let total = mold.silicone_volume();
+    MoldReport {
+        name: mold.name.clone(),
+        parting: mold.parting,
+        parting_from: if mold.parting_from_spec { "spec" } else { "widest section" },
+        block_size: size(&mold.block),
+        wall: mold.settings.wall,
+        clearance: mold.settings.clearance,
+        key: mold.settings.key,
+        parts: mold
+            .parts
+            .iter()
+            .map(|p| MoldPartReport {
+                name: p.name.clone(),
+                role: p.role.name(),
+                stl: file(mold, p, "stl"),
+                glb: file(mold, p, "glb"),
+                scad: file(mold, p, "scad"),
+                volume: p.volume,
+                to_print_bed: p.placement.matrix(),
+            })
+            .collect(),
+        sprue: channel(&mold.sprue_channel),
+        vents: mold.vent_channels.iter().map(channel).collect(),
+        print_holes: mold
+            .print_holes
+            .iter()
+            .map(|h| PrintHoleReport {
+                void: h.void.clone(),
+                at: centre(&h.hole),
+                size: size(&h.hole),
+                volume: size(&h.hole).iter().product(),
+            })
+            .collect(),
+        silicone: SiliconeReport {
+            part_volume: mold.part_volume,
+            cast_volume: mold.cast_volume,
+            channel_volume: mold.channel_volume,
+            total_volume: total,
+            total_ml: total * 1e6,
+            density,
+            total_mass: total * density,
+            total_g: total * density * 1e3,
+        },
+    }
+}
+
+/// Every file of `mold`: per part STL, GLB and .scad, then the assembly GLB. `spec` names the
+/// spec in the scripts' headers.
+pub fn files(mold: &Mold, spec: &str, stl_ascii: bool) -> Vec<(String, Vec<u8>)> {
+    let mut out = Vec::new();
+    for part in &mold.parts {
+        let flat = part.flat_mesh();
+        let stem = format!("{}.mold.{}", mold.name, part.name);
+        let stl = if stl_ascii { stl::ascii(&flat, &stem).into_bytes() } else { stl::binary(&flat) };
+        out.push((file(mold, part, "stl"), stl));
+        let color = if part.role == Role::Core || part.role == Role::LostCore { CORE } else { LOWER };
+        out.push((file(mold, part, "glb"), glb::meshes(&stem, &[(part.name.clone(), &flat, color)])));
+        out.push((file(mold, part, "scad"), scad(mold, part, spec).into_bytes()));
+    }
+    let assembled: Vec<(String, &crate::geometry::Mesh, [f32; 4])> = mold
+        .parts
+        .iter()
+        .map(|p| {
+            let color = match p.role {
+                Role::Lower => LOWER,
+                Role::Upper => UPPER,
+                Role::Core | Role::LostCore => CORE,
+            };
+            (p.name.clone(), &p.mesh, color)
+        })
+        .collect();
+    out.push((format!("{}.mold.glb", mold.name), glb::meshes(&format!("{} mold", mold.name), &assembled)));
+    out
+}
+
+/// mm, as the script writes it.
+fn mm(v: f64) -> String {
+    number(v * 1e3)
+}
+
+fn vec3(v: [f64; 3]) -> String {
+    format!("[{}, {}, {}]", mm(v[0]), mm(v[1]), mm(v[2]))
+}
+
+fn boxed(b: &Aabb) -> String {
+    format!("[{}, {}]", vec3(b.lo), vec3(b.hi))
+}
+
+/// The parametric OpenSCAD script of one mold part.
+pub fn scad(mold: &Mold, part: &MoldPart, spec: &str) -> String {
+    let s = &mold.settings;
+    let mut o = String::new();
+    let _ = writeln!(
+        o,
+        "// Mold part `{}` ({}) of `{}`: generated by softbot {} from {spec}.",
+        part.name,
+        part.role.name(),
+        mold.name,
+        env!("CARGO_PKG_VERSION")
+    );
+    o.push_str("// Units: millimetres. Built in the part's frame (x along the body, y up, y = 0 the bottom of\n");
+    o.push_str("// the feet), then laid flat for printing (z up, on z = 0). The mold settings are Customizer\n");
+    o.push_str("// variables at the spec's values, where softbot checked them; other values are not checked\n");
+    o.push_str("// here (set them in the spec's `mold { }` block and re-run `softbot mold`).\n\n");
+    o.push_str("/* [Mold] */\n");
+    let _ = writeln!(o, "// Block wall around the part\nwall = {}; // [1:0.1:30]", mm(s.wall));
+    let _ =
+        writeln!(o, "// Gap between a registration pin and its socket\nclearance = {}; // [0:0.05:1]", mm(s.clearance));
+    let _ = writeln!(o, "// Registration key (boss side)\nkey = {}; // [0.5:0.1:10]", mm(s.key));
+    let _ = writeln!(
+        o,
+        "// Pour sprue side (narrowed where the part's top is narrower)\nsprue = {}; // [0.5:0.1:20]",
+        mm(s.sprue)
+    );
+    let _ = writeln!(o, "// Vent side\nvent = {}; // [0.2:0.1:5]", mm(s.vent));
+    let _ = writeln!(o, "// Side of a lost core's print\ncore_print = {}; // [0.2:0.1:10]", mm(s.core_print));
+    o.push_str("\n/* [Hidden] */\n");
+    let _ = writeln!(
+        o,
+        "// The parting plane (checked by softbot for undercuts: set it in the spec).\nparting = {};",
+        mm(mold.parting)
+    );
+    let _ = writeln!(o, "sides = {CONE_SIDES}; // of a registration cone");
+    o.push_str("// The part's positive prisms: [[x0, y0, z0], [x1, y1, z1]].\nenvelope = [\n");
+    for b in &mold.envelope {
+        let _ = writeln!(o, "    {},", boxed(b));
+    }
+    o.push_str("];\n");
+    let _ = writeln!(o, "bounds = {};", boxed(&mold.bounds));
+    o.push_str("block = [bounds[0] - [wall, wall, wall], bounds[1] + [wall, wall, wall]];\n");
+    o.push_str("socket = wall / 2; // how far cores and prints reach into the mold\n\n");
+
+    // Cores: open cores as boxes whose x ends may run into the block's walls; lost cores as
+    // void plus print.
+    o.push_str("// Open voids' cores: [box, runs out at -x, runs out at +x].\nopen_cores = [\n");
+    for p in mold.parts.iter().filter(|p| p.role == Role::Core) {
+        let _ = writeln!(o, "    [ // {}", p.name);
+        for b in &p.boxes.positive {
+            let lo_out = b.lo[0] < mold.bounds.lo[0];
+            let hi_out = b.hi[0] > mold.bounds.hi[0];
+            let _ = writeln!(o, "        [{}, {lo_out}, {hi_out}],", boxed(b));
+        }
+        o.push_str("    ],\n");
+    }
+    o.push_str("];\n");
+    o.push_str(
+        "// Closed voids' lost cores: [void, where the print leaves the part, print goes up].\nlost_cores = [\n",
+    );
+    for (p, h) in mold.parts.iter().filter(|p| p.role == Role::LostCore).zip(&mold.print_holes) {
+        let void = p.boxes.positive[0];
+        let up = h.hole.lo[1] >= void.hi[1];
+        let exit = if up { h.hole.hi[1] } else { h.hole.lo[1] };
+        let _ = writeln!(o, "    [{}, {}, {up}], // {}", boxed(&void), mm(exit), p.name);
+    }
+    o.push_str("];\n");
+    let channel = |c: &crate::geometry::mold::Channel| {
+        format!("[{}, {}, {}, {}]", mm(c.centre[0]), mm(c.bottom), mm(c.centre[1]), mm(c.fit))
+    };
+    let _ = writeln!(
+        o,
+        "// Sprue and vents: [x, bottom, z, widest that fits].\nsprue_at = {};",
+        channel(&mold.sprue_channel)
+    );
+    o.push_str("vents_at = [\n");
+    for v in &mold.vent_channels {
+        let _ = writeln!(o, "    {},", channel(v));
+    }
+    o.push_str("];\n\n");
+    o.push_str(SCAD_MODULES);
+    let (axis, sign) = (part.placement.axis, part.placement.sign);
+    let rotation: Vec<String> = (0..3)
+        .map(|i| {
+            let row: Vec<String> = (0..3).map(|j| if axis[i] == j { number(sign[i]) } else { "0".into() }).collect();
+            format!("[{}]", row.join(", "))
+        })
+        .collect();
+    let _ = writeln!(o, "\n// Laid flat for printing.\nrotation = [{}];", rotation.join(", "));
+    let (shape, bounds) = match part.role {
+        Role::Lower => ("lower_half();".to_string(), "lower_block()".to_string()),
+        Role::Upper => ("upper_half();".to_string(), "upper_block()".to_string()),
+        Role::Core => {
+            let i = mold.parts.iter().filter(|p| p.role == Role::Core).position(|p| p.name == part.name).unwrap_or(0);
+            (format!("open_core(open_cores[{i}]);"), format!("open_core_bounds(open_cores[{i}])"))
+        }
+        Role::LostCore => {
+            let i =
+                mold.parts.iter().filter(|p| p.role == Role::LostCore).position(|p| p.name == part.name).unwrap_or(0);
+            (format!("lost_core(lost_cores[{i}]);"), format!("lost_core_bounds(lost_cores[{i}])"))
+        }
+    };
+    let _ = writeln!(o, "lay_flat(rotation, {bounds}) {shape}");
+    o
+}
+
+/// The modules every mold script shares.
+const SCAD_MODULES: &str = r#"module box(b) { translate(b[0]) cube(b[1] - b[0]); }
+function run_out(c) = [[c[1] ? block[0][0] + socket : c[0][0][0], c[0][0][1], c[0][0][2]],
+                       [c[2] ? block[1][0] - socket : c[0][1][0], c[0][1][1], c[0][1][2]]];
+module open_core(core) { for (c = core) box(run_out(c)); }
+function span(lo, hi) = core_print >= hi - lo ? [lo, hi] : [(lo + hi - core_print) / 2, (lo + hi + core_print) / 2];
+function print_box(l) = let(v = l[0], x = span(v[0][0], v[1][0]), z = span(v[0][2], v[1][2]))
+    l[2] ? [[x[0], v[1][1], z[0]], [x[1], l[1] + socket, z[1]]] : [[x[0], l[1] - socket, z[0]], [x[1], v[0][1], z[1]]];
+module lost_core(l) { box(l[0]); box(print_box(l)); }
+module cut() {
+    for (b = envelope) box(b);
+    for (core = open_cores) open_core(core);
+    for (l = lost_cores) lost_core(l);
+}
+function lower_block() = [block[0], [block[1][0], parting, block[1][2]]];
+function upper_block() = [[block[0][0], parting, block[0][2]], block[1]];
+corners = [for (x = [bounds[0][0] - wall / 2, bounds[1][0] + wall / 2])
+           for (z = [bounds[0][2] - wall / 2, bounds[1][2] + wall / 2]) [x, z]];
+function square_box(c, half, top) = [[c[0] - half, parting, c[1] - half], [c[0] + half, top, c[1] + half]];
+module cone(c, y, r0, r1) { translate([c[0], y, c[1]]) rotate([-90, 0, 0]) cylinder(h = 0.75 * key, r1 = r0, r2 = r1, $fn = sides); }
+module channel(ch, side) {
+    d = min(side, ch[3]);
+    box([[ch[0] - d / 2, ch[1], ch[2] - d / 2], [ch[0] + d / 2, block[1][1], ch[2] + d / 2]]);
+}
+module lower_half() {
+    union() {
+        difference() {
+            union() {
+                box(lower_block());
+                for (c = corners) box(square_box(c, key / 2, parting + key / 2));
+            }
+            cut();
+        }
+        for (c = corners) cone(c, parting + key / 2, 0.35 * key, 0.175 * key);
+    }
+}
+module upper_half() {
+    difference() {
+        box(upper_block());
+        cut();
+        channel(sprue_at, sprue);
+        for (v = vents_at) channel(v, vent);
+        for (c = corners) {
+            box(square_box(c, key / 2 + clearance, parting + key / 2 + clearance));
+            cone(c, parting + key / 2 + clearance, 0.35 * key + clearance, 0.175 * key + clearance);
+        }
+    }
+}
+function lo3(bs) = [for (k = [0:2]) min([for (b = bs) b[0][k]])];
+function hi3(bs) = [for (k = [0:2]) max([for (b = bs) b[1][k]])];
+function open_core_bounds(core) = let(bs = [for (c = core) run_out(c)]) [lo3(bs), hi3(bs)];
+function lost_core_bounds(l) = let(bs = [l[0], print_box(l)]) [lo3(bs), hi3(bs)];
+// Rotate, then centre on the bed's origin in x and y and stand on z = 0.
+module lay_flat(r, b) {
+    p = [r * b[0], r * b[1]];
+    lo = [for (k = [0:2]) min(p[0][k], p[1][k])];
+    hi = [for (k = [0:2]) max(p[0][k], p[1][k])];
+    translate([-(lo[0] + hi[0]) / 2, -(lo[1] + hi[1]) / 2, -lo[2]])
+        multmatrix([[r[0][0], r[0][1], r[0][2], 0], [r[1][0], r[1][1], r[1][2], 0], [r[2][0], r[2][1], r[2][2], 0], [0, 0, 0, 1]])
+            children();
+}
+"#;
+
+/// The molds as the CLI prints them: per mold its plane, block, parts and the silicone to mix.
+pub fn table(molds: &[MoldReport]) -> String {
+    let mut o = String::new();
+    for m in molds {
+        let b = m.block_size.map(|v| format!("{:.1}", v * 1e3));
+        let _ = writeln!(
+            o,
+            "Mold of {}: parting plane at y = {:.3} mm ({}), block {} x {} x {} mm, {} parts",
+            m.name,
+            m.parting * 1e3,
+            m.parting_from,
+            b[0],
+            b[1],
+            b[2],
+            m.parts.len()
+        );
+        let cores = m.parts.iter().filter(|p| p.role == "core" || p.role == "lost core").count();
+        let _ = writeln!(
+            o,
+            "  lower and upper halves, {cores} core(s); sprue {:.2} mm, {} vent(s)",
+            m.sprue.side * 1e3,
+            m.vents.len()
+        );
+        let _ = writeln!(
+            o,
+            "  silicone to mix: {:.2} ml = {:.2} g (part as cast {:.2} ml + sprue and vents {:.2} ml)",
+            m.silicone.total_ml,
+            m.silicone.total_g,
+            m.silicone.cast_volume * 1e6,
+            m.silicone.channel_volume * 1e6
+        );
+        if !m.print_holes.is_empty() {
+            let ml: f64 = m.print_holes.iter().map(|h| h.volume).sum::<f64>() * 1e6;
+            let _ = writeln!(
+                o,
+                "  {} lost core(s): seal {} print hole(s) ({:.3} ml) with silicone after removing them",
+                m.print_holes.len(),
+                m.print_holes.len(),
+                ml
+            );
+        }
+    }
+    o
+}
