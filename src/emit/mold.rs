@@ -40,6 +40,9 @@ pub struct MoldReport {
     /// Where the sprue meets the part (x, y, z) and its side, m.
     pub sprue: ChannelReport,
     pub vents: Vec<ChannelReport>,
+    /// The registration keys' pockets in the upper half (x, y, z centre and size, m): each
+    /// holds a pin and its boss with `clearance` around them, a small closed gap in the mold.
+    pub key_pockets: Vec<KeyReport>,
     /// Holes the lost cores' prints leave in the part's walls: seal them with silicone after
     /// removing the cores.
     pub print_holes: Vec<PrintHoleReport>,
@@ -66,6 +69,12 @@ pub struct MoldPartReport {
 pub struct ChannelReport {
     pub at: [f64; 3],
     pub side: f64,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct KeyReport {
+    pub at: [f64; 3],
+    pub size: [f64; 3],
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -135,6 +144,7 @@ pub fn report(mold: &Mold, density: f64) -> MoldReport {
             .collect(),
         sprue: channel(&mold.sprue_channel),
         vents: mold.vent_channels.iter().map(channel).collect(),
+        key_pockets: mold.key_pockets.iter().map(|b| KeyReport { at: centre(b), size: size(b) }).collect(),
         print_holes: mold
             .print_holes
             .iter()

@@ -1,0 +1,148 @@
+"""Interop checks of the molds `softbot mold` wrote (issue 5), with trimesh, manifold3d and OpenSCAD.
+
+Usage: check_mold.py OUTDIR
+
+For every mold in OUTDIR/report.json:
+  * every part's STL is a closed, consistently wound solid with the volume the report gives;
+  * every part's .scad renders in OpenSCAD to the same solid (volume and bounding box);
+  * the assembled mold (NAME.mold.glb: every part in the part's frame, so shared faces are the
+    same f32 numbers) has no two parts sharing volume (pairwise intersections by manifold3d);
+  * the cavity, the block less every part, has the volume of the silicone to mix (the cast part
+    plus sprue and vents) and is one connected region that reaches the top of the block (the
+    sprue's mouth).
+Prints an ok/FAIL line per check; exits 1 if any failed.
+"""
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import manifold3d
+import numpy as np
+import trimesh
+
+failed = 0
+
+
+def report(ok, what):
+    global failed
+    print(("ok   " if ok else "FAIL ") + what)
+    if not ok:
+        failed += 1
+
+
+def rel(a, b):
+    return abs(a - b) / max(abs(b), 1e-300)
+
+
+def merged(mesh):
+    mesh = mesh.copy()
+    mesh.merge_vertices(merge_tex=True, merge_norm=True)
+    return mesh
+
+
+def solid(mesh):
+    """A manifold3d solid of a trimesh mesh, in mm."""
+    m = manifold3d.Manifold(
+        manifold3d.Mesh(
+            vert_properties=np.asarray(mesh.vertices, dtype=np.float32),
+            tri_verts=np.asarray(mesh.faces, dtype=np.uint32),
+        )
+    )
+    return m
+
+
+def check_part(label, stl, scad, volume_mm3, work):
+    mesh = trimesh.load(stl, force="mesh")
+    report(mesh.is_watertight and mesh.is_winding_consistent, f"{label}: STL is closed and consistently wound")
+    report(rel(mesh.volume, volume_mm3) < 1e-5, f"{label}: STL volume {mesh.volume:.4f} mm^3 = report {volume_mm3:.4f}")
+    out = os.path.join(work, os.path.basename(scad) + ".stl")
+    r = subprocess.run(["openscad", "-o", out, scad], capture_output=True, text=True, timeout=900)
+    if r.returncode != 0 or not os.path.exists(out):
+        report(False, f"{label}: openscad failed: {r.stderr.strip()[-400:]}")
+        return
+    rendered = trimesh.load(out, force="mesh")
+    same_bounds = np.abs(rendered.bounds - mesh.bounds).max() < 2e-3
+    report(
+        rendered.is_watertight and rel(rendered.volume, mesh.volume) < 1e-5 and same_bounds,
+        f"{label}: .scad renders to the same part (volume {rendered.volume:.4f} vs {mesh.volume:.4f} mm^3, "
+        f"bounds within {np.abs(rendered.bounds - mesh.bounds).max():.2e} mm)",
+    )
+
+
+def check_assembly(label, glb, mold):
+    scene = trimesh.load(glb, force="scene")
+    parts = {}
+    for node in scene.graph.nodes_geometry:
+        transform, geometry = scene.graph[node]
+        mesh = merged(scene.geometry[geometry]).apply_transform(transform)
+        mesh.apply_scale(1e3)  # m -> mm
+        parts[node] = mesh
+    names = [p["name"] for p in mold["parts"]]
+    report(sorted(parts) == sorted(names), f"{label}: the assembly holds the {len(names)} parts")
+    solids = {n: solid(parts[n]) for n in names if n in parts}
+    for n, s in solids.items():
+        report(s.status() == manifold3d.Error.NoError and s.volume() > 0, f"{label}: {n} is a manifold solid")
+    worst = 0.0
+    pairs = 0
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            if a in solids and b in solids:
+                v = (solids[a] ^ solids[b]).volume()
+                worst = max(worst, v)
+                pairs += 1
+    report(worst <= 1e-9, f"{label}: no two of the {len(names)} parts intersect ({pairs} pairs, largest {worst:.3e} mm^3)")
+    union = manifold3d.Manifold.batch_boolean(list(solids.values()), manifold3d.OpType.Add)
+    lo, hi = union.bounding_box()[:3], union.bounding_box()[3:]
+    block = manifold3d.Manifold.cube([hi[k] - lo[k] for k in range(3)]).translate(lo)
+    cavity = block - union
+    silicone = mold["silicone"]["total_volume"] * 1e9
+    # The space the parts leave: the cavity, open at the sprue's mouth on the block's top, and
+    # the small closed gaps around the registration keys (inside the keys' pockets).
+    pieces = cavity.decompose()
+    top = hi[1]
+    open_top = [p for p in pieces if abs(p.bounding_box()[4] - top) < 1e-6]
+    pockets = [(np.array(k["at"]) * 1e3, np.array(k["size"]) * 1e3) for k in mold["key_pockets"]]
+
+    def in_a_pocket(p):
+        b = np.array(p.bounding_box())
+        return any(
+            np.all(b[:3] >= at - size / 2 - 1e-4) and np.all(b[3:] <= at + size / 2 + 0.75 * mold["key"] * 1e3 + 1e-4)
+            for at, size in pockets
+        )
+
+    gaps = [p for p in pieces if p not in open_top]
+    report(
+        len(open_top) == 1 and all(in_a_pocket(p) for p in gaps),
+        f"{label}: the cavity is one region open at the sprue ({len(open_top)}), "
+        f"the {len(gaps)} other gaps are the keys' clearances",
+    )
+    if len(open_top) == 1:
+        v = open_top[0].volume()
+        report(rel(v, silicone) < 1e-6, f"{label}: the cavity holds {v:.4f} mm^3, the silicone to mix {silicone:.4f} mm^3")
+
+
+def main():
+    out = sys.argv[1]
+    with open(os.path.join(out, "report.json")) as f:
+        molds = json.load(f).get("molds", [])
+    report(len(molds) > 0, f"{out}: report.json lists {len(molds)} molds")
+    with tempfile.TemporaryDirectory() as work:
+        for mold in molds:
+            label = f"mold {mold['name']}"
+            for p in mold["parts"]:
+                check_part(
+                    f"{label} {p['name']}",
+                    os.path.join(out, p["stl"]),
+                    os.path.join(out, p["scad"]),
+                    p["volume"] * 1e9,
+                    work,
+                )
+            check_assembly(label, os.path.join(out, f"{mold['name']}.mold.glb"), mold)
+    sys.exit(1 if failed else 0)
+
+
+if __name__ == "__main__":
+    main()
