@@ -6,6 +6,7 @@
 //! implied constraints (walls, mirror non-overlap, positive dimensions). Every error in the
 //! file is reported; a model is produced only when there is none.
 
+mod attach;
 mod expr;
 mod segment;
 mod units;
@@ -482,7 +483,7 @@ impl<'a> Checker<'a> {
         })
     }
 
-    fn body(&mut self, block: &ast::Block, segments: &[crate::model::Segment]) -> Option<Body> {
+    fn body(&mut self, block: &'a ast::Block, segments: &[crate::model::Segment]) -> Option<Body> {
         let mut segment = None;
         let mut count = None;
         let mut ok = true;
@@ -567,10 +568,12 @@ impl<'a> Checker<'a> {
                     .hint("add `segment = NAME;`"),
             );
         }
+        let molds: Vec<&ast::Mold> = block.molds.iter().collect();
+        let mold = self.mold_settings(&molds, &format!("body `{}`", block.name.name));
         if !ok {
             return None;
         }
-        Some(Body { name: block.name.name.clone(), segment: segment?, count: count.unwrap_or(1), mold: crate::model::MoldSettings::default(), span: block.span })
+        Some(Body { name: block.name.name.clone(), segment: segment?, count: count.unwrap_or(1), mold: mold?, span: block.span })
     }
 }
 

@@ -95,6 +95,8 @@ impl<'a> Checker<'a> {
         let mut prism_index: HashMap<&'a str, usize> = HashMap::new();
         let mut names: HashMap<&'a str, Span> = HashMap::new();
         let mut settings_seen: HashMap<&'a str, Span> = HashMap::new();
+        let mut molds: Vec<&'a ast::Mold> = Vec::new();
+        let mut anchor_decls: Vec<&'a ast::Anchor> = Vec::new();
 
         // Pass 1: declarations.
         for st in &s.statements {
@@ -144,6 +146,8 @@ impl<'a> Checker<'a> {
                         }
                     }
                 }
+                ast::Statement::Mold(m) => molds.push(m),
+                ast::Statement::Anchor(a) => anchor_decls.push(a),
                 ast::Statement::Let(l) if self.declare(&mut names, &l.name, "length") => {
                     let_index.insert(l.name.name.as_str(), lets.len());
                     lets.push(LetSlot { ast: l, state: State::Todo });
@@ -219,6 +223,9 @@ impl<'a> Checker<'a> {
                 self.resolve(Key::Field(i, f), span);
             }
         }
+        // Mold settings and anchors: fixed values, evaluated with the segment's names in scope.
+        let mold = self.mold_settings(&molds, &format!("segment `{}`", s.name.name));
+        let anchors = self.anchors(&anchor_decls, symmetry, &names);
         let length_value = match seg_length {
             Some(t) => match t.expr.as_const() {
                 Some(v) if v > 0.0 => Some(v),
@@ -298,8 +305,8 @@ impl<'a> Checker<'a> {
             prisms,
             constraints,
             targets,
-            anchors: Vec::new(),
-            mold: model::MoldSettings::default(),
+            anchors: anchors?,
+            mold: mold?,
             span: s.span,
         })
     }

@@ -36,6 +36,21 @@ pub enum Item {
     Body(Block),
 }
 
+/// `mold { key = expr; ... }` inside a segment or a body.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Mold {
+    pub settings: Vec<Setting>,
+    pub span: Span,
+}
+
+/// `anchor NAME { key = expr; ... }` inside a segment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Anchor {
+    pub name: Ident,
+    pub settings: Vec<Setting>,
+    pub span: Span,
+}
+
 impl Item {
     pub fn span(&self) -> Span {
         match self {
@@ -46,11 +61,13 @@ impl Item {
     }
 }
 
-/// `material NAME { key = expr; ... }` and `body NAME { key = expr; ... }`.
+/// `material NAME { key = expr; ... }` and `body NAME { key = expr; ... mold { ... } }`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Block {
     pub name: Ident,
     pub settings: Vec<Setting>,
+    /// A body's `mold { }` blocks (at most one is valid; always empty for a material).
+    pub molds: Vec<Mold>,
     pub span: Span,
 }
 
@@ -93,6 +110,8 @@ pub enum Statement {
     Wall(Wall),
     Constraint(Constraint),
     Target(Target),
+    Mold(Mold),
+    Anchor(Anchor),
 }
 
 impl Statement {
@@ -105,6 +124,8 @@ impl Statement {
             Statement::Wall(w) => w.span,
             Statement::Constraint(c) => c.span,
             Statement::Target(t) => t.span,
+            Statement::Mold(m) => m.span,
+            Statement::Anchor(a) => a.span,
         }
     }
 }

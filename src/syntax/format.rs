@@ -194,13 +194,35 @@ impl Printer<'_> {
 
     fn block(&mut self, keyword: &str, b: &Block, level: usize) {
         self.open(level, &format!("{keyword} {} {{", b.name.name));
+        // Settings and `mold { }` blocks, in source order.
+        let mut entries: Vec<(Span, Option<&Setting>, Option<&Mold>)> =
+            b.settings.iter().map(|s| (s.span, Some(s), None)).collect();
+        entries.extend(b.molds.iter().map(|m| (m.span, None, Some(m))));
+        entries.sort_by_key(|e| e.0.start);
         let mut prev = None;
-        for s in &b.settings {
+        for (span, setting, mold) in entries {
+            self.leading(span, level + 1, prev);
+            if let Some(s) = setting {
+                self.setting(s, level + 1);
+            }
+            if let Some(m) = mold {
+                self.settings_block("mold", &m.settings, m.span, level + 1);
+            }
+            prev = Some(span.end);
+        }
+        self.close(level, b.span);
+    }
+
+    /// `HEADER { key = expr; ... }` on its own lines (`mold { }`, `anchor NAME { }`).
+    fn settings_block(&mut self, header: &str, settings: &[Setting], span: Span, level: usize) {
+        self.open(level, &format!("{header} {{"));
+        let mut prev = None;
+        for s in settings {
             self.leading(s.span, level + 1, prev);
             self.setting(s, level + 1);
             prev = Some(s.span.end);
         }
-        self.close(level, b.span);
+        self.close(level, span);
     }
 
     fn setting(&mut self, s: &Setting, level: usize) {
@@ -210,6 +232,8 @@ impl Printer<'_> {
     fn statement(&mut self, st: &Statement, level: usize) {
         match st {
             Statement::Setting(s) => self.setting(s, level),
+            Statement::Mold(m) => self.settings_block("mold", &m.settings, m.span, level),
+            Statement::Anchor(a) => self.settings_block(&format!("anchor {}", a.name.name), &a.settings, a.span, level),
             Statement::Symmetry { planes, span } => {
                 let names: Vec<&str> = planes.iter().map(|p| p.name.as_str()).collect();
                 self.line(level, &format!("symmetry {};", names.join(", ")), *span);

@@ -350,8 +350,16 @@ impl Builder {
         match rule {
             Rule::material | Rule::body => {
                 let name = self.ident(inner.next().expect("block name"));
-                let settings = inner.map(|p| self.setting(p)).collect();
-                let block = Block { name, settings, span };
+                let mut settings = Vec::new();
+                let mut molds = Vec::new();
+                for p in inner {
+                    if p.as_rule() == Rule::mold {
+                        molds.push(self.mold(p));
+                    } else {
+                        settings.push(self.setting(p));
+                    }
+                }
+                let block = Block { name, settings, molds, span };
                 if rule == Rule::material {
                     Item::Material(block)
                 } else {
@@ -380,10 +388,23 @@ impl Builder {
         Setting { key, value, span }
     }
 
+    fn mold(&mut self, pair: Pair<Rule>) -> Mold {
+        let span = self.span(&pair);
+        let settings = skip_keywords(pair.into_inner()).map(|p| self.setting(p)).collect();
+        Mold { settings, span }
+    }
+
     fn statement(&mut self, pair: Pair<Rule>) -> Statement {
         let span = self.span(&pair);
         match pair.as_rule() {
             Rule::setting => Statement::Setting(self.setting(pair)),
+            Rule::mold => Statement::Mold(self.mold(pair)),
+            Rule::anchor => {
+                let mut inner = skip_keywords(pair.into_inner());
+                let name = self.ident(inner.next().expect("anchor name"));
+                let settings = inner.map(|p| self.setting(p)).collect();
+                Statement::Anchor(Anchor { name, settings, span })
+            }
             Rule::symmetry => {
                 let planes = skip_keywords(pair.into_inner()).map(|p| self.ident(p)).collect();
                 Statement::Symmetry { planes, span }
@@ -650,6 +671,8 @@ fn skip_keywords(pairs: Pairs<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>>
                 | Rule::kw_foot
                 | Rule::kw_weight
                 | Rule::kw_tolerance
+                | Rule::kw_mold
+                | Rule::kw_anchor
         )
     })
 }
