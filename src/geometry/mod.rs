@@ -16,7 +16,14 @@
 //! closed forms assume positive prisms do not overlap and voids stay in their parents; a
 //! design that breaks that fails with a diagnostic naming the prisms, and so does a solid that
 //! touches itself only along an edge or at a corner (it has no manifold surface).
+//!
+//! [`build`] also places every segment's SMA anchors ([`anchors`]) and checks them (in
+//! material, with enough wall around their holes). With [`BuildOptions::anchor_holes`] the
+//! holes are cut into the meshes as extra void boxes; the mesh is then held to the closed forms
+//! of the prisms *and* the hole boxes, and [`Solid::without_holes`] keeps the mass properties of
+//! the mesh before cutting, so the holes' effect is measured on the meshes.
 
+pub mod anchors;
 pub mod boolean;
 pub mod cells;
 pub mod check;
@@ -56,6 +63,17 @@ pub struct Solid {
     /// From the closed forms, density 1.
     pub closed_form: MassProperties<f64>,
     pub topology: Topology,
+    /// The SMA anchors, in the solid's frame: (copy index, name, position in m).
+    pub anchors: Vec<(u32, String, [f64; 3])>,
+    /// With holes cut: the mass properties of the mesh before cutting them (density 1).
+    pub without_holes: Option<MassProperties<f64>>,
+}
+
+/// How [`build_with`] builds the solids.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct BuildOptions {
+    /// Cut the anchors' holes into the meshes (`compile --anchor-holes`).
+    pub anchor_holes: bool,
 }
 
 /// Every segment's and body's solid.
@@ -70,11 +88,20 @@ pub struct Geometry {
 /// Build and check the solids of `model` at the design points `designs` (one vector of free
 /// variables per segment, in SI). Errors point into the spec.
 pub fn build(model: &Model, designs: &[Vec<f64>]) -> Result<Geometry, Vec<Error>> {
+    build_with(model, designs, BuildOptions::default())
+}
+
+/// [`build`], with options.
+pub fn build_with(model: &Model, designs: &[Vec<f64>], options: BuildOptions) -> Result<Geometry, Vec<Error>> {
     let mut errors = Vec::new();
     let mut segments = Vec::new();
+    let mut layouts = Vec::new();
     for (seg, x) in model.segments.iter().zip(designs) {
-        match segment_solid(seg, x) {
-            Ok(s) => segments.push(s),
+        match segment_solid(seg, x, options) {
+            Ok((s, layout)) => {
+                segments.push(s);
+                layouts.push(layout);
+            }
             Err(mut e) => errors.append(&mut e),
         }
     }
@@ -88,7 +115,8 @@ pub fn build(model: &Model, designs: &[Vec<f64>]) -> Result<Geometry, Vec<Error>
                 errors.push(Error::new(ErrorKind::Geometry, body.span, "internal: the body names no segment"));
                 continue;
             };
-            match body_solid(&body.name, body.span, body.count, seg, x) {
+            let layout = &layouts[body.segment];
+            match body_solid(&body.name, body.span, body.count, seg, x, layout, options) {
                 Ok(s) => bodies.push(s),
                 Err(e) => errors.push(e),
             }
@@ -162,7 +190,7 @@ fn unbuildable(seg: &Segment, values: &[PrismValues<f64>]) -> Vec<Error> {
     errors
 }
 
-fn segment_solid(seg: &Segment, x: &[f64]) -> Result<Solid, Vec<Error>> {
+fn segment_solid(seg: &Segment, x: &[f64], options: BuildOptions) -> Result<(Solid, anchors::Layout), Vec<Error>> {
     let values = seg.prism_values(x);
     let bad = unbuildable(seg, &values);
     if !bad.is_empty() {
@@ -180,20 +208,87 @@ fn segment_solid(seg: &Segment, x: &[f64]) -> Result<Solid, Vec<Error>> {
     if let Some(what) = disagreement(&measured, &closed_form, &mesh) {
         return Err(overlap_errors(seg, &prisms, &measured, &closed_form, &what));
     }
-    let copy_of_triangle = vec![0; mesh.triangles.len()];
-    let copy_of_void_triangle = vec![0; voids.triangles.len()];
-    Ok(Solid {
+    let layout = anchors::layout(seg, &prisms);
+    if !layout.errors.is_empty() {
+        return Err(layout.errors);
+    }
+    let mut solid = Solid {
         name: seg.name.clone(),
         material: seg.material.name.clone(),
+        copy_of_triangle: vec![0; mesh.triangles.len()],
+        copy_of_void_triangle: vec![0; voids.triangles.len()],
         mesh,
         voids,
         copies: vec![seg.name.clone()],
-        copy_of_triangle,
-        copy_of_void_triangle,
         measured,
         closed_form,
         topology,
-    })
+        anchors: layout.anchors.iter().map(|a| (0, a.name.clone(), a.position)).collect(),
+        without_holes: None,
+    };
+    let holes = layout.hole_boxes();
+    if options.anchor_holes && !holes.is_empty() {
+        let what = format!("segment `{}` with its anchor holes", seg.name);
+        cut_holes(&mut solid, parts, &prisms, &[holes], &[]).map_err(|e| vec![internal(seg.span, &what, &e)])?;
+    }
+    Ok((solid, layout))
+}
+
+/// Cut `holes[i]` (one list per part) into `solid` built from `parts` (snapped prisms
+/// `prisms`), checking the new mesh as [`verify`] does and against the closed forms of the
+/// prisms and the holes. `joints`: where a body's copies meet.
+fn cut_holes(
+    solid: &mut Solid,
+    mut parts: Vec<Part>,
+    prisms: &[PrismValues<f64>],
+    holes: &[Vec<Aabb>],
+    joints: &[f64],
+) -> Result<(), String> {
+    let mut cut_prisms = prisms.to_vec();
+    let existing: Vec<Aabb> = parts.iter().flat_map(|p| p.positive.iter().chain(&p.voids).copied()).collect();
+    let holes: Vec<Vec<Aabb>> = holes.iter().map(|l| l.iter().map(|h| snap_to(*h, &existing)).collect()).collect();
+    for (part, list) in parts.iter_mut().zip(&holes) {
+        part.voids.extend(list.iter().copied());
+        cut_prisms.extend(list.iter().map(anchors::void_prism));
+    }
+    let mesh = boolean::solid_split(&parts, joints);
+    let (topology, measured) = verify(&mesh, &parts).map_err(|f| match f {
+        Failure::Internal(e) => e,
+        Failure::Pinched { at, .. } => format!("the holes pinch the surface near {at:?} m"),
+    })?;
+    let closed = physics::mass_properties(&cut_prisms, 1.0);
+    if let Some(what) = disagreement(&measured, &closed, &mesh) {
+        return Err(what);
+    }
+    let void_boxes: Vec<Aabb> = parts.iter().flat_map(|p| p.voids.iter().copied()).collect();
+    solid.voids = boolean::solid_split(&[Part { positive: void_boxes, voids: Vec::new() }], joints);
+    solid.without_holes = Some(solid.measured);
+    solid.mesh = mesh;
+    solid.measured = measured;
+    solid.closed_form = closed;
+    solid.topology = topology;
+    Ok(())
+}
+
+/// `hole` with each face coordinate moved onto a face coordinate of `boxes` within
+/// [`boolean::SNAP`] of it (a hole opens flush with a surface a body's snapping moved by a
+/// rounding).
+fn snap_to(mut hole: Aabb, boxes: &[Aabb]) -> Aabb {
+    let largest = boxes.iter().flat_map(|b| b.lo.iter().chain(&b.hi)).fold(0.0f64, |m, c| m.max(c.abs()));
+    let tol = boolean::SNAP * largest;
+    for k in 0..3 {
+        for c in [&mut hole.lo[k], &mut hole.hi[k]] {
+            if let Some(near) = boxes
+                .iter()
+                .flat_map(|b| [b.lo[k], b.hi[k]])
+                .filter(|v| (*v - *c).abs() <= tol)
+                .min_by(|a, b| (*a - *c).abs().total_cmp(&(*b - *c).abs()))
+            {
+                *c = near;
+            }
+        }
+    }
+    hole
 }
 
 /// The shift of copy `i` of `count` along x.
@@ -201,7 +296,15 @@ pub fn copy_shift(i: u32, count: u32, length: f64) -> f64 {
     (f64::from(i) - 0.5 * f64::from(count.saturating_sub(1))) * length
 }
 
-fn body_solid(name: &str, span: Span, count: u32, seg: &Segment, x: &[f64]) -> Result<Solid, Error> {
+fn body_solid(
+    name: &str,
+    span: Span,
+    count: u32,
+    seg: &Segment,
+    x: &[f64],
+    layout: &anchors::Layout,
+    options: BuildOptions,
+) -> Result<Solid, Error> {
     let values = seg.prism_values(x);
     let shifts: Vec<f64> = (0..count).map(|i| copy_shift(i, count, seg.length)).collect();
     let (prisms, parts) = snapped(&values, &shifts);
@@ -235,18 +338,40 @@ fn body_solid(name: &str, span: Span, count: u32, seg: &Segment, x: &[f64]) -> R
     let names: Vec<String> = (1..=count).map(|i| format!("{}_{i}", seg.name)).collect();
     let copy_of =
         |m: &Mesh| -> Vec<u32> { (0..m.triangles.len()).map(|t| copy_index(m, t, count, seg.length)).collect() };
-    Ok(Solid {
+    let anchors = shifts
+        .iter()
+        .enumerate()
+        .flat_map(|(i, &dx)| {
+            layout
+                .anchors
+                .iter()
+                .map(move |a| (i as u32, a.name.clone(), [a.position[0] + dx, a.position[1], a.position[2]]))
+        })
+        .collect();
+    let mut solid = Solid {
         name: name.to_string(),
         material: seg.material.name.clone(),
-        copy_of_triangle: copy_of(&mesh),
-        copy_of_void_triangle: copy_of(&voids),
+        copy_of_triangle: Vec::new(),
+        copy_of_void_triangle: Vec::new(),
         mesh,
         voids,
         copies: names,
         measured,
         closed_form,
         topology,
-    })
+        anchors,
+        without_holes: None,
+    };
+    let holes = layout.hole_boxes();
+    if options.anchor_holes && !holes.is_empty() {
+        let per_copy: Vec<Vec<Aabb>> =
+            shifts.iter().map(|&dx| holes.iter().map(|h| h.translated([dx, 0.0, 0.0])).collect()).collect();
+        cut_holes(&mut solid, parts, &prisms, &per_copy, &joints)
+            .map_err(|e| internal(span, &format!("body `{name}` with its anchor holes"), &e))?;
+    }
+    solid.copy_of_triangle = copy_of(&solid.mesh);
+    solid.copy_of_void_triangle = copy_of(&solid.voids);
+    Ok(solid)
 }
 
 /// Which copy triangle `t` of a body's mesh belongs to: by its centroid's x; a triangle in a

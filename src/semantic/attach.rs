@@ -141,15 +141,23 @@ impl<'a> Checker<'a> {
             };
             if let Some((_, first)) = values[i] {
                 self.err(
-                    Error::new(ErrorKind::Name, s.key.span, format!("`{key}` is set twice for anchor `{}`", a.name.name))
-                        .label("set again here")
-                        .related(first, "first set here"),
+                    Error::new(
+                        ErrorKind::Name,
+                        s.key.span,
+                        format!("`{key}` is set twice for anchor `{}`", a.name.name),
+                    )
+                    .label("set again here")
+                    .related(first, "first set here"),
                 );
                 ok = false;
                 continue;
             }
             let what = format!("{}.{key}", a.name.name);
-            let v = if i < 3 { self.lower_const(&s.value, Dim::LENGTH, &what) } else { self.positive_length(&s.value, &what) };
+            let v = if i < 3 {
+                self.lower_const(&s.value, Dim::LENGTH, &what)
+            } else {
+                self.positive_length(&s.value, &what)
+            };
             match v {
                 Some(v) => values[i] = Some((v, s.key.span)),
                 None => ok = false,
@@ -175,9 +183,13 @@ impl<'a> Checker<'a> {
             (Some((_, span)), None) | (None, Some((_, span))) => {
                 let (given, missing) = if values[3].is_some() { ("hole", "depth") } else { ("depth", "hole") };
                 self.err(
-                    Error::new(ErrorKind::Name, span, format!("anchor `{}` has a `{given}` but no `{missing}`", a.name.name))
-                        .label(format!("`{missing}` missing"))
-                        .hint("a hole needs both its side (`hole = 0.6 mm;`) and its depth (`depth = 4 mm;`)"),
+                    Error::new(
+                        ErrorKind::Name,
+                        span,
+                        format!("anchor `{}` has a `{given}` but no `{missing}`", a.name.name),
+                    )
+                    .label(format!("`{missing}` missing"))
+                    .hint("a hole needs both its side (`hole = 0.6 mm;`) and its depth (`depth = 4 mm;`)"),
                 );
                 ok = false;
                 None

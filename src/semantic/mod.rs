@@ -573,7 +573,13 @@ impl<'a> Checker<'a> {
         if !ok {
             return None;
         }
-        Some(Body { name: block.name.name.clone(), segment: segment?, count: count.unwrap_or(1), mold: mold?, span: block.span })
+        Some(Body {
+            name: block.name.name.clone(),
+            segment: segment?,
+            count: count.unwrap_or(1),
+            mold: mold?,
+            span: block.span,
+        })
     }
 }
 
