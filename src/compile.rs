@@ -236,6 +236,7 @@ pub fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::
                 notes.push(format!("{overlaps} prism pairs of neighbouring segments overlap"));
             }
             let inertia = mp.inertia;
+            let (anchors, springs) = body_anchors(seg, b.count, &offsets, &solved.anchors);
             report::BodyReport {
                 name: b.name.clone(),
                 segment: seg.name.clone(),
@@ -250,9 +251,36 @@ pub fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::
                 k_axial_series_of_segments: k_seg.map(|k| k / f64::from(b.count)),
                 joints_ok,
                 notes,
+                anchors,
+                springs,
             }
         })
         .collect()
+}
+
+/// Every copy's anchors in the body frame, and a spring from each anchor of copy i to the
+/// same-named anchor of copy i + 1 (rest length: their distance).
+fn body_anchors(
+    seg: &crate::model::Segment,
+    count: u32,
+    offsets: &[f64],
+    anchors: &[report::AnchorReport],
+) -> (Vec<report::BodyAnchorReport>, Vec<report::SpringReport>) {
+    let name = |i: usize, a: &report::AnchorReport| format!("{}_{}/{}", seg.name, i + 1, a.name);
+    let at = |i: usize, a: &report::AnchorReport| [a.position[0] + offsets[i], a.position[1], a.position[2]];
+    let mut out = Vec::new();
+    let mut springs = Vec::new();
+    for (i, _) in offsets.iter().enumerate() {
+        for a in anchors {
+            out.push(report::BodyAnchorReport { name: name(i, a), position: at(i, a) });
+            if i + 1 < count as usize {
+                let (p, q) = (at(i, a), at(i + 1, a));
+                let rest_length = (0..3).map(|k| (q[k] - p[k]).powi(2)).sum::<f64>().sqrt();
+                springs.push(report::SpringReport { from: name(i, a), to: name(i + 1, a), rest_length });
+            }
+        }
+    }
+    (out, springs)
 }
 
 /// The report of the spec's start point, without solving (`softbot eval`).

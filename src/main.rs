@@ -67,6 +67,9 @@ enum Command {
         /// Add the voids to the GLB files as translucent geometry.
         #[arg(long)]
         debug_voids: bool,
+        /// Cut the SMA anchors' holes into the meshes and the scripts.
+        #[arg(long)]
+        anchor_holes: bool,
         /// Record solve times in report.json (they make reports differ from run to run).
         #[arg(long)]
         timings: bool,
@@ -186,6 +189,7 @@ fn main() -> ExitCode {
             method,
             stl_ascii,
             debug_voids,
+            anchor_holes,
             fea,
             fea_loop,
             fea_args,
@@ -202,7 +206,7 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            let outputs = softbot::emit::outputs::OutputOptions { formats, stl_ascii, debug_voids };
+            let outputs = softbot::emit::outputs::OutputOptions { formats, stl_ascii, debug_voids, anchor_holes };
             let mode = if fea_loop {
                 Fea::Loop(fea_args)
             } else if fea {
@@ -218,6 +222,7 @@ fn main() -> ExitCode {
                 formats: vec![softbot::emit::outputs::Format::Json],
                 stl_ascii: false,
                 debug_voids: false,
+                anchor_holes: false,
             };
             compile(&spec, &out, &define, &targets, solve, &outputs, timings, Fea::Verify(fea_args))
         }

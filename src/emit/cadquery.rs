@@ -5,7 +5,7 @@
 
 use std::fmt::Write as _;
 
-use super::script::{self, identifiers, number, prism_fields, Renderer, Syntax};
+use super::script::{self, box_fields, identifiers, number, prism_fields, Anchors, Renderer, Syntax};
 use crate::model::{Body, Segment};
 
 fn header(out: &mut String, name: &str, what: &str, spec: &str) {
@@ -46,7 +46,7 @@ fn variables(out: &mut String, seg: &Segment, x: &[f64]) -> Vec<String> {
     names
 }
 
-fn function(out: &mut String, seg: &Segment, x: &[f64], names: &[String]) {
+fn function(out: &mut String, seg: &Segment, x: &[f64], names: &[String], anchors: &Anchors) {
     let r = Renderer { syntax: Syntax::Python, segment: seg, names, x };
     let _ = writeln!(out, "def {}():", seg.name);
     let _ = writeln!(
@@ -66,6 +66,18 @@ fn function(out: &mut String, seg: &Segment, x: &[f64], names: &[String]) {
             }
             first = false;
         }
+        if sign < 0 {
+            for (name, b) in &anchors.holes {
+                let ([l, h, w], [xc, yc, zc]) = box_fields(b);
+                let b = format!("box({l}, {h}, {w}, {xc}, {yc}, {zc})");
+                if first {
+                    let _ = writeln!(out, "    {var} = {b}  # hole of anchor {name}");
+                } else {
+                    let _ = writeln!(out, "    {var} = {var}.union({b})  # hole of anchor {name}");
+                }
+                first = false;
+            }
+        }
         if first && sign < 0 {
             out.push_str("    return solid\n\n\n");
             return;
@@ -83,21 +95,21 @@ fn main(out: &mut String, name: &str) {
 }
 
 /// The CadQuery script of one segment.
-pub fn segment(seg: &Segment, x: &[f64], spec: &str) -> String {
+pub fn segment(seg: &Segment, x: &[f64], anchors: &Anchors, spec: &str) -> String {
     let mut out = String::new();
     header(&mut out, &seg.name, &format!("Segment {}", seg.name), spec);
     let names = variables(&mut out, seg, x);
-    function(&mut out, seg, x, &names);
+    function(&mut out, seg, x, &names, anchors);
     main(&mut out, &seg.name);
     out
 }
 
 /// The CadQuery script of a body: `count` copies of its segment end to end along x.
-pub fn body(body: &Body, seg: &Segment, x: &[f64], spec: &str) -> String {
+pub fn body(body: &Body, seg: &Segment, x: &[f64], anchors: &Anchors, spec: &str) -> String {
     let mut out = String::new();
     header(&mut out, &body.name, &format!("Body {} ({} x segment {})", body.name, body.count, seg.name), spec);
     let names = variables(&mut out, seg, x);
-    function(&mut out, seg, x, &names);
+    function(&mut out, seg, x, &names, anchors);
     let _ = writeln!(out, "def {}():", body.name);
     let _ = writeln!(
         out,

@@ -5,7 +5,9 @@
 //! A scene holds one root node named after the segment or body, with a child node per
 //! segment copy (names from the spec; a segment has one), each with its own mesh of flat-shaded
 //! triangles: positions in metres (glTF's unit) with exact accessor min/max, unit face
-//! normals, u32 indices. A body's material is named after the body. With `debug_voids` the
+//! normals, u32 indices. Each copy's SMA anchors are empty child nodes of the copy's node,
+//! named `COPY/ANCHOR` (`hitch_segment_2/sma[-x]`), their translation the anchor's position
+//! (the copy's node has no transform: its vertices are in the solid's frame). A body's material is named after the body. With `debug_voids` the
 //! voids come along as translucent nodes of their own (`NAME voids`). Output is deterministic.
 
 use std::collections::BTreeMap;
@@ -191,7 +193,25 @@ pub fn glb(solid: &Solid, debug_voids: bool) -> Vec<u8> {
     let mut children = Vec::new();
     for (c, name) in solid.copies.iter().enumerate() {
         let part = solid.mesh.subset(|t| solid.copy_of_triangle[t] as usize == c);
-        children.extend(b.node(name.clone(), &part, material));
+        let Some(node) = b.node(name.clone(), &part, material) else {
+            continue;
+        };
+        let anchors: Vec<json::Index<json::Node>> = solid
+            .anchors
+            .iter()
+            .filter(|a| a.0 as usize == c)
+            .map(|(_, anchor, p)| {
+                b.root.push(json::Node {
+                    name: Some(format!("{name}/{anchor}")),
+                    translation: Some(p.map(|v| v as f32)),
+                    ..Default::default()
+                })
+            })
+            .collect();
+        if !anchors.is_empty() {
+            b.root.nodes[node.value()].children = Some(anchors);
+        }
+        children.push(node);
     }
     if debug_voids && !solid.voids.is_empty() {
         let voids = b.material(format!("{} voids", solid.name), VOID);

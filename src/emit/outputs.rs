@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
+use super::script::Anchors;
 use super::{cadquery, glb, scad, stl, write_atomic_all};
 use crate::compile::Compiled;
 use crate::diagnostic::Error;
@@ -52,11 +53,13 @@ pub struct OutputOptions {
     pub stl_ascii: bool,
     /// Add the voids to the GLBs as translucent geometry.
     pub debug_voids: bool,
+    /// Cut the SMA anchors' holes into the meshes and scripts (`--anchor-holes`).
+    pub anchor_holes: bool,
 }
 
 impl Default for OutputOptions {
     fn default() -> OutputOptions {
-        OutputOptions { formats: Format::ALL.to_vec(), stl_ascii: false, debug_voids: false }
+        OutputOptions { formats: Format::ALL.to_vec(), stl_ascii: false, debug_voids: false, anchor_holes: false }
     }
 }
 
@@ -122,10 +125,10 @@ pub fn render(
             push(&s, "glb", glb::glb(solid, options.debug_voids));
         }
         if wants(Format::Scad) {
-            push(&s, "scad", scad::segment(seg, x, spec).into_bytes());
+            push(&s, "scad", scad::segment(seg, x, &Anchors::of(solid), spec).into_bytes());
         }
         if wants(Format::Py) {
-            push(&s, "py", cadquery::segment(seg, x, spec).into_bytes());
+            push(&s, "py", cadquery::segment(seg, x, &Anchors::of(solid), spec).into_bytes());
         }
     }
     for (body, solid) in model.bodies.iter().zip(&geometry.bodies) {
@@ -133,6 +136,7 @@ pub fn render(
             continue;
         };
         let s = stem(&body.name);
+        let anchors = geometry.segments.get(body.segment).map(Anchors::of).unwrap_or_default();
         if wants(Format::Stl) {
             push(&s, "stl", stl_bytes(&solid.mesh, &s, options.stl_ascii));
         }
@@ -140,10 +144,10 @@ pub fn render(
             push(&s, "glb", glb::glb(solid, options.debug_voids));
         }
         if wants(Format::Scad) {
-            push(&s, "scad", scad::body(body, seg, x, spec).into_bytes());
+            push(&s, "scad", scad::body(body, seg, x, &anchors, spec).into_bytes());
         }
         if wants(Format::Py) {
-            push(&s, "py", cadquery::body(body, seg, x, spec).into_bytes());
+            push(&s, "py", cadquery::body(body, seg, x, &anchors, spec).into_bytes());
         }
     }
     outputs
@@ -174,7 +178,8 @@ pub fn write(
     }
     if options.formats.iter().any(|f| f.needs_geometry()) {
         let designs = designs(model, compiled);
-        match geometry::build(model, &designs) {
+        let build = geometry::BuildOptions { anchor_holes: options.anchor_holes };
+        match geometry::build_with(model, &designs, build) {
             Ok(geometry) => files.extend(
                 render(model, &designs, &geometry, spec, options).into_iter().map(|o| (out.join(o.file), o.bytes)),
             ),

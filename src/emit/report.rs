@@ -40,6 +40,73 @@ pub struct BodyReport {
     /// The segments meet face to face: no gap, no overlap.
     pub joints_ok: bool,
     pub notes: Vec<String>,
+    /// Every copy's SMA anchors in the body frame (absent when the segment has none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub anchors: Vec<BodyAnchorReport>,
+    /// A spring from each anchor of copy i to the same-named anchor of copy i + 1.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub springs: Vec<SpringReport>,
+}
+
+/// An anchor of one copy of a body's segment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BodyAnchorReport {
+    /// `COPY/ANCHOR`, the copy named `SEGMENT_i` (i from 1), as in the GLB: `hitch_segment_2/sma[-x]`.
+    pub name: String,
+    /// m, body frame
+    pub position: [f64; 3],
+}
+
+/// An SMA spring between the same-named anchors of neighbouring copies.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpringReport {
+    pub from: String,
+    pub to: String,
+    /// m: the anchors' distance in the undeformed body
+    pub rest_length: f64,
+}
+
+/// A segment's SMA anchor at the design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct AnchorReport {
+    pub name: String,
+    pub mirror_of: Option<String>,
+    /// m, from the segment's centre of mass (the spec's x, y, z, mirrored)
+    pub offset: [f64; 3],
+    /// m, segment frame: the centre of mass plus the offset
+    pub position: [f64; 3],
+    pub hole: Option<HoleReport>,
+}
+
+/// A square hole for a spring's end, from the outer surface inward.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HoleReport {
+    /// m, the square's side
+    pub side: f64,
+    /// m, from the surface
+    pub depth: f64,
+    /// `+x`, `-z`, ...: the way the hole opens; `null` when it could not be placed (see the
+    /// compile diagnostics)
+    pub opens: Option<String>,
+    /// m, from the anchor to that surface
+    pub to_surface: Option<f64>,
+    /// m, the hole's box centre and size (l, h, w), segment frame
+    pub center: Option<[f64; 3]>,
+    pub size: Option<[f64; 3]>,
+}
+
+/// What cutting every anchor hole changes (closed forms of the prisms and the hole boxes; the
+/// meshes cut with `--anchor-holes` are checked against the same numbers).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HoleEffectReport {
+    /// m³, all holes together
+    pub volume: f64,
+    /// kg (negative)
+    pub mass_change: f64,
+    /// m
+    pub com_change: [f64; 3],
+    /// kg m², with holes minus without, principal moments in ascending order
+    pub principal_inertia_change: [f64; 3],
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -169,6 +236,12 @@ pub struct SegmentReport {
     /// `--fea-loop`); absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub fea: Option<crate::fea::report::FeaReport>,
+    /// The SMA anchors at the design, mirror copies included (absent when there are none).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub anchors: Vec<AnchorReport>,
+    /// The change the anchor holes make (absent when no anchor has a hole).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hole_effect: Option<HoleEffectReport>,
 }
 
 fn kind_name(k: &ConstraintKind) -> &'static str {
@@ -401,6 +474,8 @@ pub fn segment(
         });
     }
     let met = all_met && feasible;
+    let (anchors, hole_effect, anchor_notes) = anchor_reports(seg, &prism_values);
+    notes.extend(anchor_notes);
     if solution.is_some() && feasible && !all_met {
         let off: Vec<String> = entries
             .iter()
@@ -454,5 +529,60 @@ pub fn segment(
         solver,
         notes,
         fea: None,
+        anchors,
+        hole_effect,
     }
+}
+
+/// The anchors of `seg` at the design `prism_values`, what their holes change, and notes on
+/// anchors that fail their checks (the diagnostics come from `compile`'s geometry stage).
+fn anchor_reports(
+    seg: &Segment,
+    prism_values: &[crate::model::PrismValues<f64>],
+) -> (Vec<AnchorReport>, Option<HoleEffectReport>, Vec<String>) {
+    use crate::geometry::{anchors, snapped};
+    if seg.anchors.is_empty()
+        || prism_values.iter().any(|p| ![p.h, p.w, p.l, p.xc, p.yc, p.zc].iter().all(|v| v.is_finite()))
+    {
+        return (Vec::new(), None, Vec::new());
+    }
+    let (prisms, _) = snapped(prism_values, &[0.0]);
+    let layout = anchors::layout(seg, &prisms);
+    let notes = layout.errors.iter().map(|e| format!("anchor check: {}", e.message)).collect();
+    let reports = seg
+        .anchors
+        .iter()
+        .zip(&layout.anchors)
+        .map(|(a, placed)| AnchorReport {
+            name: a.name.clone(),
+            mirror_of: a.mirror_of.map(|i| seg.anchors[i].name.clone()),
+            offset: a.offset,
+            position: placed.position,
+            hole: a.hole.map(|h| {
+                let mid = |b: &crate::geometry::Aabb| [0, 1, 2].map(|k| 0.5 * (b.lo[k] + b.hi[k]));
+                let size = |b: &crate::geometry::Aabb| [0, 1, 2].map(|k| b.hi[k] - b.lo[k]);
+                HoleReport {
+                    side: h.diameter,
+                    depth: h.depth,
+                    opens: placed.hole.map(|p| p.direction()),
+                    to_surface: placed.hole.map(|p| p.to_surface),
+                    center: placed.hole.map(|p| mid(&p.aabb)),
+                    size: placed.hole.map(|p| size(&p.aabb)),
+                }
+            }),
+        })
+        .collect();
+    let holes = layout.hole_boxes();
+    let effect = (!holes.is_empty() && layout.errors.is_empty()).then(|| {
+        let (without, with) = anchors::hole_effect(&prisms, &holes, seg.material.density);
+        let volume = holes.iter().map(|b| (0..3).map(|k| b.hi[k] - b.lo[k]).product::<f64>()).sum();
+        let (p0, p1) = (physics::principal_moments(&without.inertia), physics::principal_moments(&with.inertia));
+        HoleEffectReport {
+            volume,
+            mass_change: with.mass - without.mass,
+            com_change: [0, 1, 2].map(|k| with.com[k] - without.com[k]),
+            principal_inertia_change: [0, 1, 2].map(|k| p1[k] - p0[k]),
+        }
+    });
+    (reports, effect, notes)
 }

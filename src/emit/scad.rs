@@ -9,7 +9,7 @@
 
 use std::fmt::Write as _;
 
-use super::script::{self, identifiers, number, prism_fields, Renderer, Syntax};
+use super::script::{self, box_fields, identifiers, number, prism_fields, Anchors, Renderer, Syntax};
 use crate::model::{Body, Segment};
 
 fn header(out: &mut String, what: &str, spec: &str) {
@@ -34,7 +34,7 @@ fn variables(out: &mut String, seg: &Segment, x: &[f64]) -> Vec<String> {
 }
 
 /// `module NAME() { ... }` for a segment.
-fn module(out: &mut String, seg: &Segment, x: &[f64], names: &[String]) {
+fn module(out: &mut String, seg: &Segment, x: &[f64], names: &[String], anchors: &Anchors) {
     let r = Renderer { syntax: Syntax::OpenScad, segment: seg, names, x };
     let _ = writeln!(out, "// Segment {}: the union of its positive prisms minus the union of its voids.", seg.name);
     let _ = writeln!(out, "module {}() {{", seg.name);
@@ -48,28 +48,41 @@ fn module(out: &mut String, seg: &Segment, x: &[f64], names: &[String]) {
         prism(out, p);
     }
     out.push_str("        }\n");
-    if seg.prisms.iter().any(|p| p.sign < 0) {
+    if seg.prisms.iter().any(|p| p.sign < 0) || !anchors.holes.is_empty() {
         out.push_str("        union() {\n");
         for p in seg.prisms.iter().filter(|p| p.sign < 0) {
             prism(out, p);
         }
+        for (name, b) in &anchors.holes {
+            let ([l, h, w], [xc, yc, zc]) = box_fields(b);
+            let _ = writeln!(out, "            // hole of anchor {name} (at the solved design)");
+            let _ = writeln!(out, "            translate([{xc}, {yc}, {zc}]) cube([{l}, {h}, {w}], center = true);");
+        }
         out.push_str("        }\n");
     }
-    out.push_str("    }\n}\n\n");
+    out.push_str("    }\n");
+    if !anchors.points.is_empty() {
+        out.push_str("    // SMA anchors (at the solved design), marked with `%`: shown in the preview, not part of the solid.\n");
+        for (name, p) in &anchors.points {
+            let [ax, ay, az] = p.map(|c| number(c * 1e3));
+            let _ = writeln!(out, "    %translate([{ax}, {ay}, {az}]) sphere(r = 0.5, $fn = 16); // anchor {name}");
+        }
+    }
+    out.push_str("}\n\n");
 }
 
 /// The .scad of one segment.
-pub fn segment(seg: &Segment, x: &[f64], spec: &str) -> String {
+pub fn segment(seg: &Segment, x: &[f64], anchors: &Anchors, spec: &str) -> String {
     let mut out = String::new();
     header(&mut out, &format!("segment {}", seg.name), spec);
     let names = variables(&mut out, seg, x);
-    module(&mut out, seg, x, &names);
+    module(&mut out, seg, x, &names, anchors);
     let _ = writeln!(out, "{}();", seg.name);
     out
 }
 
 /// The .scad of a body: `count` copies of its segment end to end along x.
-pub fn body(body: &Body, seg: &Segment, x: &[f64], spec: &str) -> String {
+pub fn body(body: &Body, seg: &Segment, x: &[f64], anchors: &Anchors, spec: &str) -> String {
     let mut out = String::new();
     header(&mut out, &format!("body {} ({} x segment {})", body.name, body.count, seg.name), spec);
     let names = variables(&mut out, seg, x);
@@ -79,7 +92,7 @@ pub fn body(body: &Body, seg: &Segment, x: &[f64], spec: &str) -> String {
     let _ = writeln!(out, "{count} = {};", body.count);
     let _ = writeln!(out, "{length} = {}; // mm, the segment's length", number(seg.length * 1e3));
     out.push('\n');
-    module(&mut out, seg, x, &names);
+    module(&mut out, seg, x, &names, anchors);
     let _ = writeln!(out, "// Body {}: copy i of the segment shifted by (i - (count - 1) / 2) * length.", body.name);
     let _ = writeln!(out, "module {}() {{", body.name);
     let _ = writeln!(

@@ -10,6 +10,32 @@
 
 use crate::model::{Dim, Expr, Segment};
 
+/// A segment's SMA anchors for the scripts, in the segment frame (m): the points, marked
+/// without changing the solid, and the holes cut (empty unless `compile --anchor-holes`). The
+/// holes are written as numbers: they sit at the solved design's anchors.
+#[derive(Debug, Clone, Default)]
+pub struct Anchors {
+    pub points: Vec<(String, [f64; 3])>,
+    pub holes: Vec<(String, crate::geometry::Aabb)>,
+}
+
+impl Anchors {
+    /// The anchors of copy 0 of `solid` (a segment's solid).
+    pub fn of(solid: &crate::geometry::Solid) -> Anchors {
+        Anchors {
+            points: solid.anchors.iter().filter(|a| a.0 == 0).map(|a| (a.1.clone(), a.2)).collect(),
+            holes: solid.holes.clone(),
+        }
+    }
+}
+
+/// A box's size and centre in mm: `([l, h, w], [xc, yc, zc])` as numbers.
+pub fn box_fields(b: &crate::geometry::Aabb) -> ([String; 3], [String; 3]) {
+    let size = [0, 1, 2].map(|k| number((b.hi[k] - b.lo[k]) * 1e3));
+    let centre = [0, 1, 2].map(|k| number(0.5 * (b.lo[k] + b.hi[k]) * 1e3));
+    (size, centre)
+}
+
 /// The target language.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Syntax {

@@ -149,8 +149,40 @@ fn segment(out: &mut String, s: &SegmentReport, seconds: Option<f64>) {
             if p.foot { "  foot" } else { "" }
         );
     }
+    anchors(out, s);
     for n in &s.notes {
         let _ = writeln!(out, "  note: {n}");
+    }
+}
+
+/// The anchors of a segment (segment frame, mm) and what their holes change.
+fn anchors(out: &mut String, s: &crate::emit::report::SegmentReport) {
+    if s.anchors.is_empty() {
+        return;
+    }
+    let _ = writeln!(out, "  anchors (mm, segment frame):");
+    for a in &s.anchors {
+        let [x, y, z] = a.position.map(|v| v * 1e3);
+        let hole = match &a.hole {
+            Some(h) => format!(
+                "  hole {:.3} x {:.3} mm{}",
+                h.side * 1e3,
+                h.depth * 1e3,
+                h.opens.as_ref().map(|o| format!(", opens {o}")).unwrap_or_default()
+            ),
+            None => String::new(),
+        };
+        let _ = writeln!(out, "    {:<18} ({x:.4}, {y:.4}, {z:.4}){hole}", a.name);
+    }
+    if let Some(e) = &s.hole_effect {
+        let [dx, dy, dz] = e.com_change.map(|v| v * 1e3);
+        let [i1, i2, i3] = e.principal_inertia_change;
+        let _ = writeln!(
+            out,
+            "  holes: volume {:.4} mm^3, mass {:+.4e} g, com {dx:+.3e}, {dy:+.3e}, {dz:+.3e} mm, principal inertia {i1:+.3e}, {i2:+.3e}, {i3:+.3e} kg m^2",
+            e.volume * 1e9,
+            e.mass_change * 1e3
+        );
     }
 }
 
@@ -175,6 +207,17 @@ pub fn table(report: &Report, seconds: &[Option<f64>]) -> String {
             k(b.k_axial_series_of_segments)
         );
         let _ = writeln!(out, "  joints: {}", if b.joints_ok { "segments meet face to face" } else { "BROKEN" });
+        if let Some(first) = b.springs.first() {
+            let _ = writeln!(
+                out,
+                "  SMA springs: {} between {} anchors, rest length {:.4} mm (e.g. {} -> {})",
+                b.springs.len(),
+                b.anchors.len(),
+                first.rest_length * 1e3,
+                first.from,
+                first.to
+            );
+        }
         for n in &b.notes {
             let _ = writeln!(out, "  note: {n}");
         }

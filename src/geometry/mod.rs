@@ -67,6 +67,9 @@ pub struct Solid {
     pub anchors: Vec<(u32, String, [f64; 3])>,
     /// With holes cut: the mass properties of the mesh before cutting them (density 1).
     pub without_holes: Option<MassProperties<f64>>,
+    /// The holes cut (empty unless [`BuildOptions::anchor_holes`]): the anchor's name and the
+    /// box, in the frame of copy 0 of the segment (segment frame).
+    pub holes: Vec<(String, Aabb)>,
 }
 
 /// How [`build_with`] builds the solids.
@@ -225,11 +228,15 @@ fn segment_solid(seg: &Segment, x: &[f64], options: BuildOptions) -> Result<(Sol
         topology,
         anchors: layout.anchors.iter().map(|a| (0, a.name.clone(), a.position)).collect(),
         without_holes: None,
+        holes: Vec::new(),
     };
     let holes = layout.hole_boxes();
     if options.anchor_holes && !holes.is_empty() {
+        solid.holes = named_holes(&layout);
         let what = format!("segment `{}` with its anchor holes", seg.name);
         cut_holes(&mut solid, parts, &prisms, &[holes], &[]).map_err(|e| vec![internal(seg.span, &what, &e)])?;
+        solid.copy_of_triangle = vec![0; solid.mesh.triangles.len()];
+        solid.copy_of_void_triangle = vec![0; solid.voids.triangles.len()];
     }
     Ok((solid, layout))
 }
@@ -268,6 +275,11 @@ fn cut_holes(
     solid.closed_form = closed;
     solid.topology = topology;
     Ok(())
+}
+
+/// The holes of `layout`, named after their anchors.
+fn named_holes(layout: &anchors::Layout) -> Vec<(String, Aabb)> {
+    layout.anchors.iter().filter_map(|a| a.hole.map(|h| (a.name.clone(), h.aabb))).collect()
 }
 
 /// `hole` with each face coordinate moved onto a face coordinate of `boxes` within
@@ -361,9 +373,11 @@ fn body_solid(
         topology,
         anchors,
         without_holes: None,
+        holes: Vec::new(),
     };
     let holes = layout.hole_boxes();
     if options.anchor_holes && !holes.is_empty() {
+        solid.holes = named_holes(layout);
         let per_copy: Vec<Vec<Aabb>> =
             shifts.iter().map(|&dx| holes.iter().map(|h| h.translated([dx, 0.0, 0.0])).collect()).collect();
         cut_holes(&mut solid, parts, &prisms, &per_copy, &joints)
