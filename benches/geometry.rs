@@ -55,10 +55,12 @@ fn bench_geometry(c: &mut Criterion) {
         group.bench_function(format!("glb/{name}"), |b| b.iter(|| glb::glb(black_box(solid), false)));
     }
     let x = &cat_x[body.segment];
-    group.bench_function("scad/segment", |b| b.iter(|| scad::segment(black_box(body_seg), x, "spec")));
-    group.bench_function("scad/body", |b| b.iter(|| scad::body(black_box(body), body_seg, x, "spec")));
-    group.bench_function("py/segment", |b| b.iter(|| cadquery::segment(black_box(body_seg), x, "spec")));
-    group.bench_function("py/body", |b| b.iter(|| cadquery::body(black_box(body), body_seg, x, "spec")));
+    let marks = softbot::emit::script::Anchors::of(&g.segments[0]);
+    let marks = &marks;
+    group.bench_function("scad/segment", |b| b.iter(|| scad::segment(black_box(body_seg), x, marks, "spec")));
+    group.bench_function("scad/body", |b| b.iter(|| scad::body(black_box(body), body_seg, x, marks, "spec")));
+    group.bench_function("py/segment", |b| b.iter(|| cadquery::segment(black_box(body_seg), x, marks, "spec")));
+    group.bench_function("py/body", |b| b.iter(|| cadquery::body(black_box(body), body_seg, x, marks, "spec")));
     let options = OutputOptions::default();
     group.bench_function("render every format/caterpillar", |b| {
         b.iter(|| outputs::render(black_box(&cat), &cat_x, &g, "spec", &options))

@@ -107,8 +107,19 @@ fn compile_writes_every_format_named_after_the_segments_and_bodies_and_reruns_by
 
     // GLB: a root node named after the body, a node per segment copy, the body's material.
     let root = glb_json(&std::fs::read(a.join("caterpillar.glb")).unwrap());
-    let names: Vec<&str> = root.nodes.iter().filter_map(|n| n.name.as_deref()).collect();
+    let names: Vec<&str> = root.nodes.iter().filter_map(|n| n.name.as_deref()).filter(|n| !n.contains('/')).collect();
     assert_eq!(names, ["hitch_segment_1", "hitch_segment_2", "hitch_segment_3", "hitch_segment_4", "caterpillar"]);
+    // The SMA anchors: empty nodes, four children of each copy's node, named COPY/ANCHOR.
+    for copy in root.nodes.iter().filter(|n| n.mesh.is_some()) {
+        let copy_name = copy.name.clone().unwrap();
+        let children: Vec<&gltf_json::Node> =
+            copy.children.as_ref().unwrap().iter().map(|i| &root.nodes[i.value()]).collect();
+        let names: Vec<String> = children.iter().map(|n| n.name.clone().unwrap()).collect();
+        let want: Vec<String> =
+            ["sma", "sma[-x]", "sma[-z]", "sma[-x-z]"].iter().map(|a| format!("{copy_name}/{a}")).collect();
+        assert_eq!(names, want);
+        assert!(children.iter().all(|n| n.mesh.is_none() && n.translation.is_some()));
+    }
     assert_eq!(root.materials.len(), 1);
     assert_eq!(root.materials[0].name.as_deref(), Some("caterpillar"));
     for mesh in &root.meshes {
@@ -180,7 +191,7 @@ fn debug_voids_adds_translucent_void_nodes() {
         Some(0)
     );
     let root = glb_json(&std::fs::read(dir.join("hitch_segment.glb")).unwrap());
-    let names: Vec<&str> = root.nodes.iter().filter_map(|n| n.name.as_deref()).collect();
+    let names: Vec<&str> = root.nodes.iter().filter_map(|n| n.name.as_deref()).filter(|n| !n.contains('/')).collect();
     assert_eq!(names, ["hitch_segment", "hitch_segment voids", "hitch_segment"]);
     let voids = &root.materials[1];
     assert_eq!(voids.name.as_deref(), Some("hitch_segment voids"));

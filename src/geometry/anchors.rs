@@ -232,7 +232,7 @@ fn place(solid: &Solid<'_>, a: &crate::model::Anchor, p: [f64; 3]) -> Result<Opt
     for axis in 0..3 {
         for dir in [1.0, -1.0] {
             let (d, exit) = solid.exit(p, axis, dir);
-            if exit == Exit::Air && best.is_none_or(|(bd, _, _)| d < bd) {
+            if exit == Exit::Air && best.map_or(true, |(bd, _, _)| d < bd) {
                 best = Some((d, axis, dir));
             }
         }
@@ -336,7 +336,7 @@ pub fn hole_effect(
 ) -> (MassProperties<f64>, MassProperties<f64>) {
     let without = physics::mass_properties(prisms, density);
     let mut cut = prisms.to_vec();
-    cut.extend(holes.iter().map(|b| void_prism(b)));
+    cut.extend(holes.iter().map(void_prism));
     (without, physics::mass_properties(&cut, density))
 }
 
