@@ -12,7 +12,7 @@
 use super::boolean::{Aabb, Part};
 use super::cells;
 use crate::diagnostic::{Error, ErrorKind};
-use crate::model::{ConstraintKind, PrismValues, Segment};
+use crate::model::{PrismValues, Segment};
 use crate::physics::{self, MassProperties};
 
 /// Relative tolerance of the volume comparisons (of the box's volume).
@@ -138,16 +138,6 @@ impl Solid<'_> {
     }
 }
 
-/// The least material a segment's holes need around them when the anchor does not say: the
-/// smallest constant minimum of the segment's `wall` constraints, 0 without any.
-pub fn default_wall(seg: &Segment) -> Option<f64> {
-    seg.constraints
-        .iter()
-        .filter(|c| matches!(c.kind, ConstraintKind::Wall { .. }))
-        .filter_map(|c| c.rhs.as_const())
-        .reduce(f64::min)
-}
-
 /// The anchors of `seg` at the design whose (snapped) prisms are `prisms`.
 pub fn layout(seg: &Segment, prisms: &[PrismValues<f64>]) -> Layout {
     let com = physics::mass_properties(prisms, 1.0).com;
@@ -266,13 +256,12 @@ fn place(solid: &Solid<'_>, a: &crate::model::Anchor, p: [f64; 3]) -> Result<Opt
         b
     };
     let aabb = make(0.5 * hole.diameter, 0.0);
-    let wall = a.wall.or_else(|| default_wall(seg)).unwrap_or(0.0);
+    let wall = a.wall.unwrap_or(0.0);
     if !solid.holds(&make(0.5 * hole.diameter + wall, wall)) {
         let (thinnest, side, into) = thinnest_wall(solid, &aabb, axis, outward);
         let source = match a.wall {
-            Some(_) => "the anchor's `wall`".to_string(),
-            None if wall > 0.0 => "the segment's smallest `wall` minimum".to_string(),
-            None => "no wall: the hole must lie in material".to_string(),
+            Some(_) => "the anchor's `wall`, or else the segment's smallest `wall` minimum",
+            None => "none (no `wall` anywhere): the hole must lie in material",
         };
         let into = match into {
             Exit::Air => "the outside".to_string(),

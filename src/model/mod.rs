@@ -118,8 +118,9 @@ pub struct Anchor {
     /// Offset from the segment's centre of mass, m (mirror copies carry negated components).
     pub offset: [f64; 3],
     pub hole: Option<AnchorHole>,
-    /// The least material around the hole, m, when the anchor sets it (`wall = 2 mm;`);
-    /// otherwise the segment's smallest `wall` minimum applies (see docs/language.md).
+    /// The least material around the hole, m: the anchor's `wall = ...;`, or else the
+    /// smallest minimum of the segment's `wall` statements; `None` without either (the hole
+    /// need only lie in material). See docs/language.md.
     pub wall: Option<f64>,
     /// Index of the declared anchor this one mirrors.
     pub mirror_of: Option<usize>,

@@ -96,7 +96,9 @@ impl<'a> Checker<'a> {
         decls: &[&'a ast::Anchor],
         symmetry: Symmetry,
         names: &HashMap<&'a str, Span>,
+        walls: &[&'a ast::Wall],
     ) -> Option<Vec<model::Anchor>> {
+        let default_wall = if decls.is_empty() { None } else { self.smallest_wall(walls) };
         let mut out = Vec::new();
         let mut ok = true;
         let mut seen: HashMap<&str, Span> = HashMap::new();
@@ -114,11 +116,27 @@ impl<'a> Checker<'a> {
             }
             seen.insert(name, a.name.span);
             match self.anchor(a) {
-                Some((offset, hole, wall)) => mirror_copies(&mut out, a, offset, hole, wall, symmetry),
+                Some((offset, hole, wall)) => mirror_copies(&mut out, a, offset, hole, wall.or(default_wall), symmetry),
                 None => ok = false,
             }
         }
         ok.then_some(out)
+    }
+
+    /// The smallest minimum thickness the segment's `wall` statements give (any side), if any.
+    /// Their errors are reported where the walls are analyzed, so none is reported here.
+    fn smallest_wall(&mut self, walls: &[&'a ast::Wall]) -> Option<f64> {
+        let before = self.errors.len();
+        let mut smallest: Option<f64> = None;
+        for w in walls {
+            for e in std::iter::once(&w.min).chain(w.sides.iter().map(|s| &s.min)) {
+                if let Some(v) = self.lower_const(e, Dim::LENGTH, "wall") {
+                    smallest = Some(smallest.map_or(v, |s| s.min(v)));
+                }
+            }
+        }
+        self.errors.truncate(before);
+        smallest
     }
 
     /// One declared anchor: its offset from the centre of mass, its hole and its wall.

@@ -97,6 +97,7 @@ impl<'a> Checker<'a> {
         let mut settings_seen: HashMap<&'a str, Span> = HashMap::new();
         let mut molds: Vec<&'a ast::Mold> = Vec::new();
         let mut anchor_decls: Vec<&'a ast::Anchor> = Vec::new();
+        let mut walls: Vec<&'a ast::Wall> = Vec::new();
 
         // Pass 1: declarations.
         for st in &s.statements {
@@ -148,6 +149,7 @@ impl<'a> Checker<'a> {
                 }
                 ast::Statement::Mold(m) => molds.push(m),
                 ast::Statement::Anchor(a) => anchor_decls.push(a),
+                ast::Statement::Wall(w) => walls.push(w),
                 ast::Statement::Let(l) if self.declare(&mut names, &l.name, "length") => {
                     let_index.insert(l.name.name.as_str(), lets.len());
                     lets.push(LetSlot { ast: l, state: State::Todo });
@@ -225,7 +227,7 @@ impl<'a> Checker<'a> {
         }
         // Mold settings and anchors: fixed values, evaluated with the segment's names in scope.
         let mold = self.mold_settings(&molds, &format!("segment `{}`", s.name.name));
-        let anchors = self.anchors(&anchor_decls, symmetry, &names);
+        let anchors = self.anchors(&anchor_decls, symmetry, &names, &walls);
         let length_value = match seg_length {
             Some(t) => match t.expr.as_const() {
                 Some(v) if v > 0.0 => Some(v),
