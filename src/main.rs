@@ -70,6 +70,9 @@ enum Command {
         /// Also write a two-part casting mold of every segment and body (see `softbot mold`).
         #[arg(long)]
         mold: bool,
+        /// Cut the SMA anchors' holes into the meshes and the scripts.
+        #[arg(long)]
+        anchor_holes: bool,
         /// Record solve times in report.json (they make reports differ from run to run).
         #[arg(long)]
         timings: bool,
@@ -214,6 +217,7 @@ fn main() -> ExitCode {
             stl_ascii,
             debug_voids,
             mold,
+            anchor_holes,
             fea,
             fea_loop,
             fea_args,
@@ -230,7 +234,8 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            let outputs = softbot::emit::outputs::OutputOptions { formats, stl_ascii, debug_voids, molds: mold };
+            let outputs =
+                softbot::emit::outputs::OutputOptions { formats, stl_ascii, debug_voids, anchor_holes, molds: mold };
             let mode = if fea_loop {
                 Fea::Loop(fea_args)
             } else if fea {
@@ -247,6 +252,7 @@ fn main() -> ExitCode {
                 stl_ascii: false,
                 debug_voids: false,
                 molds: false,
+                anchor_holes: false,
             };
             compile(&spec, &out, &define, &targets, solve, &outputs, timings, Fea::Verify(fea_args))
         }
@@ -256,6 +262,7 @@ fn main() -> ExitCode {
                 formats: vec![softbot::emit::outputs::Format::Json],
                 stl_ascii,
                 debug_voids: false,
+                anchor_holes: false,
                 molds: true,
             };
             compile(&spec, &out, &define, &targets, solve, &outputs, false, Fea::Off)

@@ -5,6 +5,7 @@
 
 use std::path::{Path, PathBuf};
 
+use super::script::Anchors;
 use super::{cadquery, glb, mold, scad, stl, write_atomic_all};
 use crate::compile::Compiled;
 use crate::diagnostic::Error;
@@ -54,11 +55,19 @@ pub struct OutputOptions {
     pub debug_voids: bool,
     /// Also write a two-part casting mold of every segment and body (see [`super::mold`]).
     pub molds: bool,
+    /// Cut the SMA anchors' holes into the meshes and scripts (`--anchor-holes`).
+    pub anchor_holes: bool,
 }
 
 impl Default for OutputOptions {
     fn default() -> OutputOptions {
-        OutputOptions { formats: Format::ALL.to_vec(), stl_ascii: false, debug_voids: false, molds: false }
+        OutputOptions {
+            formats: Format::ALL.to_vec(),
+            stl_ascii: false,
+            debug_voids: false,
+            anchor_holes: false,
+            molds: false,
+        }
     }
 }
 
@@ -124,10 +133,10 @@ pub fn render(
             push(&s, "glb", glb::glb(solid, options.debug_voids));
         }
         if wants(Format::Scad) {
-            push(&s, "scad", scad::segment(seg, x, spec).into_bytes());
+            push(&s, "scad", scad::segment(seg, x, &Anchors::of(solid), spec).into_bytes());
         }
         if wants(Format::Py) {
-            push(&s, "py", cadquery::segment(seg, x, spec).into_bytes());
+            push(&s, "py", cadquery::segment(seg, x, &Anchors::of(solid), spec).into_bytes());
         }
     }
     for (body, solid) in model.bodies.iter().zip(&geometry.bodies) {
@@ -135,6 +144,7 @@ pub fn render(
             continue;
         };
         let s = stem(&body.name);
+        let anchors = geometry.segments.get(body.segment).map(Anchors::of).unwrap_or_default();
         if wants(Format::Stl) {
             push(&s, "stl", stl_bytes(&solid.mesh, &s, options.stl_ascii));
         }
@@ -142,10 +152,10 @@ pub fn render(
             push(&s, "glb", glb::glb(solid, options.debug_voids));
         }
         if wants(Format::Scad) {
-            push(&s, "scad", scad::body(body, seg, x, spec).into_bytes());
+            push(&s, "scad", scad::body(body, seg, x, &anchors, spec).into_bytes());
         }
         if wants(Format::Py) {
-            push(&s, "py", cadquery::body(body, seg, x, spec).into_bytes());
+            push(&s, "py", cadquery::body(body, seg, x, &anchors, spec).into_bytes());
         }
     }
     outputs
@@ -206,10 +216,12 @@ pub fn write(
     }
     if options.formats.iter().any(|f| f.needs_geometry()) || options.molds {
         let designs = designs(model, compiled);
-        let built = geometry::build(model, &designs).and_then(|geometry| {
-            let molds = if options.molds { molds(model, &designs)? } else { Vec::new() };
-            Ok((geometry, molds))
-        });
+        let built =
+            geometry::build_with(model, &designs, geometry::BuildOptions { anchor_holes: options.anchor_holes })
+                .and_then(|geometry| {
+                    let molds = if options.molds { molds(model, &designs)? } else { Vec::new() };
+                    Ok((geometry, molds))
+                });
         match built {
             Ok((geometry, molds)) => {
                 files.extend(
