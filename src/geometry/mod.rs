@@ -319,6 +319,9 @@ fn body_solid(
     options: BuildOptions,
 ) -> Result<Solid, Error> {
     let values = seg.prism_values(x);
+    if count > 1 {
+        joint_gap(name, span, count, seg, &values)?;
+    }
     let shifts: Vec<f64> = (0..count).map(|i| copy_shift(i, count, seg.length)).collect();
     let (prisms, parts) = snapped(&values, &shifts);
     let closed_form = physics::mass_properties(&prisms, 1.0);
@@ -387,6 +390,66 @@ fn body_solid(
     solid.copy_of_triangle = copy_of(&solid.mesh);
     solid.copy_of_void_triangle = copy_of(&solid.voids);
     Ok(solid)
+}
+
+/// Whether the copies of `seg` in body `name` meet: the segment's material must reach both
+/// ends, x = ±length/2, and its two end faces must share area in (y, z), so that each copy's
+/// front face presses on its neighbour's back face. A diagnostic otherwise.
+fn joint_gap(name: &str, span: Span, count: u32, seg: &Segment, values: &[PrismValues<f64>]) -> Result<(), Error> {
+    let half = 0.5 * seg.length;
+    let tol = 1e-9 * seg.length;
+    let boxes: Vec<(usize, Aabb)> =
+        values.iter().enumerate().filter(|(_, v)| v.sign > 0.0).map(|(i, v)| (i, Aabb::of_prism(v))).collect();
+    let lo = boxes.iter().map(|(_, b)| b.lo[0]).fold(f64::INFINITY, f64::min);
+    let hi = boxes.iter().map(|(_, b)| b.hi[0]).fold(f64::NEG_INFINITY, f64::max);
+    let front: Vec<&Aabb> = boxes.iter().filter(|(_, b)| (b.hi[0] - half).abs() <= tol).map(|(_, b)| b).collect();
+    let back: Vec<&Aabb> = boxes.iter().filter(|(_, b)| (b.lo[0] + half).abs() <= tol).map(|(_, b)| b).collect();
+    let shared: f64 = front
+        .iter()
+        .flat_map(|f| back.iter().map(move |b| (f, b)))
+        .map(|(f, b)| (1..3).map(|k| (f.hi[k].min(b.hi[k]) - f.lo[k].max(b.lo[k])).max(0.0)).product::<f64>())
+        .sum();
+    let reaches = lo <= -half + tol && hi >= half - tol;
+    if reaches && shared > 0.0 {
+        return Ok(());
+    }
+    let message = if reaches {
+        format!(
+            "the copies of segment `{}` in body `{name}` do not meet: its end faces at x = ±{:.4} mm share no area",
+            seg.name,
+            half * 1e3
+        )
+    } else {
+        format!(
+            "the copies of segment `{}` in body `{name}` do not meet: its material spans x = {:.4} .. {:.4} mm, \
+             its length is {:.4} mm",
+            seg.name,
+            lo * 1e3,
+            hi * 1e3,
+            seg.length * 1e3
+        )
+    };
+    let end_prism = boxes.iter().max_by(|a, b| a.1.hi[0].total_cmp(&b.1.hi[0])).and_then(|(i, _)| seg.prisms.get(*i));
+    let mut e = Error::new(ErrorKind::Geometry, span, message).label(format!(
+        "{count} copies of `{}`, {} mm apart",
+        seg.name,
+        seg.length * 1e3
+    ));
+    if let Some(p) = end_prism {
+        e = e.related(p.span, "the segment's front end");
+    }
+    Err(e.hint(if reaches {
+        "a copy's front face must press on its neighbour's back face: give the ends a common section (e.g. \
+         hitches at the same height)"
+            .to_string()
+    } else {
+        format!(
+            "the segments would leave a {:.4} mm gap: make the prisms reach x = ±length/2 = ±{:.4} mm, or shorten \
+             `length`",
+            (seg.length - (hi - lo)) * 1e3,
+            half * 1e3
+        )
+    }))
 }
 
 /// Which copy triangle `t` of a body's mesh belongs to: by its centroid's x; a triangle in a

@@ -225,14 +225,28 @@ struct Piece {
     b: Aabb,
     positive: bool,
     open_x: bool,
-    /// `cavity`, or `cavity_2` for copy 2 of a body.
+    /// For file names: `cavity`, `foot_cavity_mz`, or `cavity_2` for copy 2 of a body.
     name: String,
+    /// For messages: `cavity`, `foot_cavity[-z]`, or `cavity of copy 2`.
+    label: String,
+    /// The prism's declaration.
+    span: Span,
 }
 
 /// Where a mold diagnostic points: the setting if the spec wrote it, else the mold block,
 /// else the segment or body.
 fn at(setting: Option<Span>, settings: &MoldSettings, fallback: Span) -> Span {
     setting.or(settings.spans.block).unwrap_or(fallback)
+}
+
+/// `e`, with a note on the body or segment molded when `e` points outside it (at a prism of a
+/// body's segment).
+fn in_part(e: Error, part: Span) -> Error {
+    if part.start <= e.span.start && e.span.end <= part.end {
+        e
+    } else {
+        e.related(part, "molding this")
+    }
 }
 
 fn mold_error(span: Span, message: String, label: &str, hint: String) -> Error {
@@ -274,6 +288,8 @@ pub fn mold(
                 } else {
                     file_safe(&prism.name)
                 },
+                label: if count > 1 { format!("{} of copy {}", prism.name, copy + 1) } else { prism.name.clone() },
+                span: prism.span,
             }
         })
         .collect();
@@ -302,7 +318,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         cells::measures(&[Part { positive: envelope.clone(), voids: voids.iter().map(|v| v.b).collect() }]).volume;
 
     // Cores of the open voids.
-    let (open_cores, errors) = open_cores(name, span, &voids, &envelope, &bounds, socket);
+    let (open_cores, errors) = open_cores(name, span, pieces, &voids, &envelope, &bounds, socket);
     if !errors.is_empty() {
         return Err(errors);
     }
@@ -317,13 +333,16 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
                 lost.push((format!("{}_core", v.name), core));
                 holes.push(PrintHole { void: v.name.clone(), hole });
             }
-            Err(why) => errors.push(mold_error(
+            Err(why) => errors.push(in_part(
+                mold_error(
+                    v.span,
+                    format!("the closed void `{}` of `{name}` cannot be held by a core print: {why}", v.label),
+                    "this void",
+                    "a lost core needs a straight vertical path of material from the void to the outside; open \
+                     the void (`open x`) or move it"
+                        .into(),
+                ),
                 span,
-                format!("the closed void `{}` of `{name}` cannot be held by a core print: {why}", v.name),
-                "this part",
-                "a lost core needs a straight vertical path of material from the void to the outside; open the \
-                 void (`open x`) or move it"
-                    .into(),
             )),
         }
     }
@@ -611,6 +630,7 @@ struct OpenCore {
 fn open_cores(
     name: &str,
     span: Span,
+    pieces: &[Piece],
     voids: &[&Piece],
     envelope: &[Aabb],
     bounds: &Aabb,
@@ -653,7 +673,14 @@ fn open_cores(
         group.sort_by(|a, b| a.b.lo[0].total_cmp(&b.b.lo[0]));
         let first = group[0].name.clone();
         let error = |why: String, hint: &str| {
-            mold_error(span, format!("the open void `{first}` of `{name}` {why}"), "this part", hint.to_string())
+            let label = &group[0].label;
+            let e = mold_error(
+                group[0].span,
+                format!("the open void `{label}` of `{name}` {why}"),
+                "this void",
+                hint.to_string(),
+            );
+            in_part(e, span)
         };
         // A chain: each box starts where the previous ends.
         if group.windows(2).any(|w| w[0].b.hi[0] != w[1].b.lo[0]) {
@@ -675,9 +702,14 @@ fn open_cores(
                 Aabb { lo: [l.hi[0], l.lo[1], l.lo[2]], hi: [bounds.hi[0], l.hi[1], l.hi[2]] }
             },
         ];
-        if ends.iter().any(|e| e.is_solid() && region_has(&labels, e, SILICONE)) {
+        if let Some(end) = ends.iter().find(|e| e.is_solid() && region_has(&labels, e, SILICONE)) {
+            let closer =
+                pieces.iter().find(|p| p.positive && (0..3).all(|k| p.b.lo[k] < end.hi[k] && end.lo[k] < p.b.hi[k]));
             errors.push(error(
-                "does not open at the part's ends: material closes it".into(),
+                format!(
+                    "does not open at the part's ends: {} closes it",
+                    closer.map_or("material".to_string(), |p| format!("prism `{}`", p.label))
+                ),
                 "an open void's core must slide out of the part's end; remove what closes it, or make the void closed",
             ));
             continue;
