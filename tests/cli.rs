@@ -246,3 +246,82 @@ fn verify_without_the_fea_tools_says_how_to_install_them() {
     assert_eq!(c.status.code(), Some(0));
     let _ = std::fs::remove_dir_all(&empty);
 }
+
+/// Every file in `dir`, by name, with its bytes.
+fn files_in(dir: &std::path::Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| {
+            let e = e.unwrap();
+            (e.file_name().to_string_lossy().into_owned(), std::fs::read(e.path()).unwrap())
+        })
+        .collect()
+}
+
+#[test]
+fn mold_writes_every_part_of_the_caterpillar_and_does_so_byte_for_byte_again() {
+    let dir = out_dir("mold");
+    let d = dir.to_str().unwrap();
+    let out = softbot(&["mold", "specs/caterpillar.softbot", "-o", d, "--starts", "4"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let table = text(&out.stdout);
+    assert!(table.contains("Mold of caterpillar: parting plane at y = "), "{table}");
+    assert!(table.contains("silicone to mix: "), "{table}");
+    let first = files_in(&dir);
+    let report: serde_json::Value = serde_json::from_slice(&first["report.json"]).unwrap();
+    let molds = report["molds"].as_array().unwrap();
+    let names: Vec<&str> = molds.iter().map(|m| m["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["hitch_segment", "caterpillar"]);
+    for m in molds {
+        let parts = m["parts"].as_array().unwrap();
+        assert_eq!(parts[0]["role"], "lower");
+        assert_eq!(parts[1]["role"], "upper");
+        for p in parts {
+            for ext in ["stl", "glb", "scad"] {
+                let f = p[ext].as_str().unwrap();
+                assert!(first.contains_key(f) && !first[f].is_empty(), "{f} missing");
+            }
+        }
+        assert!(first.contains_key(&format!("{}.mold.glb", m["name"].as_str().unwrap())));
+        // What to mix: the cast part and its channels, at the material's density.
+        let s = &m["silicone"];
+        let total = s["cast_volume"].as_f64().unwrap() + s["channel_volume"].as_f64().unwrap();
+        assert!((s["total_volume"].as_f64().unwrap() - total).abs() <= 1e-15);
+        assert!((s["total_g"].as_f64().unwrap() - total * 1070.0 * 1e3).abs() < 1e-9);
+    }
+    // The 4-segment body: 12 closed voids, each with a lost core; 4 segments' tops, one with
+    // the sprue.
+    let body = &molds[1];
+    assert_eq!(body["parts"].as_array().unwrap().len(), 2 + 12);
+    assert_eq!(body["print_holes"].as_array().unwrap().len(), 12);
+    assert!(body["vents"].as_array().unwrap().len() >= 3);
+    // No compile outputs but report.json, no temporary files.
+    assert!(first.keys().all(|f| f == "report.json" || f.contains(".mold.")), "{:?}", first.keys());
+    let again = softbot(&["mold", "specs/caterpillar.softbot", "-o", d, "--starts", "4"]);
+    assert_eq!(again.status.code(), Some(0));
+    assert_eq!(files_in(&dir), first, "a second run must give byte-identical files");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn compile_mold_writes_the_compile_outputs_and_the_molds() {
+    let dir = out_dir("compile-mold");
+    let d = dir.to_str().unwrap();
+    let out = softbot(&["compile", "specs/flexible_hitch.softbot", "-o", d, "--starts", "2", "--mold"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let files = files_in(&dir);
+    for f in ["hitch_segment.stl", "hitch_segment.glb", "hitch_segment.scad", "hitch_segment.py", "report.json"] {
+        assert!(files.contains_key(f), "{f} missing");
+    }
+    assert!(files.contains_key("hitch_segment.mold.lower.stl") && files.contains_key("hitch_segment.mold.upper.scad"));
+    let report: serde_json::Value = serde_json::from_slice(&files["report.json"]).unwrap();
+    assert_eq!(report["molds"].as_array().unwrap().len(), 1);
+    // Without --mold the report has no `molds`.
+    let plain = out_dir("compile-plain");
+    let out = softbot(&["compile", "specs/flexible_hitch.softbot", "-o", plain.to_str().unwrap(), "--starts", "2"]);
+    assert_eq!(out.status.code(), Some(0));
+    let report: serde_json::Value = serde_json::from_slice(&std::fs::read(plain.join("report.json")).unwrap()).unwrap();
+    assert!(report.get("molds").is_none());
+    std::fs::remove_dir_all(&dir).unwrap();
+    std::fs::remove_dir_all(&plain).unwrap();
+}

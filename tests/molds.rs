@@ -6,12 +6,22 @@
 
 use softbot::frontend;
 use softbot::geometry::mold::{self, Mold, Role};
-use softbot::geometry::{cells, check, mass, Aabb, Part};
+use softbot::geometry::{check, mass, Aabb};
 use softbot::model::Model;
+use softbot::physics;
 
 fn spec(name: &str) -> Model {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs").join(name);
     let checked = frontend::check(name, &std::fs::read_to_string(path).unwrap(), &[]);
+    checked.model.clone().unwrap_or_else(|| panic!("{}", checked.render(false)))
+}
+
+fn spec_text(name: &str) -> String {
+    std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs").join(name)).unwrap()
+}
+
+fn model_of(text: &str) -> Model {
+    let checked = frontend::check("spec", text, &[]);
     checked.model.clone().unwrap_or_else(|| panic!("{}", checked.render(false)))
 }
 
@@ -56,5 +66,153 @@ fn every_mold_part_is_a_closed_outward_manifold() {
                 assert!(mass::mass_properties(&flat).mass > 0.0);
             }
         }
+    }
+}
+
+fn volume(b: &Aabb) -> f64 {
+    (0..3).map(|k| b.hi[k] - b.lo[k]).product()
+}
+
+/// Just inside each triangle of each part (10 µm in from its centroid), no other part's
+/// winding number is nonzero: parts that share volume would share such points, wherever they
+/// touch (the cores in their sockets, the pins in their sockets, the halves on the plane).
+#[test]
+fn assembled_parts_share_no_volume() {
+    for name in SPECS {
+        for m in molds(&spec(name)) {
+            // The body's halves have thousands of triangles: sample every few.
+            let stride = if m.parts.len() > 6 { 5 } else { 1 };
+            for (a, pa) in m.parts.iter().enumerate() {
+                for t in (0..pa.mesh.triangles.len()).step_by(stride) {
+                    let c = pa.mesh.corners(t);
+                    let n = pa.mesh.normal(t);
+                    let p = [0, 1, 2].map(|k| (c[0][k] + c[1][k] + c[2][k]) / 3.0 - 1e-5 * n[k]);
+                    for (b, pb) in m.parts.iter().enumerate() {
+                        if a == b {
+                            continue;
+                        }
+                        let (lo, hi) = pb.mesh.bounds().unwrap();
+                        if (0..3).any(|k| p[k] < lo[k] || p[k] > hi[k]) {
+                            continue;
+                        }
+                        let w = check::winding_number(&pb.mesh, p, |_| true);
+                        assert!(
+                            w.abs() < 0.5,
+                            "{name} {}: a point of `{}` lies in `{}` ({p:?}, w = {w})",
+                            m.name,
+                            pa.name,
+                            pb.name
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// The block less every part is the cast part, its sprue and vents, and the keys' clearance
+/// gaps; the part as cast plus its print holes is the design's own volume (the closed forms).
+#[test]
+fn the_cavity_holds_the_cast_part_sprue_and_vents() {
+    for name in SPECS {
+        let model = spec(name);
+        let all = molds(&model);
+        let designs: Vec<(f64, u32)> = model
+            .segments
+            .iter()
+            .map(|s| (physics::mass_properties(&s.prism_values(&s.start()), 1.0).mass, 1))
+            .chain(model.bodies.iter().map(|b| {
+                let s = &model.segments[b.segment];
+                (physics::mass_properties(&s.prism_values(&s.start()), 1.0).mass * f64::from(b.count), b.count)
+            }))
+            .collect();
+        for (m, (design, _)) in all.iter().zip(&designs) {
+            let parts: f64 = m.parts.iter().map(|p| mass::mass_properties(&p.mesh).mass).sum();
+            let k = m.settings.key;
+            let c = m.settings.clearance;
+            let boss = k * k * 0.5 * k;
+            let gaps: f64 = m.key_pockets.iter().map(|b| volume(b) - boss).sum::<f64>()
+                + m.parts.iter().flat_map(|p| p.sockets.iter()).map(|f| f.volume()).sum::<f64>()
+                - m.parts.iter().flat_map(|p| p.pins.iter()).map(|f| f.volume()).sum::<f64>();
+            let empty = volume(&m.block) - parts;
+            let cavity = m.silicone_volume();
+            assert!(
+                (empty - gaps - cavity).abs() <= 1e-9 * volume(&m.block),
+                "{name} {}: the block less its parts is {} mm^3, the silicone and key gaps {} mm^3",
+                m.name,
+                empty * 1e9,
+                (cavity + gaps) * 1e9
+            );
+            let holes: f64 = m.print_holes.iter().map(|h| volume(&h.hole)).sum();
+            assert!(
+                (m.cast_volume + holes - design).abs() <= 1e-9 * design,
+                "{name} {}: cast + holes vs design",
+                m.name
+            );
+            assert!((m.part_volume - design).abs() <= 1e-9 * design, "{name} {}", m.name);
+            // Sprue and vents stand on the part's top and run out through the block's top.
+            for ch in std::iter::once(&m.sprue).chain(&m.vents) {
+                assert_eq!(ch.hi[1], m.block.hi[1], "{name} {}", m.name);
+                assert!(ch.lo[1] > m.parting, "{name} {}", m.name);
+            }
+            assert_eq!(c, 0.2e-3);
+        }
+    }
+}
+
+/// The parts are laid flat for printing: each on z = 0; the halves stand on their outer face
+/// with the parting face up, so their height on the bed is their thickness above or below the
+/// plane.
+#[test]
+fn parts_are_laid_flat_with_the_parting_face_up() {
+    for m in molds(&spec("caterpillar.softbot")) {
+        for p in &m.parts {
+            let (lo, hi) = p.flat_mesh().bounds().unwrap();
+            assert!(lo[2].abs() < 1e-12, "{} {}", m.name, p.name);
+            let expected = match p.role {
+                Role::Lower => Some(m.parting - m.block.lo[1] + 1.25 * m.settings.key),
+                Role::Upper => Some(m.block.hi[1] - m.parting),
+                _ => None,
+            };
+            if let Some(h) = expected {
+                assert!((hi[2] - h).abs() < 1e-9, "{} {}: {} vs {h}", m.name, p.name, hi[2]);
+            }
+        }
+        // The caterpillar has closed cavities only: a lost core (with its print) for each.
+        let cores = m.parts.iter().filter(|p| p.role == Role::LostCore).count();
+        assert_eq!(cores, m.print_holes.len());
+    }
+}
+
+/// Split payload-tube cores: simple_pyramidal's tube is widest in the middle and narrows at
+/// the rings, so it is cast around two cores that meet at the middle and pull out of each end.
+#[test]
+fn a_stepped_tube_gets_two_cores_meeting_at_its_widest_section() {
+    let model = spec("simple_pyramidal.softbot");
+    let m = &molds(&model)[0];
+    let cores: Vec<_> = m.parts.iter().filter(|p| p.role == Role::Core).collect();
+    assert_eq!(cores.len(), 2, "{:?}", m.parts.iter().map(|p| &p.name).collect::<Vec<_>>());
+    let (a, b) = (cores[0].mesh.bounds().unwrap(), cores[1].mesh.bounds().unwrap());
+    assert_eq!(a.1[0], b.0[0], "the two cores meet face to face");
+    assert!(a.0[0] < m.bounds.lo[0] && b.1[0] > m.bounds.hi[0], "each runs out of its end into the block");
+    assert!(a.0[0] > m.block.lo[0] && b.1[0] < m.block.hi[0], "and stops inside the block's wall");
+    assert!(a.0[1] < m.parting && m.parting < a.1[1], "the plane crosses the cores");
+}
+
+/// The spec's `mold { }` settings reach the mold: a thicker wall grows the block, and the
+/// parting plane is where the spec puts it.
+#[test]
+fn the_spec_sets_the_wall_and_the_parting_plane() {
+    let text = spec_text("flexible_hitch.softbot");
+    let default = &molds(&model_of(&text))[0];
+    assert!(!default.parting_from_spec);
+    let at = text.find("    symmetry fore_aft, bilateral;").unwrap();
+    let custom = format!("{}    mold {{ wall = 8 mm; parting = 28.5 mm; }}\n{}", &text[..at], &text[at..]);
+    let m = &molds(&model_of(&custom))[0];
+    assert!(m.parting_from_spec);
+    assert!((m.parting - 0.0285).abs() < 1e-15, "{}", m.parting);
+    for k in 0..3 {
+        let grown = (m.block.hi[k] - m.block.lo[k]) - (default.block.hi[k] - default.block.lo[k]);
+        assert!((grown - 2.0 * 3e-3).abs() < 1e-12, "axis {k}: {grown}");
     }
 }
