@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Interop checks of every spec's outputs with the real tools: OpenSCAD and admesh (Debian),
-# the Khronos glTF validator (npm, in $SOFTBOT_TOOLS/node_modules), numpy + trimesh + CadQuery
+# the Khronos glTF validator (npm, in $SOFTBOT_TOOLS/node_modules), numpy + trimesh + CadQuery + manifold3d
 # (a venv at $SOFTBOT_VENV). .ci/run installs them and calls this after `cargo test`.
 # A missing tool is a failure, not a skip. Prints an ok/FAIL line per check and a closing
 # `interop: N passed, M failed`; exits 1 if anything failed.
@@ -14,8 +14,8 @@ for tool in openscad admesh node; do
   command -v "$tool" >/dev/null || missing+=("$tool")
 done
 [ -f "$TOOLS/node_modules/gltf-validator/package.json" ] || missing+=("gltf-validator (npm, in $TOOLS)")
-if [ ! -x "$VENV/bin/python" ] || ! "$VENV/bin/python" -c "import numpy, trimesh, cadquery" 2>/dev/null; then
-  missing+=("numpy/trimesh/cadquery (venv $VENV)")
+if [ ! -x "$VENV/bin/python" ] || ! "$VENV/bin/python" -c "import numpy, trimesh, cadquery, manifold3d" 2>/dev/null; then
+  missing+=("numpy/trimesh/cadquery/manifold3d (venv $VENV)")
 fi
 if [ ${#missing[@]} -gt 0 ]; then
   printf 'interop: missing tool: %s\n' "${missing[@]}" >&2
@@ -49,6 +49,18 @@ for spec in specs/*.softbot; do
   NODE_PATH="$TOOLS/node_modules" node tests/interop/validate_gltf.js "$out/$name"/*.glb "$out/$name.voids"/*.glb \
     | tee -a "$log" || true
   "$VENV/bin/python" tests/interop/check.py "$out/$name" "$out/$name.model.json" | tee -a "$log" || true
+  # The molds (issue 5): softbot mold, the glTF validator on every GLB, then trimesh,
+  # manifold3d and OpenSCAD on the parts (tests/interop/check_mold.py).
+  rc=0
+  "$bin" mold "$spec" -o "$out/$name.mold" >"$out/$name.mold.log" 2>&1 || rc=$?
+  if [ "$rc" != 0 ] && [ "$rc" != 3 ]; then
+    cat "$out/$name.mold.log"
+    echo "FAIL $spec: softbot mold exited $rc" | tee -a "$log"
+    continue
+  fi
+  echo "ok   $spec: softbot mold exited $rc" | tee -a "$log"
+  NODE_PATH="$TOOLS/node_modules" node tests/interop/validate_gltf.js "$out/$name.mold"/*.glb | tee -a "$log" || true
+  "$VENV/bin/python" tests/interop/check_mold.py "$out/$name.mold" | tee -a "$log" || true
 done
 passed=$(grep -c '^ok ' "$log" || true)
 failed=$(grep -c '^FAIL' "$log" || true)
