@@ -840,7 +840,7 @@ fn lost_core(
     let down = walk(jb as isize - 1, -1).map(|y| (b.lo[1] - y, y));
     let footprint = |lo: f64, hi: f64| Aabb { lo: [px[0], lo, pz[0]], hi: [px[1], hi, pz[1]] };
     match (up, down) {
-        (Some((du, yu)), d) if d.is_none_or(|(dd, _)| du <= dd) => {
+        (Some((du, yu)), d) if d.map_or(true, |(dd, _)| du <= dd) => {
             Ok((vec![b, footprint(b.hi[1], yu + socket)], footprint(b.hi[1], yu)))
         }
         (_, Some((_, yd))) => Ok((vec![b, footprint(yd - socket, b.lo[1])], footprint(yd, b.lo[1]))),
