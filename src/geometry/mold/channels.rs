@@ -1,0 +1,195 @@
+//! The pour sprue and the vents: regions of the part's top surface that would trap air, and
+//! the square channels up through the upper half.
+
+use super::*;
+
+/// A region of the part's top surface at one height.
+#[derive(Debug, Clone)]
+pub(super) struct TopRegion {
+    pub(super) y: f64,
+    /// Its columns' xz rectangles.
+    pub(super) cells: Vec<[f64; 4]>,
+    pub(super) area: f64,
+    /// No higher silicone neighbour drains it.
+    pub(super) trapped: bool,
+}
+
+/// The part's top surface, by region of equal height.
+pub(super) fn top_regions(envelope: &[Aabb], voids: &[Aabb], cores: &[Aabb]) -> Vec<TopRegion> {
+    let labels = Labels::new(envelope, voids, cores, &[]);
+    let (nx, nz) = (labels.n[0], labels.n[2]);
+    // The top of each column: its height and whether silicone is on top.
+    let top: Vec<Option<(usize, bool)>> = (0..nx * nz)
+        .map(|c| {
+            let (i, k) = (c / nz, c % nz);
+            (0..labels.n[1]).rev().find(|&j| labels.at(i, j, k) != EMPTY).map(|j| (j, labels.at(i, j, k) == SILICONE))
+        })
+        .collect();
+    let mut region_of = vec![usize::MAX; nx * nz];
+    let mut regions = Vec::new();
+    for start in 0..nx * nz {
+        let Some((j, true)) = top[start] else { continue };
+        if region_of[start] != usize::MAX {
+            continue;
+        }
+        let id = regions.len();
+        let mut stack = vec![start];
+        region_of[start] = id;
+        let mut members = Vec::new();
+        let mut trapped = true;
+        while let Some(c) = stack.pop() {
+            members.push(c);
+            let (i, k) = ((c / nz) as isize, (c % nz) as isize);
+            for (di, dk) in [(-1, 0), (1, 0), (0, -1), (0, 1)] {
+                let (a, b) = (i + di, k + dk);
+                if a < 0 || b < 0 || a >= nx as isize || b >= nz as isize {
+                    continue;
+                }
+                let n = a as usize * nz + b as usize;
+                match top[n] {
+                    Some((jn, true)) if jn == j && region_of[n] == usize::MAX => {
+                        region_of[n] = id;
+                        stack.push(n);
+                    }
+                    Some((jn, true)) if jn > j => trapped = false,
+                    _ => {}
+                }
+            }
+        }
+        members.sort_unstable();
+        let cells: Vec<[f64; 4]> = members
+            .iter()
+            .map(|&c| {
+                let (i, k) = (c / nz, c % nz);
+                [labels.axes[0][i], labels.axes[0][i + 1], labels.axes[2][k], labels.axes[2][k + 1]]
+            })
+            .collect();
+        let area = cells.iter().map(|c| (c[1] - c[0]) * (c[3] - c[2])).sum();
+        regions.push(TopRegion { y: labels.axes[1][j + 1], cells, area, trapped });
+    }
+    regions
+}
+
+/// The area-weighted centre of `region`.
+pub(super) fn centroid(region: &TopRegion) -> (f64, f64) {
+    let (mut sx, mut sz) = (0.0, 0.0);
+    for c in &region.cells {
+        let a = (c[1] - c[0]) * (c[3] - c[2]);
+        sx += a * 0.5 * (c[0] + c[1]);
+        sz += a * 0.5 * (c[2] + c[3]);
+    }
+    (sx / region.area, sz / region.area)
+}
+
+/// The side of the largest square centred on `centre` that lies wholly on `region`.
+pub(super) fn fit(region: &TopRegion, centre: (f64, f64)) -> f64 {
+    let covered = |h: f64| {
+        let on: f64 = region
+            .cells
+            .iter()
+            .map(|c| {
+                let w = (c[1].min(centre.0 + h) - c[0].max(centre.0 - h)).max(0.0);
+                let d = (c[3].min(centre.1 + h) - c[2].max(centre.1 - h)).max(0.0);
+                w * d
+            })
+            .sum();
+        on >= 4.0 * h * h * (1.0 - 1e-12)
+    };
+    let (mut lo, mut hi) = (0.0, region.cells.iter().map(|c| (c[1] - c[0]).max(c[3] - c[2])).sum::<f64>());
+    for _ in 0..80 {
+        let mid = 0.5 * (lo + hi);
+        if covered(mid) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    2.0 * lo
+}
+
+/// A square channel from the part's top up through the upper half: the sprue or a vent.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Channel {
+    /// Its axis (x, z), m.
+    pub centre: [f64; 2],
+    /// Where it meets the part, m.
+    pub bottom: f64,
+    /// The widest square that fits on the part's top there, m.
+    pub fit: f64,
+    /// Its side: the setting, or `fit` where that is smaller, m.
+    pub side: f64,
+    /// Its faces, snapped onto the faces of the part's top they meet, m.
+    pub x: [f64; 2],
+    pub z: [f64; 2],
+}
+
+impl Channel {
+    pub(super) fn new(region: &TopRegion, centre: (f64, f64), setting: f64) -> Channel {
+        let fit = fit(region, centre);
+        let side = setting.min(fit);
+        let tol = 1e-9 * (centre.0.abs() + centre.1.abs() + side);
+        let edge = |c: f64, sign: f64, k: usize| {
+            let v = c + sign * 0.5 * side;
+            region.cells.iter().flat_map(|r| [r[2 * k], r[2 * k + 1]]).find(|f| (f - v).abs() <= tol).unwrap_or(v)
+        };
+        Channel {
+            centre: [centre.0, centre.1],
+            bottom: region.y,
+            fit,
+            side,
+            x: [edge(centre.0, -1.0, 0), edge(centre.0, 1.0, 0)],
+            z: [edge(centre.1, -1.0, 1), edge(centre.1, 1.0, 1)],
+        }
+    }
+
+    /// Its box, up to `top`.
+    pub fn column(&self, top: f64) -> Aabb {
+        Aabb { lo: [self.x[0], self.bottom, self.z[0]], hi: [self.x[1], top, self.z[1]] }
+    }
+
+    /// The channel of side `setting` on `region` that is widest (up to the setting), nearest
+    /// `target` among equals.
+    pub(super) fn best(region: &TopRegion, setting: f64, target: (f64, f64)) -> Option<Channel> {
+        let mut best: Option<(Channel, f64)> = None;
+        for c in &region.cells {
+            let centre = (0.5 * (c[0] + c[1]), 0.5 * (c[2] + c[3]));
+            let ch = Channel::new(region, centre, setting);
+            let d = (centre.0 - target.0).powi(2) + (centre.1 - target.1).powi(2);
+            let better = match &best {
+                None => true,
+                Some((b, bd)) => ch.side > b.side * (1.0 + 1e-9) || (ch.side >= b.side * (1.0 - 1e-9) && d < *bd),
+            };
+            if better {
+                best = Some((ch, d));
+            }
+        }
+        best.map(|(c, _)| c).filter(|c| c.side > 0.0)
+    }
+}
+
+/// The sprue on the largest trapped region (nearest the middle among equals), a vent on
+/// every other, and one at the far end of the sprue's own region when there is room.
+pub(super) fn channels(regions: &[TopRegion], s: &MoldSettings) -> Option<(Channel, Vec<Channel>)> {
+    let trapped: Vec<&TopRegion> = regions.iter().filter(|r| r.trapped).collect();
+    let middle = |r: &TopRegion| r.cells.iter().map(|c| (0.5 * (c[0] + c[1])).abs()).fold(f64::INFINITY, f64::min);
+    let sprue_region = trapped
+        .iter()
+        .copied()
+        .max_by(|a, b| a.area.total_cmp(&b.area).then_with(|| middle(b).total_cmp(&middle(a))))?;
+    let sprue = Channel::best(sprue_region, s.sprue, centroid(sprue_region))?;
+    let mut vents = Vec::new();
+    // The far end of the sprue's region, if a vent there stays clear of the sprue.
+    let far = sprue_region.cells.iter().map(|c| (0.5 * (c[0] + c[1]), 0.5 * (c[2] + c[3]))).max_by(|a, b| {
+        let d = |p: &(f64, f64)| (p.0 - sprue.centre[0]).powi(2) + (p.1 - sprue.centre[1]).powi(2);
+        d(a).total_cmp(&d(b))
+    })?;
+    let v = Channel::new(sprue_region, far, s.vent);
+    let apart = (v.centre[0] - sprue.centre[0]).abs().max((v.centre[1] - sprue.centre[1]).abs());
+    if v.side > 0.0 && apart >= 0.5 * (v.side + sprue.side) + s.vent {
+        vents.push(v);
+    }
+    for r in trapped.iter().filter(|r| !std::ptr::eq(**r, sprue_region)) {
+        vents.extend(Channel::best(r, s.vent, centroid(r)));
+    }
+    Some((sprue, vents))
+}

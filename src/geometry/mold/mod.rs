@@ -1,0 +1,594 @@
+//! Two-part casting molds for a solved segment or body.
+//!
+//! The mold of a part (a segment, or a body of N segments) is built from the part's snapped
+//! prism boxes, in the part's frame (y up, the bottom of the feet at y = 0):
+//!
+//! * **Block.** The bounding box of the part's material grown by `wall` on every side, cut in
+//!   two by the horizontal *parting plane*. By default the plane runs through the middle of the
+//!   widest horizontal slab of the part (the slab of largest cross-section; among equals, one
+//!   that every open void crosses). Either way it is checked: above the plane every vertical
+//!   line meets the part (cores included) in one interval that starts at the plane, and below
+//!   it likewise, so neither half has an undercut and both lift straight off.
+//! * **Cores.** An open void (`open x`: the payload tube) is formed by a core that runs past
+//!   the part's ends by `wall / 2` into sockets in both halves (the plane must cross it). A
+//!   tube that narrows away from its widest section is split there into two cores, each pulled
+//!   out of its own end. A closed void is formed by a *lost core* (printed in wax or a
+//!   dissolvable filament) held by a square *print* of side `core_print` through the thinner of
+//!   its top and bottom walls into a socket `wall / 2` deep; the print leaves a hole in that
+//!   wall, listed to be sealed with silicone after demolding.
+//! * **Sprue and vents.** The part's top surface is split into regions of equal height; every
+//!   region no higher neighbour drains is a place air would be trapped. The largest such region
+//!   gets the square pour sprue (`sprue`), every other one a square vent (`vent`), each running
+//!   straight up through the upper half (narrowed where the region is narrower).
+//! * **Registration keys.** Four conical pins (regular [`CONE_SIDES`]-gon frustums on square
+//!   bosses of side `key`) stand on the lower half's parting face at the corners, outside the
+//!   cavity; the upper half has matching square pockets and conical sockets, `clearance` larger
+//!   on every side.
+//!
+//! Every part is a box solid from [`super::boolean`] (exact), with the cones stitched into the
+//! faces of the bosses and pockets. Each part's mesh is checked (closed, 2-manifold, outward)
+//! and its volume held to the boxes' and the frustums' exact volumes; the assembly is checked
+//! on the cell decomposition of all its boxes: no two parts share volume, and the cavity left
+//! in the block is exactly the cast part plus sprue and vents, one region reached from the
+//! sprue.
+
+mod assembly;
+mod channels;
+mod cores;
+mod keys;
+mod labels;
+mod plane;
+
+pub use channels::Channel;
+pub use keys::Frustum;
+
+use assembly::assembly_check;
+use channels::{channels, top_regions};
+use cores::{lost_core, open_cores};
+use keys::{compact, keys, stitch};
+use labels::{region_has, Labels, CORE, EMPTY, SILICONE};
+use plane::{check_plane, widest_plane};
+
+use super::boolean::{self, Aabb, Part};
+use super::mesh::Mesh;
+use super::{cells, check, copy_shift, mass};
+use crate::diagnostic::{Error, ErrorKind, Span};
+use crate::model::{MoldSettings, Segment};
+
+/// Sides of the regular polygon that stands for a registration cone's circle.
+pub const CONE_SIDES: usize = 32;
+
+/// The smallest margin kept between a key's socket and the cavity or the block's edge, m.
+pub const KEY_MARGIN: f64 = 0.5e-3;
+
+/// Relative agreement required between a part's mesh volume and its exact volume.
+const AGREEMENT: f64 = 1e-9;
+
+/// What a mold part is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Role {
+    /// Below the parting plane; carries the pins.
+    Lower,
+    /// Above the parting plane; carries the sockets, sprue and vents.
+    Upper,
+    /// A removable core of an open void.
+    Core,
+    /// A lost core of a closed void, with its print.
+    LostCore,
+}
+
+impl Role {
+    pub fn name(self) -> &'static str {
+        match self {
+            Role::Lower => "lower",
+            Role::Upper => "upper",
+            Role::Core => "core",
+            Role::LostCore => "lost core",
+        }
+    }
+}
+
+/// A proper rotation by a signed permutation of the axes plus a shift: print coordinate `i`
+/// is `sign[i] · model[axis[i]] + offset[i]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placement {
+    pub axis: [usize; 3],
+    pub sign: [f64; 3],
+    pub offset: [f64; 3],
+}
+
+impl Placement {
+    pub fn apply(&self, p: [f64; 3]) -> [f64; 3] {
+        [0, 1, 2].map(|i| self.sign[i] * p[self.axis[i]] + self.offset[i])
+    }
+
+    /// The 4×4 matrix (row-major) taking model coordinates to print coordinates.
+    pub fn matrix(&self) -> [[f64; 4]; 4] {
+        let mut m = [[0.0; 4]; 4];
+        for i in 0..3 {
+            m[i][self.axis[i]] = self.sign[i];
+            m[i][3] = self.offset[i];
+        }
+        m[3][3] = 1.0;
+        m
+    }
+
+    /// The rotation that puts model axis `up` (with `sign`) along print z, then the shift
+    /// that centres `bounds` on the print bed's origin in x and y and stands it on z = 0.
+    fn laid_flat(up: usize, sign: f64, bounds: &Aabb) -> Placement {
+        // Right-handed: (x, y, z) -> (x, -z, y) puts +y up; (x, z, -y) puts -y up;
+        // (x, y, z) itself puts +z up; (x, -y, -z) puts -z up; (y, z, x) / (-y, z, -x)... for x.
+        let (axis, s) = match (up, sign > 0.0) {
+            (1, true) => ([0, 2, 1], [1.0, -1.0, 1.0]),
+            (1, false) => ([0, 2, 1], [1.0, 1.0, -1.0]),
+            (2, true) => ([0, 1, 2], [1.0, 1.0, 1.0]),
+            (2, false) => ([0, 1, 2], [1.0, -1.0, -1.0]),
+            (_, true) => ([1, 2, 0], [1.0, 1.0, 1.0]),
+            (_, false) => ([1, 2, 0], [-1.0, 1.0, -1.0]),
+        };
+        let mut p = Placement { axis, sign: s, offset: [0.0; 3] };
+        let (a, b) = (p.apply(bounds.lo), p.apply(bounds.hi));
+        let lo = [0, 1, 2].map(|i| a[i].min(b[i]));
+        let hi = [0, 1, 2].map(|i| a[i].max(b[i]));
+        p.offset = [-0.5 * (lo[0] + hi[0]), -0.5 * (lo[1] + hi[1]), -lo[2]];
+        p
+    }
+}
+
+/// One printable part of a mold.
+#[derive(Debug, Clone)]
+pub struct MoldPart {
+    /// `lower`, `upper`, or the core's name (`core_void_core`, `cavity_2_core`, ...).
+    pub name: String,
+    pub role: Role,
+    /// Its boxes, in the part's frame.
+    pub boxes: Part,
+    /// Cones added (the pins of the lower half).
+    pub pins: Vec<Frustum>,
+    /// Cones cut (the sockets of the upper half).
+    pub sockets: Vec<Frustum>,
+    /// The checked mesh, in the part's frame (assembled), m.
+    pub mesh: Mesh,
+    /// From the part's frame to the print bed.
+    pub placement: Placement,
+    /// m³
+    pub volume: f64,
+}
+
+impl MoldPart {
+    /// The mesh laid flat on the print bed.
+    pub fn flat_mesh(&self) -> Mesh {
+        Mesh {
+            vertices: self.mesh.vertices.iter().map(|&v| self.placement.apply(v)).collect(),
+            triangles: self.mesh.triangles.clone(),
+        }
+    }
+}
+
+/// A hole a core's print leaves in the part's wall, to seal after demolding.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrintHole {
+    /// The closed void it reaches.
+    pub void: String,
+    pub hole: Aabb,
+}
+
+/// The mold of one segment or body.
+#[derive(Debug, Clone)]
+pub struct Mold {
+    /// The segment's or body's name.
+    pub name: String,
+    pub settings: MoldSettings,
+    /// Height of the parting plane, m.
+    pub parting: f64,
+    /// Whether the spec set the plane.
+    pub parting_from_spec: bool,
+    pub block: Aabb,
+    /// The part's positive prism boxes (what the halves are cut by, with the cores).
+    pub envelope: Vec<Aabb>,
+    /// The bounding box of [`Mold::envelope`].
+    pub bounds: Aabb,
+    /// Lower half, upper half, then the cores.
+    pub parts: Vec<MoldPart>,
+    pub sprue: Aabb,
+    pub vents: Vec<Aabb>,
+    pub sprue_channel: Channel,
+    pub vent_channels: Vec<Channel>,
+    /// The registration keys' pockets in the upper half (each holds a boss and its gap).
+    pub key_pockets: Vec<Aabb>,
+    pub print_holes: Vec<PrintHole>,
+    /// The designed part's volume (voids cut), m³.
+    pub part_volume: f64,
+    /// The part as cast: the design minus the print holes, m³.
+    pub cast_volume: f64,
+    /// Sprue and vents above the part, m³.
+    pub channel_volume: f64,
+}
+
+impl Mold {
+    /// Silicone to mix, m³: the cast part plus what fills the sprue and vents.
+    pub fn silicone_volume(&self) -> f64 {
+        self.cast_volume + self.channel_volume
+    }
+}
+
+/// A prism box of the part with what the mold needs to know of it.
+#[derive(Debug, Clone)]
+struct Piece {
+    b: Aabb,
+    positive: bool,
+    open_x: bool,
+    /// For file names: `cavity`, `foot_cavity_mz`, or `cavity_2` for copy 2 of a body.
+    name: String,
+    /// For messages: `cavity`, `foot_cavity[-z]`, or `cavity of copy 2`.
+    label: String,
+    /// The prism's declaration.
+    span: Span,
+}
+
+/// Where a mold diagnostic points: the setting if the spec wrote it, else the mold block,
+/// else the segment or body.
+fn at(setting: Option<Span>, settings: &MoldSettings, fallback: Span) -> Span {
+    setting.or(settings.spans.block).unwrap_or(fallback)
+}
+
+/// `e`, with a note on the body or segment molded when `e` points outside it (at a prism of a
+/// body's segment).
+fn in_part(e: Error, part: Span) -> Error {
+    if part.start <= e.span.start && e.span.end <= part.end {
+        e
+    } else {
+        e.related(part, "molding this")
+    }
+}
+
+fn mold_error(span: Span, message: String, label: &str, hint: String) -> Error {
+    Error::new(ErrorKind::Geometry, span, message).label(label.to_string()).hint(hint)
+}
+
+/// The mold of `count` copies of `seg` at design `x` (count 1: the segment itself), named
+/// `name`, declared at `span`.
+pub fn mold(
+    name: &str,
+    span: Span,
+    seg: &Segment,
+    x: &[f64],
+    count: u32,
+    settings: &MoldSettings,
+) -> Result<Mold, Vec<Error>> {
+    let values = seg.prism_values(x);
+    let count = count.max(1);
+    let mut boxes: Vec<Aabb> = (0..count)
+        .flat_map(|i| {
+            let shift = copy_shift(i, count, seg.length);
+            values.iter().map(move |v| Aabb::of_prism(v).translated([shift, 0.0, 0.0]))
+        })
+        .collect();
+    boolean::snap(&mut boxes);
+    let pieces: Vec<Piece> = boxes
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.is_solid())
+        .map(|(n, b)| {
+            let (copy, p) = (n / values.len().max(1), n % values.len().max(1));
+            let prism = &seg.prisms[p];
+            Piece {
+                b: *b,
+                positive: values[p].sign > 0.0,
+                open_x: prism.open_x,
+                name: if count > 1 {
+                    format!("{}_{}", file_safe(&prism.name), copy + 1)
+                } else {
+                    file_safe(&prism.name)
+                },
+                label: if count > 1 { format!("{} of copy {}", prism.name, copy + 1) } else { prism.name.clone() },
+                span: prism.span,
+            }
+        })
+        .collect();
+    build(name, span, &pieces, settings)
+}
+
+/// A prism's name as part of a file name: `foot_cavity[-z]` → `foot_cavity_mz`.
+fn file_safe(name: &str) -> String {
+    name.replace("[-x-z]", "_mxmz").replace("[-x]", "_mx").replace("[-z]", "_mz").replace(['[', ']'], "_")
+}
+
+fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<Mold, Vec<Error>> {
+    check_settings(name, span, s).map_err(|e| vec![e])?;
+    let envelope: Vec<Aabb> = pieces.iter().filter(|p| p.positive).map(|p| p.b).collect();
+    let Some(bounds) = bounding(&envelope) else {
+        return Err(vec![mold_error(
+            span,
+            format!("`{name}` has no material to mold"),
+            "this part",
+            "add a positive prism".into(),
+        )]);
+    };
+    let socket = 0.5 * s.wall;
+    let voids: Vec<&Piece> = pieces.iter().filter(|p| !p.positive).collect();
+    let part_volume =
+        cells::measures(&[Part { positive: envelope.clone(), voids: voids.iter().map(|v| v.b).collect() }]).volume;
+
+    // Cores of the open voids.
+    let (open_cores, errors) = open_cores(name, span, pieces, &voids, &envelope, &bounds, socket);
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    // Lost cores of the closed voids, with their prints.
+    let all_voids: Vec<Aabb> = voids.iter().map(|v| v.b).collect();
+    let mut lost = Vec::new();
+    let mut holes = Vec::new();
+    let mut errors = Vec::new();
+    for v in voids.iter().filter(|v| !v.open_x) {
+        match lost_core(v, &envelope, &all_voids, s, socket) {
+            Ok((core, hole)) => {
+                lost.push((format!("{}_core", v.name), core));
+                holes.push(PrintHole { void: v.name.clone(), hole });
+            }
+            Err(why) => errors.push(in_part(
+                mold_error(
+                    v.span,
+                    format!("the closed void `{}` of `{name}` cannot be held by a core print: {why}", v.label),
+                    "this void",
+                    "a lost core needs a straight vertical path of material from the void to the outside; open \
+                     the void (`open x`) or move it"
+                        .into(),
+                ),
+                span,
+            )),
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+
+    // The parting plane.
+    let core_boxes: Vec<Aabb> = open_cores
+        .iter()
+        .flat_map(|c| c.boxes.iter().copied())
+        .chain(lost.iter().flat_map(|(_, c)| c.clone()))
+        .collect();
+    let occupied: Vec<Aabb> = envelope.iter().copied().chain(core_boxes.iter().copied()).collect();
+    let open_ranges: Vec<(String, [f64; 2])> =
+        open_cores.iter().map(|c| (c.name.clone(), [c.boxes[0].lo[1], c.boxes[0].hi[1]])).collect();
+    let parting = match s.parting {
+        Some(y) => y,
+        None => widest_plane(&envelope, &open_ranges),
+    };
+    let parting_span = at(s.spans.parting, s, span);
+    if let Err(why) = check_plane(parting, &occupied, &open_ranges) {
+        return Err(vec![mold_error(
+            parting_span,
+            format!("the parting plane of `{name}` at y = {:.4} mm {why}", parting * 1e3),
+            "the parting plane",
+            if s.parting.is_some() {
+                "choose a height where every vertical line meets the part in one piece above and one below the plane \
+                 (e.g. through its widest section), or leave `parting` out to let softbot choose"
+                    .into()
+            } else {
+                "these prisms cannot be cast in a two-part mold split horizontally: set `mold { parting = ...; }`, \
+                 or change the layout"
+                    .into()
+            },
+        )]);
+    }
+
+    // The block and its halves.
+    let block = Aabb { lo: [0, 1, 2].map(|k| bounds.lo[k] - s.wall), hi: [0, 1, 2].map(|k| bounds.hi[k] + s.wall) };
+    let mut lower_box = block;
+    lower_box.hi[1] = parting;
+    let mut upper_box = block;
+    upper_box.lo[1] = parting;
+
+    // Sprue and vents.
+    let tops = top_regions(&envelope, &all_voids, &core_boxes);
+    let Some((sprue_channel, vent_channels)) = channels(&tops, s) else {
+        return Err(vec![mold_error(
+            at(s.spans.sprue, s, span),
+            format!("`{name}` has no top surface to pour into"),
+            "this part",
+            "the sprue needs an upward face of the part".into(),
+        )]);
+    };
+
+    let sprue = sprue_channel.column(block.hi[1]);
+    let vents: Vec<Aabb> = vent_channels.iter().map(|v| v.column(block.hi[1])).collect();
+
+    // Registration keys at the four corners of the wall band.
+    let keys = keys(&bounds, parting, s);
+    let key_top = keys.iter().map(|k| k.socket.y1).fold(f64::NEG_INFINITY, f64::max);
+    if key_top + KEY_MARGIN > block.hi[1] {
+        return Err(vec![mold_error(
+            at(s.spans.key, s, span),
+            format!(
+                "the registration sockets of `{name}` reach y = {:.3} mm, through the top of the upper half at {:.3} mm",
+                key_top * 1e3,
+                block.hi[1] * 1e3
+            ),
+            "the key",
+            format!("use a smaller `key` or a thicker `wall` (the sockets need {:.3} mm)", (key_top - parting + KEY_MARGIN) * 1e3),
+        )]);
+    }
+
+    let cut: Vec<Aabb> = envelope.iter().copied().chain(core_boxes.iter().copied()).collect();
+    let lower =
+        Part { positive: std::iter::once(lower_box).chain(keys.iter().map(|k| k.boss)).collect(), voids: cut.clone() };
+    let upper = Part {
+        positive: vec![upper_box],
+        voids: cut
+            .iter()
+            .copied()
+            .chain(std::iter::once(sprue))
+            .chain(vents.iter().copied())
+            .chain(keys.iter().map(|k| k.pocket))
+            .collect(),
+    };
+    let mut parts = Vec::new();
+    let flat_up = |b: &Aabb, up: usize, sign: f64| Placement::laid_flat(up, sign, b);
+    let pin_cones = Cones { pins: keys.iter().map(|k| k.pin).collect(), pin_half: 0.5 * s.key, ..Cones::none() };
+    parts.push(finish("lower", span, Role::Lower, lower, pin_cones, flat_up(&lower_box, 1, 1.0))?);
+    let socket_cones = Cones {
+        sockets: keys.iter().map(|k| k.socket).collect(),
+        socket_half: 0.5 * s.key + s.clearance,
+        ..Cones::none()
+    };
+    parts.push(finish("upper", span, Role::Upper, upper, socket_cones, flat_up(&upper_box, 1, -1.0))?);
+    for core in &open_cores {
+        let b = bounding(&core.boxes).expect("a core has boxes");
+        let (up, sign) = core.up;
+        let part = Part { positive: core.boxes.clone(), voids: Vec::new() };
+        parts.push(finish(&core.name, span, Role::Core, part, Cones::none(), flat_up(&b, up, sign))?);
+    }
+    for ((core_name, core), hole) in lost.iter().zip(&holes) {
+        let b = bounding(core).expect("a core has boxes");
+        // The print up.
+        let sign = if hole.hole.lo[1] >= core[0].hi[1] { 1.0 } else { -1.0 };
+        let part = Part { positive: core.clone(), voids: Vec::new() };
+        parts.push(finish(core_name, span, Role::LostCore, part, Cones::none(), flat_up(&b, 1, sign))?);
+    }
+
+    let cast_volume = part_volume - holes.iter().map(|h| volume(&h.hole)).sum::<f64>();
+    let channel_volume = cells::measures(&[Part {
+        positive: std::iter::once(sprue).chain(vents.iter().copied()).collect(),
+        voids: envelope.clone(),
+    }])
+    .volume;
+    let mold = Mold {
+        name: name.to_string(),
+        settings: s.clone(),
+        parting,
+        parting_from_spec: s.parting.is_some(),
+        block,
+        envelope: envelope.clone(),
+        bounds,
+        parts,
+        sprue,
+        vents,
+        sprue_channel,
+        vent_channels,
+        key_pockets: keys.iter().map(|k| k.pocket).collect(),
+        print_holes: holes,
+        part_volume,
+        cast_volume,
+        channel_volume,
+    };
+    assembly_check(&mold, &envelope, &all_voids).map_err(|why| {
+        vec![Error::new(ErrorKind::Geometry, span, format!("internal error building the mold of `{name}`: {why}"))
+            .label("here")
+            .hint("this is a bug in softbot's mold stage; please report it with the spec")]
+    })?;
+    Ok(mold)
+}
+
+fn check_settings(name: &str, span: Span, s: &MoldSettings) -> Result<(), Error> {
+    let positive = [
+        ("wall", s.wall, s.spans.wall),
+        ("key", s.key, s.spans.key),
+        ("sprue", s.sprue, s.spans.sprue),
+        ("vent", s.vent, s.spans.vent),
+        ("core_print", s.core_print, s.spans.core_print),
+    ];
+    for (setting, v, sp) in positive {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(mold_error(
+                at(sp, s, span),
+                format!("the mold of `{name}` needs a positive `{setting}`, not {} mm", v * 1e3),
+                "here",
+                format!("set `{setting}` to a positive length"),
+            ));
+        }
+    }
+    if !(s.clearance.is_finite() && s.clearance >= 0.0) {
+        return Err(mold_error(
+            at(s.spans.clearance, s, span),
+            format!("the mold of `{name}` needs a clearance of at least 0 mm, not {} mm", s.clearance * 1e3),
+            "here",
+            "a key's socket is its pin grown by the clearance".into(),
+        ));
+    }
+    let needed = s.key + 2.0 * s.clearance + 2.0 * KEY_MARGIN;
+    if needed > s.wall {
+        return Err(mold_error(
+            at(s.spans.wall.or(s.spans.key), s, span),
+            format!("a {} mm mold wall cannot hold the {} mm registration keys of `{name}`", s.wall * 1e3, s.key * 1e3),
+            "the mold wall",
+            format!(
+                "the key, its clearance on both sides and a {} mm margin each side need {:.3} mm: make `wall` at least \
+                 that, or `key` at most {:.3} mm",
+                KEY_MARGIN * 1e3,
+                needed * 1e3,
+                (s.wall - 2.0 * s.clearance - 2.0 * KEY_MARGIN) * 1e3
+            ),
+        ));
+    }
+    Ok(())
+}
+
+fn volume(b: &Aabb) -> f64 {
+    (0..3).map(|k| (b.hi[k] - b.lo[k]).max(0.0)).product()
+}
+
+/// Cross-section area normal to x.
+fn section(b: &Aabb) -> f64 {
+    (b.hi[1] - b.lo[1]) * (b.hi[2] - b.lo[2])
+}
+
+fn bounding(boxes: &[Aabb]) -> Option<Aabb> {
+    let first = *boxes.first()?;
+    Some(boxes.iter().fold(first, |mut acc, b| {
+        for k in 0..3 {
+            acc.lo[k] = acc.lo[k].min(b.lo[k]);
+            acc.hi[k] = acc.hi[k].max(b.hi[k]);
+        }
+        acc
+    }))
+}
+
+/// Mesh a part's boxes, stitch in its cones, and check it.
+struct Cones {
+    pins: Vec<Frustum>,
+    /// Half the side of a pin's boss.
+    pin_half: f64,
+    sockets: Vec<Frustum>,
+    /// Half the side of a socket's pocket.
+    socket_half: f64,
+}
+
+impl Cones {
+    fn none() -> Cones {
+        Cones { pins: Vec::new(), pin_half: 0.0, sockets: Vec::new(), socket_half: 0.0 }
+    }
+}
+
+fn finish(
+    name: &str,
+    span: Span,
+    role: Role,
+    boxes: Part,
+    cones: Cones,
+    placement: Placement,
+) -> Result<MoldPart, Vec<Error>> {
+    let internal = |why: String| {
+        vec![Error::new(ErrorKind::Geometry, span, format!("internal error meshing mold part `{name}`: {why}"))
+            .label("here")
+            .hint("this is a bug in softbot's mold stage; please report it with the spec")]
+    };
+    let Cones { pins, pin_half, sockets, socket_half } = cones;
+    let mut mesh = boolean::solid(std::slice::from_ref(&boxes));
+    for f in &pins {
+        stitch(&mut mesh, f, pin_half, true).map_err(internal)?;
+    }
+    for f in &sockets {
+        stitch(&mut mesh, f, socket_half, false).map_err(internal)?;
+    }
+    compact(&mut mesh);
+    check::check(&mesh).map_err(|d| internal(format!("the mesh is not a valid solid: {d}")))?;
+    let exact = cells::measures(std::slice::from_ref(&boxes)).volume + pins.iter().map(Frustum::volume).sum::<f64>()
+        - sockets.iter().map(Frustum::volume).sum::<f64>();
+    let measured = mass::mass_properties(&mesh).mass;
+    if (measured - exact).abs() > AGREEMENT * exact {
+        return Err(internal(format!("its mesh encloses {} mm^3, its shapes {} mm^3", measured * 1e9, exact * 1e9)));
+    }
+    Ok(MoldPart { name: name.to_string(), role, boxes, pins, sockets, mesh, placement, volume: exact })
+}

@@ -1,0 +1,79 @@
+//! The parting plane: the default through the widest horizontal slab, and the undercut check.
+
+use super::*;
+
+/// The default parting plane: the middle of the widest horizontal slab of `envelope`
+/// (preferring slabs every open core crosses).
+pub(super) fn widest_plane(envelope: &[Aabb], open: &[(String, [f64; 2])]) -> f64 {
+    let labels = Labels::new(envelope, &[], &[], &[]);
+    let mut best: Option<(f64, bool, f64)> = None;
+    for j in 0..labels.n[1] {
+        let mut area = 0.0;
+        for i in 0..labels.n[0] {
+            for k in 0..labels.n[2] {
+                if labels.at(i, j, k) == SILICONE {
+                    area += labels.size(0, i) * labels.size(2, k);
+                }
+            }
+        }
+        let mid = 0.5 * (labels.axes[1][j] + labels.axes[1][j + 1]);
+        let crosses = open.iter().all(|(_, [lo, hi])| *lo < mid && mid < *hi);
+        let better = match best {
+            None => true,
+            Some((a, c, _)) => (crosses && !c) || (crosses == c && area > a * (1.0 + 1e-12)),
+        };
+        if better {
+            best = Some((area, crosses, mid));
+        }
+    }
+    best.map_or(0.0, |(_, _, y)| y)
+}
+
+/// Why plane `y` does not split `occupied` (part and cores) into two halves without
+/// undercuts, if it does not.
+pub(super) fn check_plane(y: f64, occupied: &[Aabb], open: &[(String, [f64; 2])]) -> Result<(), String> {
+    let b = bounding(occupied).expect("material");
+    if !(b.lo[1] < y && y < b.hi[1]) {
+        return Err(format!("misses the part, which spans y = {:.4} .. {:.4} mm", b.lo[1] * 1e3, b.hi[1] * 1e3));
+    }
+    let labels = Labels::new(occupied, &[], &[], &[]);
+    if labels.axes[1].iter().any(|&c| (c - y).abs() <= boolean::SNAP * b.hi[1].abs().max(1e-3)) {
+        return Err("lies on a face of the part: the halves would meet on it".into());
+    }
+    if let Some((n, [lo, hi])) = open.iter().find(|(_, [lo, hi])| !(*lo < y && y < *hi)) {
+        return Err(format!(
+            "does not cross core `{n}` (y = {:.4} .. {:.4} mm): the core's ends would be locked in one half",
+            lo * 1e3,
+            hi * 1e3
+        ));
+    }
+    let jp = labels.axes[1].partition_point(|&c| c < y) - 1;
+    for i in 0..labels.n[0] {
+        for k in 0..labels.n[2] {
+            let filled: Vec<usize> = (0..labels.n[1]).filter(|&j| labels.at(i, j, k) != EMPTY).collect();
+            let (Some(&a), Some(&z)) = (filled.first(), filled.last()) else { continue };
+            let one_piece = z - a + 1 == filled.len();
+            if !one_piece || jp < a || jp > z {
+                let x = 0.5 * (labels.axes[0][i] + labels.axes[0][i + 1]);
+                let zc = 0.5 * (labels.axes[2][k] + labels.axes[2][k + 1]);
+                return Err(format!(
+                    "leaves an undercut at (x, z) = ({:.4}, {:.4}) mm: there the part {} ",
+                    x * 1e3,
+                    zc * 1e3,
+                    if one_piece {
+                        format!(
+                            "spans y = {:.4} .. {:.4} mm, clear of the plane",
+                            labels.axes[1][a] * 1e3,
+                            labels.axes[1][z + 1] * 1e3
+                        )
+                    } else {
+                        "is in several pieces along the vertical".to_string()
+                    }
+                )
+                .trim_end()
+                .to_string());
+            }
+        }
+    }
+    Ok(())
+}
