@@ -1,7 +1,8 @@
 //! Times the geometry stage and every export for the flexible-hitch segment and the
 //! 4-segment caterpillar body, at their solved designs, split per stage: meshing (the cell
 //! mesher), the mesh checks (topology, cell-decomposition measures, mass properties), the
-//! whole checked build, each format's bytes in memory, and writing every file of a compile.
+//! whole checked build, each format's bytes in memory, writing every file of a compile, and
+//! the casting molds (build and files).
 
 use std::hint::black_box;
 use std::time::Duration;
@@ -73,6 +74,19 @@ fn bench_geometry(c: &mut Criterion) {
     group.bench_function("build + write every file/caterpillar", |b| {
         b.iter(|| outputs::write(black_box(&cat), &cat_compiled, "spec", &dir, &options).unwrap())
     });
+    group.finish();
+
+    // The molds: the whole checked build (mesh, cones, assembly check) and their files.
+    let mut group = c.benchmark_group("mold");
+    let hitch_seg = &cat.segments[body.segment];
+    group.bench_function("build/hitch_segment", |b| {
+        b.iter(|| geometry::mold::mold("m", hitch_seg.span, black_box(hitch_seg), x, 1, &hitch_seg.mold).unwrap())
+    });
+    group.bench_function("build/caterpillar (4 segments)", |b| {
+        b.iter(|| geometry::mold::mold("m", body.span, black_box(hitch_seg), x, body.count, &body.mold).unwrap())
+    });
+    let m = geometry::mold::mold("m", body.span, hitch_seg, x, body.count, &body.mold).unwrap();
+    group.bench_function("files/caterpillar", |b| b.iter(|| softbot::emit::mold::files(black_box(&m), "spec", false)));
     group.finish();
     let _ = std::fs::remove_dir_all(dir);
 }
