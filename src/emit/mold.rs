@@ -47,6 +47,8 @@ pub struct MoldReport {
     /// removing the cores.
     pub print_holes: Vec<PrintHoleReport>,
     pub silicone: SiliconeReport,
+    /// What the mold does not do that the user should know.
+    pub notes: Vec<String>,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -116,8 +118,16 @@ fn size(b: &Aabb) -> [f64; 3] {
     [0, 1, 2].map(|k| b.hi[k] - b.lo[k])
 }
 
-/// The report entry of `mold`, cast in a material of `density` (kg/m³).
-pub fn report(mold: &Mold, density: f64) -> MoldReport {
+/// The report entry of `mold`, cast in a material of `density` (kg/m³), for a part with
+/// `anchor_holes` SMA anchor holes (per copy times copies).
+pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
+    let mut notes = Vec::new();
+    if anchor_holes > 0 {
+        notes.push(format!(
+            "the {anchor_holes} SMA anchor holes are not formed by the mold: pierce them after demolding (report.json \
+             lists them under the segment's anchors)"
+        ));
+    }
     let channel =
         |c: &crate::geometry::mold::Channel| ChannelReport { at: [c.centre[0], c.bottom, c.centre[1]], side: c.side };
     let total = mold.silicone_volume();
@@ -165,6 +175,7 @@ pub fn report(mold: &Mold, density: f64) -> MoldReport {
             total_mass: total * density,
             total_g: total * density * 1e3,
         },
+        notes,
     }
 }
 
@@ -410,6 +421,9 @@ pub fn table(molds: &[MoldReport]) -> String {
             m.silicone.cast_volume * 1e6,
             m.silicone.channel_volume * 1e6
         );
+        for note in &m.notes {
+            let _ = writeln!(o, "  note: {note}");
+        }
         if !m.print_holes.is_empty() {
             let ml: f64 = m.print_holes.iter().map(|h| h.volume).sum::<f64>() * 1e6;
             let _ = writeln!(

@@ -161,20 +161,22 @@ pub fn render(
     outputs
 }
 
-/// The mold of every segment, then of every body, with the density it is cast in.
-pub fn molds(model: &Model, designs: &[Vec<f64>]) -> Result<Vec<(geometry::mold::Mold, f64)>, Vec<Error>> {
+/// The mold of every segment, then of every body, with the density it is cast in and the
+/// number of SMA anchor holes it does not form.
+pub fn molds(model: &Model, designs: &[Vec<f64>]) -> Result<Vec<(geometry::mold::Mold, f64, usize)>, Vec<Error>> {
+    let holes = |seg: &crate::model::Segment| seg.anchors.iter().filter(|a| a.hole.is_some()).count();
     let mut out = Vec::new();
     let mut errors = Vec::new();
     for (seg, x) in model.segments.iter().zip(designs) {
         match geometry::mold::mold(&seg.name, seg.span, seg, x, 1, &seg.mold) {
-            Ok(m) => out.push((m, seg.material.density)),
+            Ok(m) => out.push((m, seg.material.density, holes(seg))),
             Err(mut e) => errors.append(&mut e),
         }
     }
     for body in &model.bodies {
         let (Some(seg), Some(x)) = (model.segments.get(body.segment), designs.get(body.segment)) else { continue };
         match geometry::mold::mold(&body.name, body.span, seg, x, body.count, &body.mold) {
-            Ok(m) => out.push((m, seg.material.density)),
+            Ok(m) => out.push((m, seg.material.density, holes(seg) * body.count as usize)),
             Err(mut e) => errors.append(&mut e),
         }
     }
@@ -229,9 +231,10 @@ pub fn write(
                 );
                 if !molds.is_empty() {
                     let mut report = compiled.report.clone();
-                    for (m, density) in &molds {
-                        report.molds.push(mold::report(m, *density));
-                        mold_reports.push(mold::report(m, *density));
+                    for (m, density, holes) in &molds {
+                        let entry = mold::report(m, *density, *holes);
+                        report.molds.push(entry.clone());
+                        mold_reports.push(entry);
                         files
                             .extend(mold::files(m, spec, options.stl_ascii).into_iter().map(|(f, b)| (out.join(f), b)));
                     }
