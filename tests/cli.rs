@@ -289,12 +289,22 @@ fn mold_writes_every_part_of_the_caterpillar_and_does_so_byte_for_byte_again() {
         assert!((s["total_volume"].as_f64().unwrap() - total).abs() <= 1e-15);
         assert!((s["total_g"].as_f64().unwrap() - total * 1070.0 * 1e3).abs() < 1e-9);
     }
-    // The 4-segment body: 12 closed voids, each with a lost core; 4 segments' tops, one with
-    // the sprue.
+    // The 4-segment body: 12 closed voids, each with a lost core; a sprue on every segment's
+    // top (none fills only through its hitches), each with a vent at its far end.
     let body = &molds[1];
     assert_eq!(body["parts"].as_array().unwrap().len(), 2 + 12);
     assert_eq!(body["print_holes"].as_array().unwrap().len(), 12);
-    assert!(body["vents"].as_array().unwrap().len() >= 3);
+    let sprues = body["sprues"].as_array().unwrap();
+    assert_eq!(sprues.len(), 4);
+    let mut xs: Vec<f64> = sprues.iter().map(|s| s["at"][0].as_f64().unwrap()).collect();
+    xs.sort_by(f64::total_cmp);
+    let length = 2.0 * 19.3e-3;
+    for (i, x) in xs.iter().enumerate() {
+        let centre = (i as f64 - 1.5) * length;
+        assert!((x - centre).abs() < 0.5 * length, "sprue {i} at x = {x} is not over segment {i}");
+    }
+    assert_eq!(body["vents"].as_array().unwrap().len(), 4);
+    assert_eq!(molds[0]["sprues"].as_array().unwrap().len(), 1);
     // No compile outputs but report.json, no temporary files.
     assert!(first.keys().all(|f| f == "report.json" || f.contains(".mold.")), "{:?}", first.keys());
     let again = softbot(&["mold", "specs/caterpillar.softbot", "-o", d, "--starts", "4"]);

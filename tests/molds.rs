@@ -151,7 +151,7 @@ fn the_cavity_holds_the_cast_part_sprue_and_vents() {
             );
             assert!((m.part_volume - design).abs() <= 1e-9 * design, "{name} {}", m.name);
             // Sprue and vents stand on the part's top and run out through the block's top.
-            for ch in std::iter::once(&m.sprue).chain(&m.vents) {
+            for ch in m.sprues.iter().chain(&m.vents) {
                 assert_eq!(ch.hi[1], m.block.hi[1], "{name} {}", m.name);
                 assert!(ch.lo[1] > m.parting, "{name} {}", m.name);
             }

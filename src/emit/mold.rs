@@ -36,9 +36,12 @@ pub struct MoldReport {
     pub wall: f64,
     pub clearance: f64,
     pub key: f64,
+    pub sprue: f64,
+    pub vent: f64,
+    pub core_print: f64,
     pub parts: Vec<MoldPartReport>,
-    /// Where the sprue meets the part (x, y, z) and its side, m.
-    pub sprue: ChannelReport,
+    /// Where each pour sprue meets the part (x, y, z) and its side, m; the main one first.
+    pub sprues: Vec<ChannelReport>,
     pub vents: Vec<ChannelReport>,
     /// The registration keys' pockets in the upper half (x, y, z centre and size, m): each
     /// holds a pin and its boss with `clearance` around them, a small closed gap in the mold.
@@ -139,6 +142,9 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
         wall: mold.settings.wall,
         clearance: mold.settings.clearance,
         key: mold.settings.key,
+        sprue: mold.settings.sprue,
+        vent: mold.settings.vent,
+        core_print: mold.settings.core_print,
         parts: mold
             .parts
             .iter()
@@ -149,10 +155,11 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
                 glb: file(mold, p, "glb"),
                 scad: file(mold, p, "scad"),
                 volume: p.volume,
-                to_print_bed: p.placement.matrix(),
+                // + 0.0 turns the rotation's -0.0 entries into 0.
+                to_print_bed: p.placement.matrix().map(|row| row.map(|v| v + 0.0)),
             })
             .collect(),
-        sprue: channel(&mold.sprue_channel),
+        sprues: mold.sprue_channels.iter().map(channel).collect(),
         vents: mold.vent_channels.iter().map(channel).collect(),
         key_pockets: mold.key_pockets.iter().map(|b| KeyReport { at: centre(b), size: size(b) }).collect(),
         print_holes: mold
@@ -239,8 +246,11 @@ pub fn scad(mold: &Mold, part: &MoldPart, spec: &str) -> String {
     o.push_str("// here (set them in the spec's `mold { }` block and re-run `softbot mold`).\n\n");
     o.push_str("/* [Mold] */\n");
     let _ = writeln!(o, "// Block wall around the part\nwall = {}; // [1:0.1:30]", mm(s.wall));
-    let _ =
-        writeln!(o, "// Gap between a registration pin and its socket\nclearance = {}; // [0:0.05:1]", mm(s.clearance));
+    let _ = writeln!(
+        o,
+        "// Gap between a registration pin and its socket\nclearance = {}; // [0.05:0.05:1]",
+        mm(s.clearance)
+    );
     let _ = writeln!(o, "// Registration key (boss side)\nkey = {}; // [0.5:0.1:10]", mm(s.key));
     let _ = writeln!(
         o,
@@ -291,12 +301,11 @@ pub fn scad(mold: &Mold, part: &MoldPart, spec: &str) -> String {
     let channel = |c: &crate::geometry::mold::Channel| {
         format!("[{}, {}, {}, {}]", mm(c.centre[0]), mm(c.bottom), mm(c.centre[1]), mm(c.fit))
     };
-    let _ = writeln!(
-        o,
-        "// Sprue and vents: [x, bottom, z, widest that fits].\nsprue_at = {};",
-        channel(&mold.sprue_channel)
-    );
-    o.push_str("vents_at = [\n");
+    o.push_str("// Sprues and vents: [x, bottom, z, widest that fits].\nsprues_at = [\n");
+    for c in &mold.sprue_channels {
+        let _ = writeln!(o, "    {},", channel(c));
+    }
+    o.push_str("];\nvents_at = [\n");
     for v in &mold.vent_channels {
         let _ = writeln!(o, "    {},", channel(v));
     }
@@ -367,7 +376,7 @@ module upper_half() {
     difference() {
         box(upper_block());
         cut();
-        channel(sprue_at, sprue);
+        for (s = sprues_at) channel(s, sprue);
         for (v = vents_at) channel(v, vent);
         for (c = corners) {
             box(square_box(c, key / 2 + clearance, parting + key / 2 + clearance));
@@ -409,8 +418,9 @@ pub fn table(molds: &[MoldReport]) -> String {
         let cores = m.parts.iter().filter(|p| p.role == "core" || p.role == "lost core").count();
         let _ = writeln!(
             o,
-            "  lower and upper halves, {cores} core(s); sprue {:.2} mm, {} vent(s)",
-            m.sprue.side * 1e3,
+            "  lower and upper halves, {cores} core(s); {} sprue(s) ({:.2} mm), {} vent(s)",
+            m.sprues.len(),
+            m.sprues.first().map_or(0.0, |s| s.side) * 1e3,
             m.vents.len()
         );
         let _ = writeln!(

@@ -7,7 +7,8 @@ use super::*;
 /// the cast part's cells plus the sprue's and vents'; and they form one region reached from
 /// the sprue.
 pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb]) -> Result<(), String> {
-    let mut extra: Vec<Aabb> = vec![mold.block, mold.sprue];
+    let mut extra: Vec<Aabb> = vec![mold.block];
+    extra.extend(mold.sprues.iter().copied());
     extra.extend(mold.vents.iter().copied());
     extra.extend(mold.print_holes.iter().map(|h| h.hole));
     for p in &mold.parts {
@@ -40,8 +41,7 @@ pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb]) -> 
                     ));
                 }
                 let cast = (labels.at(i, j, k) == SILICONE && !mold.print_holes.iter().any(|h| inside(&h.hole, &c)))
-                    || ((inside(&mold.sprue, &c) || mold.vents.iter().any(|b| inside(b, &c)))
-                        && labels.at(i, j, k) != CORE);
+                    || (mold.sprues.iter().chain(&mold.vents).any(|b| inside(b, &c)) && labels.at(i, j, k) != CORE);
                 if cast {
                     expected += v;
                 }
@@ -75,14 +75,11 @@ pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb]) -> 
             expected * 1e9
         ));
     }
-    // Connected from the sprue's top.
+    // Connected from the main sprue's top.
+    let sprue = mold.sprues[0];
     let mut seen = vec![false; cavity.len()];
     let mut stack: Vec<usize> = Vec::new();
-    let (si, sj, sk) = (
-        labels.range(0, mold.sprue.lo[0], mold.sprue.hi[0]),
-        n1 - 1,
-        labels.range(2, mold.sprue.lo[2], mold.sprue.hi[2]),
-    );
+    let (si, sj, sk) = (labels.range(0, sprue.lo[0], sprue.hi[0]), n1 - 1, labels.range(2, sprue.lo[2], sprue.hi[2]));
     for i in si.0..si.1 {
         for k in sk.0..sk.1 {
             let c = (i * n1 + sj) * n2 + k;

@@ -167,29 +167,45 @@ impl Channel {
     }
 }
 
-/// The sprue on the largest trapped region (nearest the middle among equals), a vent on
-/// every other, and one at the far end of the sprue's own region when there is room.
-pub(super) fn channels(regions: &[TopRegion], s: &MoldSettings) -> Option<(Channel, Vec<Channel>)> {
+/// A trapped region at least this fraction of the largest one's area gets a sprue of its own
+/// (each segment's top in a body, so that no segment fills only through its hitches).
+pub const SPRUE_AREA: f64 = 0.25;
+
+/// The sprues and vents: a sprue on the largest trapped region (nearest the middle among
+/// equals; the first returned) and on every trapped region of at least [`SPRUE_AREA`] of its
+/// area, each with a vent at the far end of its region when there is room; a vent on every
+/// other trapped region.
+pub(super) fn channels(regions: &[TopRegion], s: &MoldSettings) -> Option<(Vec<Channel>, Vec<Channel>)> {
     let trapped: Vec<&TopRegion> = regions.iter().filter(|r| r.trapped).collect();
     let middle = |r: &TopRegion| r.cells.iter().map(|c| (0.5 * (c[0] + c[1])).abs()).fold(f64::INFINITY, f64::min);
-    let sprue_region = trapped
+    let main = trapped
         .iter()
         .copied()
         .max_by(|a, b| a.area.total_cmp(&b.area).then_with(|| middle(b).total_cmp(&middle(a))))?;
-    let sprue = Channel::best(sprue_region, s.sprue, centroid(sprue_region))?;
-    let mut vents = Vec::new();
-    // The far end of the sprue's region, if a vent there stays clear of the sprue.
-    let far = sprue_region.cells.iter().map(|c| (0.5 * (c[0] + c[1]), 0.5 * (c[2] + c[3]))).max_by(|a, b| {
+    let poured = |r: &TopRegion| std::ptr::eq(r, main) || r.area >= SPRUE_AREA * main.area;
+    let mut sprues = vec![Channel::best(main, s.sprue, centroid(main))?];
+    let mut vents: Vec<Channel> = far_vent(main, &sprues[0], s).into_iter().collect();
+    for r in trapped.iter().copied().filter(|r| !std::ptr::eq(*r, main)) {
+        if poured(r) {
+            if let Some(sprue) = Channel::best(r, s.sprue, centroid(r)) {
+                vents.extend(far_vent(r, &sprue, s));
+                sprues.push(sprue);
+            }
+        } else {
+            vents.extend(Channel::best(r, s.vent, centroid(r)));
+        }
+    }
+    Some((sprues, vents))
+}
+
+/// A vent at the far end of `region` from its `sprue`, if it stays clear of the sprue: air the
+/// silicone pushes across a flat top collects there.
+fn far_vent(region: &TopRegion, sprue: &Channel, s: &MoldSettings) -> Option<Channel> {
+    let far = region.cells.iter().map(|c| (0.5 * (c[0] + c[1]), 0.5 * (c[2] + c[3]))).max_by(|a, b| {
         let d = |p: &(f64, f64)| (p.0 - sprue.centre[0]).powi(2) + (p.1 - sprue.centre[1]).powi(2);
         d(a).total_cmp(&d(b))
     })?;
-    let v = Channel::new(sprue_region, far, s.vent);
+    let v = Channel::new(region, far, s.vent);
     let apart = (v.centre[0] - sprue.centre[0]).abs().max((v.centre[1] - sprue.centre[1]).abs());
-    if v.side > 0.0 && apart >= 0.5 * (v.side + sprue.side) + s.vent {
-        vents.push(v);
-    }
-    for r in trapped.iter().filter(|r| !std::ptr::eq(**r, sprue_region)) {
-        vents.extend(Channel::best(r, s.vent, centroid(r)));
-    }
-    Some((sprue, vents))
+    (v.side > 0.0 && apart >= 0.5 * (v.side + sprue.side) + s.vent).then_some(v)
 }

@@ -8,8 +8,6 @@ pub(super) struct OpenCore {
     pub(super) name: String,
     /// Along x, from its cut face (or its −x end) outward.
     pub(super) boxes: Vec<Aabb>,
-    /// The model axis and direction that is up when it is printed.
-    pub(super) up: (usize, f64),
 }
 
 /// The cores of the open voids: chains of open voids touching end to end, run out past the
@@ -123,9 +121,7 @@ pub(super) fn open_cores(
         }
         if boxes.iter().all(|c| section(c) >= widest * (1.0 - 1e-12)) {
             // A straight bar lies on its broadest face.
-            let b = bounding(&boxes).expect("a core has boxes");
-            let up = if b.hi[1] - b.lo[1] <= b.hi[2] - b.lo[2] { (1, 1.0) } else { (2, 1.0) };
-            cores.push(OpenCore { name: format!("{first}_core"), boxes, up });
+            cores.push(OpenCore { name: format!("{first}_core"), boxes });
         } else {
             let cut = 0.5 * (boxes[a].lo[0] + boxes[b].hi[0]);
             let mut left = Vec::new();
@@ -142,10 +138,10 @@ pub(super) fn open_cores(
                     right.push(r);
                 }
             }
-            // Each piece listed from its cut face outward, and printed standing on it.
+            // Each piece listed from its cut face outward.
             left.reverse();
-            cores.push(OpenCore { name: format!("{first}_core_a"), boxes: left, up: (0, -1.0) });
-            cores.push(OpenCore { name: format!("{first}_core_b"), boxes: right, up: (0, 1.0) });
+            cores.push(OpenCore { name: format!("{first}_core_a"), boxes: left });
+            cores.push(OpenCore { name: format!("{first}_core_b"), boxes: right });
         }
     }
     (cores, errors)

@@ -5,8 +5,9 @@
 //!
 //! * **Block.** The bounding box of the part's material grown by `wall` on every side, cut in
 //!   two by the horizontal *parting plane*. By default the plane runs through the middle of the
-//!   widest horizontal slab of the part (the slab of largest cross-section; among equals, one
-//!   that every open void crosses). Either way it is checked: above the plane every vertical
+//!   widest horizontal slab of the part's outline (the positive prisms, whose voids the cores
+//!   fill), preferring, whatever their size, slabs that every open void crosses; the spec may
+//!   set it (`mold { parting = ...; }`). Either way it is checked: above the plane every vertical
 //!   line meets the part (cores included) in one interval that starts at the plane, and below
 //!   it likewise, so neither half has an undercut and both lift straight off.
 //! * **Cores.** An open void (`open x`: the payload tube) is formed by a core that runs past
@@ -15,11 +16,15 @@
 //!   out of its own end. A closed void is formed by a *lost core* (printed in wax or a
 //!   dissolvable filament) held by a square *print* of side `core_print` through the thinner of
 //!   its top and bottom walls into a socket `wall / 2` deep; the print leaves a hole in that
-//!   wall, listed to be sealed with silicone after demolding.
-//! * **Sprue and vents.** The part's top surface is split into regions of equal height; every
+//!   wall, listed to be sealed with silicone after demolding. Cores fit their sockets exactly
+//!   (no clearance, so no silicone flashes into the sockets): a press fit. Every core is printed
+//!   lying on its broadest side (its smallest extent up).
+//! * **Sprues and vents.** The part's top surface is split into regions of equal height; every
 //!   region no higher neighbour drains is a place air would be trapped. The largest such region
-//!   gets the square pour sprue (`sprue`), every other one a square vent (`vent`), each running
-//!   straight up through the upper half (narrowed where the region is narrower).
+//!   gets the square pour sprue (`sprue`), and so does every region at least
+//!   [`channels::SPRUE_AREA`] of its size (each segment's top in a body); every other region
+//!   gets a square vent (`vent`), and each sprue's region one more at its far end. Each
+//!   runs straight up through the upper half (narrowed where the region is narrower).
 //! * **Registration keys.** Four conical pins (regular [`CONE_SIDES`]-gon frustums on square
 //!   bosses of side `key`) stand on the lower half's parting face at the corners, outside the
 //!   cavity; the upper half has matching square pockets and conical sockets, `clearance` larger
@@ -29,8 +34,8 @@
 //! faces of the bosses and pockets. Each part's mesh is checked (closed, 2-manifold, outward)
 //! and its volume held to the boxes' and the frustums' exact volumes; the assembly is checked
 //! on the cell decomposition of all its boxes: no two parts share volume, and the cavity left
-//! in the block is exactly the cast part plus sprue and vents, one region reached from the
-//! sprue.
+//! in the block is exactly the cast part plus sprues and vents, one region reached from the
+//! main sprue (beside the keys' small closed clearance gaps).
 
 mod assembly;
 mod channels;
@@ -190,9 +195,10 @@ pub struct Mold {
     pub bounds: Aabb,
     /// Lower half, upper half, then the cores.
     pub parts: Vec<MoldPart>,
-    pub sprue: Aabb,
+    /// The pour sprues, the main one (on the largest top) first.
+    pub sprues: Vec<Aabb>,
     pub vents: Vec<Aabb>,
-    pub sprue_channel: Channel,
+    pub sprue_channels: Vec<Channel>,
     pub vent_channels: Vec<Channel>,
     /// The registration keys' pockets in the upper half (each holds a boss and its gap).
     pub key_pockets: Vec<Aabb>,
@@ -324,7 +330,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         match lost_core(v, &envelope, &all_voids, s, socket) {
             Ok((core, hole)) => {
                 lost.push((format!("{}_core", v.name), core));
-                holes.push(PrintHole { void: v.name.clone(), hole });
+                holes.push(PrintHole { void: v.label.clone(), hole });
             }
             Err(why) => errors.push(in_part(
                 mold_error(
@@ -383,7 +389,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
 
     // Sprue and vents.
     let tops = top_regions(&envelope, &all_voids, &core_boxes);
-    let Some((sprue_channel, vent_channels)) = channels(&tops, s) else {
+    let Some((sprue_channels, vent_channels)) = channels(&tops, s) else {
         return Err(vec![mold_error(
             at(s.spans.sprue, s, span),
             format!("`{name}` has no top surface to pour into"),
@@ -392,7 +398,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         )]);
     };
 
-    let sprue = sprue_channel.column(block.hi[1]);
+    let sprues: Vec<Aabb> = sprue_channels.iter().map(|c| c.column(block.hi[1])).collect();
     let vents: Vec<Aabb> = vent_channels.iter().map(|v| v.column(block.hi[1])).collect();
 
     // Registration keys at the four corners of the wall band.
@@ -419,7 +425,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         voids: cut
             .iter()
             .copied()
-            .chain(std::iter::once(sprue))
+            .chain(sprues.iter().copied())
             .chain(vents.iter().copied())
             .chain(keys.iter().map(|k| k.pocket))
             .collect(),
@@ -436,24 +442,21 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     parts.push(finish("upper", span, Role::Upper, upper, socket_cones, flat_up(&upper_box, 1, -1.0))?);
     for core in &open_cores {
         let b = bounding(&core.boxes).expect("a core has boxes");
-        let (up, sign) = core.up;
+        let (up, sign) = broadest_down(&b);
         let part = Part { positive: core.boxes.clone(), voids: Vec::new() };
         parts.push(finish(&core.name, span, Role::Core, part, Cones::none(), flat_up(&b, up, sign))?);
     }
-    for ((core_name, core), hole) in lost.iter().zip(&holes) {
+    for (core_name, core) in &lost {
         let b = bounding(core).expect("a core has boxes");
-        // The print up.
-        let sign = if hole.hole.lo[1] >= core[0].hi[1] { 1.0 } else { -1.0 };
+        let (up, sign) = broadest_down(&b);
         let part = Part { positive: core.clone(), voids: Vec::new() };
-        parts.push(finish(core_name, span, Role::LostCore, part, Cones::none(), flat_up(&b, 1, sign))?);
+        parts.push(finish(core_name, span, Role::LostCore, part, Cones::none(), flat_up(&b, up, sign))?);
     }
 
     let cast_volume = part_volume - holes.iter().map(|h| volume(&h.hole)).sum::<f64>();
-    let channel_volume = cells::measures(&[Part {
-        positive: std::iter::once(sprue).chain(vents.iter().copied()).collect(),
-        voids: envelope.clone(),
-    }])
-    .volume;
+    let channel_volume =
+        cells::measures(&[Part { positive: sprues.iter().chain(&vents).copied().collect(), voids: envelope.clone() }])
+            .volume;
     let mold = Mold {
         name: name.to_string(),
         settings: s.clone(),
@@ -463,9 +466,9 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         envelope: envelope.clone(),
         bounds,
         parts,
-        sprue,
+        sprues,
         vents,
-        sprue_channel,
+        sprue_channels,
         vent_channels,
         key_pockets: keys.iter().map(|k| k.pocket).collect(),
         print_holes: holes,
@@ -479,6 +482,13 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
             .hint("this is a bug in softbot's mold stage; please report it with the spec")]
     })?;
     Ok(mold)
+}
+
+/// The axis of `b`'s smallest extent, pointing up: a core lies on its broadest side.
+fn broadest_down(b: &Aabb) -> (usize, f64) {
+    let extent = |k: usize| b.hi[k] - b.lo[k];
+    let up = (0..3).min_by(|&i, &j| extent(i).total_cmp(&extent(j)).then(j.cmp(&i))).unwrap_or(1);
+    (up, 1.0)
 }
 
 fn check_settings(name: &str, span: Span, s: &MoldSettings) -> Result<(), Error> {
@@ -499,10 +509,10 @@ fn check_settings(name: &str, span: Span, s: &MoldSettings) -> Result<(), Error>
             ));
         }
     }
-    if !(s.clearance.is_finite() && s.clearance >= 0.0) {
+    if !(s.clearance.is_finite() && s.clearance > 0.0) {
         return Err(mold_error(
             at(s.spans.clearance, s, span),
-            format!("the mold of `{name}` needs a clearance of at least 0 mm, not {} mm", s.clearance * 1e3),
+            format!("the mold of `{name}` needs a positive clearance, not {} mm", s.clearance * 1e3),
             "here",
             "a key's socket is its pin grown by the clearance".into(),
         ));
