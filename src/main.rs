@@ -137,6 +137,9 @@ enum Command {
         /// Write ASCII STL instead of binary.
         #[arg(long)]
         stl_ascii: bool,
+        /// Mold only these segments or bodies, comma-separated (default: every one).
+        #[arg(long, value_delimiter = ',', value_name = "NAME")]
+        only: Vec<String>,
     },
     /// Print the quantities at the spec's fixed and start values, without solving.
     Eval {
@@ -234,8 +237,14 @@ fn main() -> ExitCode {
                     return ExitCode::from(2);
                 }
             };
-            let outputs =
-                softbot::emit::outputs::OutputOptions { formats, stl_ascii, debug_voids, anchor_holes, molds: mold };
+            let outputs = softbot::emit::outputs::OutputOptions {
+                formats,
+                stl_ascii,
+                debug_voids,
+                anchor_holes,
+                molds: mold,
+                mold_only: Vec::new(),
+            };
             let mode = if fea_loop {
                 Fea::Loop(fea_args)
             } else if fea {
@@ -253,10 +262,11 @@ fn main() -> ExitCode {
                 debug_voids: false,
                 molds: false,
                 anchor_holes: false,
+                mold_only: Vec::new(),
             };
             compile(&spec, &out, &define, &targets, solve, &outputs, timings, Fea::Verify(fea_args))
         }
-        Command::Mold { spec, out, define, targets, seed, starts, stl_ascii } => {
+        Command::Mold { spec, out, define, targets, seed, starts, stl_ascii, only } => {
             let solve = softbot::solve::Options { starts: starts as usize, seed, ..Default::default() };
             let outputs = softbot::emit::outputs::OutputOptions {
                 formats: vec![softbot::emit::outputs::Format::Json],
@@ -264,6 +274,7 @@ fn main() -> ExitCode {
                 debug_voids: false,
                 anchor_holes: false,
                 molds: true,
+                mold_only: only,
             };
             compile(&spec, &out, &define, &targets, solve, &outputs, false, Fea::Off)
         }
@@ -331,6 +342,26 @@ fn compile(
         let names: Vec<&str> = model.segments.iter().map(|s| s.name.as_str()).collect();
         eprintln!(
             "error: --target names no segment of this spec: {} (segments: {})",
+            unknown.join(", "),
+            names.join(", ")
+        );
+        return ExitCode::from(1);
+    }
+    let unknown: Vec<&str> = outputs
+        .mold_only
+        .iter()
+        .map(String::as_str)
+        .filter(|n| !model.segments.iter().any(|s| s.name == *n) && !model.bodies.iter().any(|b| b.name == *n))
+        .collect();
+    if !unknown.is_empty() {
+        let names: Vec<&str> = model
+            .segments
+            .iter()
+            .map(|s| s.name.as_str())
+            .chain(model.bodies.iter().map(|b| b.name.as_str()))
+            .collect();
+        eprintln!(
+            "error: --only names no segment or body of this spec: {} (segments and bodies: {})",
             unknown.join(", "),
             names.join(", ")
         );

@@ -18,7 +18,7 @@ fn render(path: &std::path::Path) -> String {
     if let Err(e) = geometry::build(&model, &designs) {
         panic!("{name}: the solid must build:\n{}", Diagnostics::new(name.clone(), text, e).render(false));
     }
-    let errors = match softbot::emit::outputs::molds(&model, &designs) {
+    let errors = match softbot::emit::outputs::molds(&model, &designs, &[]) {
         Ok(_) => panic!("{name}: the mold was built"),
         Err(e) => e,
     };

@@ -335,3 +335,20 @@ fn compile_mold_writes_the_compile_outputs_and_the_molds() {
     std::fs::remove_dir_all(&dir).unwrap();
     std::fs::remove_dir_all(&plain).unwrap();
 }
+
+#[test]
+fn mold_only_molds_the_named_parts_and_rejects_unknown_names() {
+    let dir = out_dir("mold-only");
+    let d = dir.to_str().unwrap();
+    let out = softbot(&["mold", "specs/caterpillar.softbot", "-o", d, "--starts", "2", "--only", "hitch_segment"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let files = files_in(&dir);
+    assert!(files.keys().any(|f| f.starts_with("hitch_segment.mold.")));
+    assert!(!files.keys().any(|f| f.starts_with("caterpillar.mold.")), "{:?}", files.keys());
+    let out = softbot(&["mold", "specs/caterpillar.softbot", "-o", d, "--only", "caterpilar"]);
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(err.contains("--only names no segment or body of this spec: caterpilar"), "{err}");
+    assert!(err.contains("hitch_segment, caterpillar"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

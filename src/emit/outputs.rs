@@ -57,6 +57,8 @@ pub struct OutputOptions {
     pub molds: bool,
     /// Cut the SMA anchors' holes into the meshes and scripts (`--anchor-holes`).
     pub anchor_holes: bool,
+    /// Mold only these segments and bodies (all when empty).
+    pub mold_only: Vec<String>,
 }
 
 impl Default for OutputOptions {
@@ -67,6 +69,7 @@ impl Default for OutputOptions {
             debug_voids: false,
             anchor_holes: false,
             molds: false,
+            mold_only: Vec::new(),
         }
     }
 }
@@ -163,17 +166,22 @@ pub fn render(
 
 /// The mold of every segment, then of every body, with the density it is cast in and the
 /// number of SMA anchor holes it does not form.
-pub fn molds(model: &Model, designs: &[Vec<f64>]) -> Result<Vec<(geometry::mold::Mold, f64, usize)>, Vec<Error>> {
+pub fn molds(
+    model: &Model,
+    designs: &[Vec<f64>],
+    only: &[String],
+) -> Result<Vec<(geometry::mold::Mold, f64, usize)>, Vec<Error>> {
+    let wanted = |name: &str| only.is_empty() || only.iter().any(|n| n == name);
     let holes = |seg: &crate::model::Segment| seg.anchors.iter().filter(|a| a.hole.is_some()).count();
     let mut out = Vec::new();
     let mut errors = Vec::new();
-    for (seg, x) in model.segments.iter().zip(designs) {
+    for (seg, x) in model.segments.iter().zip(designs).filter(|(s, _)| wanted(&s.name)) {
         match geometry::mold::mold(&seg.name, seg.span, seg, x, 1, &seg.mold) {
             Ok(m) => out.push((m, seg.material.density, holes(seg))),
             Err(mut e) => errors.append(&mut e),
         }
     }
-    for body in &model.bodies {
+    for body in model.bodies.iter().filter(|b| wanted(&b.name)) {
         let (Some(seg), Some(x)) = (model.segments.get(body.segment), designs.get(body.segment)) else { continue };
         match geometry::mold::mold(&body.name, body.span, seg, x, body.count, &body.mold) {
             Ok(m) => out.push((m, seg.material.density, holes(seg) * body.count as usize)),
@@ -221,7 +229,7 @@ pub fn write(
         let built =
             geometry::build_with(model, &designs, geometry::BuildOptions { anchor_holes: options.anchor_holes })
                 .and_then(|geometry| {
-                    let molds = if options.molds { molds(model, &designs)? } else { Vec::new() };
+                    let molds = if options.molds { molds(model, &designs, &options.mold_only)? } else { Vec::new() };
                     Ok((geometry, molds))
                 });
         match built {

@@ -142,9 +142,10 @@ pub struct AnchorHole {
 pub struct MoldSettings {
     /// Block wall around the part's bounding box, m.
     pub wall: f64,
-    /// Gap between a registration pin and its socket, and between a core and its socket, m.
+    /// Gap between a registration pin (and its boss) and its socket, m. Cores fit their sockets
+    /// exactly.
     pub clearance: f64,
-    /// Base width of a registration pin, m.
+    /// Side of a registration key's square boss, m (the cone on it is 0.7 key across at its base).
     pub key: f64,
     /// Side of the square pour sprue, m.
     pub sprue: f64,

@@ -114,8 +114,8 @@ pub(super) fn open_cores(
         if !nested {
             errors.push(error(
                 "narrows and widens again along x: no core can be pulled out of it".into(),
-                "a payload tube must shrink away from its widest section (the paper's ordering constraint); cast \
-                 the segments of a body separately if their tubes step at the joints",
+                "a payload tube must shrink away from its widest section (the paper's ordering constraint); mold \
+                 a body whose tubes step at the joints segment by segment (`softbot mold SPEC --only SEGMENT`)",
             ));
             continue;
         }
