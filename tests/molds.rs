@@ -216,3 +216,61 @@ fn the_spec_sets_the_wall_and_the_parting_plane() {
         assert!((grown - 2.0 * 3e-3).abs() < 1e-12, "axis {k}: {grown}");
     }
 }
+
+/// A body of segments with a straight payload tube: the tubes line up across the joints and
+/// are cast around one core that runs the whole body and out of both ends; the body's own
+/// `mold { }` block sets its mold, the segment's block the segment's.
+#[test]
+fn a_body_with_a_straight_tube_gets_one_core_through_all_its_segments() {
+    let text = r#"
+material Silicone {
+    density = 1070 kg/m^3;
+    youngs_modulus = 0.26 MPa;
+}
+
+segment tube {
+    material = Silicone;
+    length = 30 mm;
+    symmetry fore_aft, bilateral;
+
+    prism body + {
+        h = 16 mm;
+        w = 16 mm;
+        l = 30 mm;
+        yc = 8 mm;
+    }
+    prism bore - in body open x {
+        h = 6 mm;
+        w = 6 mm;
+        yc = 8 mm;
+    }
+
+    mold {
+        wall = 6 mm;
+    }
+}
+
+body train {
+    segment = tube;
+    count = 3;
+
+    mold {
+        wall = 7 mm;
+        clearance = 0.3 mm;
+    }
+}
+"#;
+    let all = molds(&model_of(text));
+    let (seg, body) = (&all[0], &all[1]);
+    assert_eq!(seg.settings.wall, 6e-3);
+    assert_eq!((body.settings.wall, body.settings.clearance), (7e-3, 0.3e-3));
+    let cores: Vec<_> = body.parts.iter().filter(|p| p.role == Role::Core).collect();
+    assert_eq!(cores.len(), 1, "{:?}", body.parts.iter().map(|p| &p.name).collect::<Vec<_>>());
+    let (lo, hi) = cores[0].mesh.bounds().unwrap();
+    // 90 mm of body, 3.5 mm into each end wall.
+    assert!((lo[0] + 0.045 + 0.0035).abs() < 1e-12 && (hi[0] - 0.045 - 0.0035).abs() < 1e-12, "{lo:?} {hi:?}");
+    assert!(lo[1] < body.parting && body.parting < hi[1], "the plane crosses the core");
+    assert!(body.print_holes.is_empty(), "no closed void, no lost core");
+    // The plane runs through the middle of the bore (the widest slab every open void crosses).
+    assert!((body.parting - 0.008).abs() < 1e-12, "{}", body.parting);
+}
