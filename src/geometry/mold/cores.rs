@@ -202,3 +202,46 @@ pub(super) fn lost_core(
         _ => Err("material above and below it is not solid silicone all the way out".into()),
     }
 }
+
+/// A lost core: its name and its boxes (the void, then its print).
+pub(super) type LostCore = (String, Vec<Aabb>);
+
+/// The lost cores of the closed voids among `voids` (named `VOID_core`), with the holes their
+/// prints leave; a diagnostic for each void no print can reach.
+pub(super) fn lost_cores(
+    name: &str,
+    span: Span,
+    voids: &[&Piece],
+    envelope: &[Aabb],
+    s: &MoldSettings,
+    socket: f64,
+) -> Result<(Vec<LostCore>, Vec<PrintHole>), Vec<Error>> {
+    let all_voids: Vec<Aabb> = voids.iter().map(|v| v.b).collect();
+    let mut lost = Vec::new();
+    let mut holes = Vec::new();
+    let mut errors = Vec::new();
+    for v in voids.iter().filter(|v| !v.open_x) {
+        match lost_core(v, envelope, &all_voids, s, socket) {
+            Ok((core, hole)) => {
+                lost.push((format!("{}_core", v.name), core));
+                holes.push(PrintHole { void: v.label.clone(), hole });
+            }
+            Err(why) => errors.push(in_part(
+                mold_error(
+                    v.span,
+                    format!("the closed void `{}` of `{name}` cannot be held by a core print: {why}", v.label),
+                    "this void",
+                    "a lost core needs a straight vertical path of material from the void to the outside; open \
+                     the void (`open x`) or move it"
+                        .into(),
+                ),
+                span,
+            )),
+        }
+    }
+    if errors.is_empty() {
+        Ok((lost, holes))
+    } else {
+        Err(errors)
+    }
+}

@@ -211,3 +211,29 @@ pub(super) fn compact(mesh: &mut Mesh) {
     }
     mesh.vertices = vertices;
 }
+
+/// Whether the keys' sockets stay [`KEY_MARGIN`] under the upper half's top at `top`; a
+/// diagnostic on the `key` setting otherwise.
+pub(super) fn keys_fit(
+    name: &str,
+    span: Span,
+    keys: &[Key],
+    parting: f64,
+    top: f64,
+    s: &MoldSettings,
+) -> Result<(), Error> {
+    let key_top = keys.iter().map(|k| k.socket.y1).fold(f64::NEG_INFINITY, f64::max);
+    if key_top + KEY_MARGIN > top {
+        return Err(mold_error(
+            at(s.spans.key, s, span),
+            format!(
+                "the registration sockets of `{name}` reach y = {:.3} mm, through the top of the upper half at {:.3} mm",
+                key_top * 1e3,
+                top * 1e3
+            ),
+            "the key",
+            format!("use a smaller `key` or a thicker `wall` (the sockets need {:.3} mm)", (key_top - parting + KEY_MARGIN) * 1e3),
+        ));
+    }
+    Ok(())
+}

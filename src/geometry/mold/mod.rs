@@ -49,10 +49,10 @@ pub use keys::Frustum;
 
 use assembly::assembly_check;
 use channels::{channels, top_regions};
-use cores::{lost_core, open_cores};
-use keys::{compact, keys, stitch};
+use cores::{lost_cores, open_cores};
+use keys::{compact, keys, keys_fit, stitch};
 use labels::{region_has, Labels, CORE, EMPTY, SILICONE};
-use plane::{check_plane, widest_plane};
+use plane::parting_plane;
 
 use super::boolean::{self, Aabb, Part};
 use super::mesh::Mesh;
@@ -323,31 +323,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     }
     // Lost cores of the closed voids, with their prints.
     let all_voids: Vec<Aabb> = voids.iter().map(|v| v.b).collect();
-    let mut lost = Vec::new();
-    let mut holes = Vec::new();
-    let mut errors = Vec::new();
-    for v in voids.iter().filter(|v| !v.open_x) {
-        match lost_core(v, &envelope, &all_voids, s, socket) {
-            Ok((core, hole)) => {
-                lost.push((format!("{}_core", v.name), core));
-                holes.push(PrintHole { void: v.label.clone(), hole });
-            }
-            Err(why) => errors.push(in_part(
-                mold_error(
-                    v.span,
-                    format!("the closed void `{}` of `{name}` cannot be held by a core print: {why}", v.label),
-                    "this void",
-                    "a lost core needs a straight vertical path of material from the void to the outside; open \
-                     the void (`open x`) or move it"
-                        .into(),
-                ),
-                span,
-            )),
-        }
-    }
-    if !errors.is_empty() {
-        return Err(errors);
-    }
+    let (lost, holes) = lost_cores(name, span, &voids, &envelope, s, socket)?;
 
     // The parting plane.
     let core_boxes: Vec<Aabb> = open_cores
@@ -358,27 +334,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     let occupied: Vec<Aabb> = envelope.iter().copied().chain(core_boxes.iter().copied()).collect();
     let open_ranges: Vec<(String, [f64; 2])> =
         open_cores.iter().map(|c| (c.name.clone(), [c.boxes[0].lo[1], c.boxes[0].hi[1]])).collect();
-    let parting = match s.parting {
-        Some(y) => y,
-        None => widest_plane(&envelope, &open_ranges),
-    };
-    let parting_span = at(s.spans.parting, s, span);
-    if let Err(why) = check_plane(parting, &occupied, &open_ranges) {
-        return Err(vec![mold_error(
-            parting_span,
-            format!("the parting plane of `{name}` at y = {:.4} mm {why}", parting * 1e3),
-            "the parting plane",
-            if s.parting.is_some() {
-                "choose a height where every vertical line meets the part in one piece above and one below the plane \
-                 (e.g. through its widest section), or leave `parting` out to let softbot choose"
-                    .into()
-            } else {
-                "these prisms cannot be cast in a two-part mold split horizontally: set `mold { parting = ...; }`, \
-                 or change the layout"
-                    .into()
-            },
-        )]);
-    }
+    let parting = parting_plane(name, span, s, &envelope, &occupied, &open_ranges).map_err(|e| vec![e])?;
 
     // The block and its halves.
     let block = Aabb { lo: [0, 1, 2].map(|k| bounds.lo[k] - s.wall), hi: [0, 1, 2].map(|k| bounds.hi[k] + s.wall) };
@@ -403,19 +359,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
 
     // Registration keys at the four corners of the wall band.
     let keys = keys(&bounds, parting, s);
-    let key_top = keys.iter().map(|k| k.socket.y1).fold(f64::NEG_INFINITY, f64::max);
-    if key_top + KEY_MARGIN > block.hi[1] {
-        return Err(vec![mold_error(
-            at(s.spans.key, s, span),
-            format!(
-                "the registration sockets of `{name}` reach y = {:.3} mm, through the top of the upper half at {:.3} mm",
-                key_top * 1e3,
-                block.hi[1] * 1e3
-            ),
-            "the key",
-            format!("use a smaller `key` or a thicker `wall` (the sockets need {:.3} mm)", (key_top - parting + KEY_MARGIN) * 1e3),
-        )]);
-    }
+    keys_fit(name, span, &keys, parting, block.hi[1], s).map_err(|e| vec![e])?;
 
     let cut: Vec<Aabb> = envelope.iter().copied().chain(core_boxes.iter().copied()).collect();
     let lower =

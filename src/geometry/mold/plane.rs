@@ -77,3 +77,36 @@ pub(super) fn check_plane(y: f64, occupied: &[Aabb], open: &[(String, [f64; 2])]
     }
     Ok(())
 }
+
+/// The parting plane of `name`: the spec's, or through the widest slab of `envelope`; a
+/// diagnostic if it leaves an undercut in `occupied` (part and cores) or misses an open core.
+pub(super) fn parting_plane(
+    name: &str,
+    span: Span,
+    s: &MoldSettings,
+    envelope: &[Aabb],
+    occupied: &[Aabb],
+    open_ranges: &[(String, [f64; 2])],
+) -> Result<f64, Error> {
+    let parting = match s.parting {
+        Some(y) => y,
+        None => widest_plane(envelope, open_ranges),
+    };
+    if let Err(why) = check_plane(parting, occupied, open_ranges) {
+        return Err(mold_error(
+            at(s.spans.parting, s, span),
+            format!("the parting plane of `{name}` at y = {:.4} mm {why}", parting * 1e3),
+            "the parting plane",
+            if s.parting.is_some() {
+                "choose a height where every vertical line meets the part in one piece above and one below the plane \
+                 (e.g. through its widest section), or leave `parting` out to let softbot choose"
+                    .into()
+            } else {
+                "these prisms cannot be cast in a two-part mold split horizontally: set `mold { parting = ...; }`, \
+                 or change the layout"
+                    .into()
+            },
+        ));
+    }
+    Ok(parting)
+}
