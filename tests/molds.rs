@@ -2,7 +2,7 @@
 //! (the reference golden designs): every part is a closed, outward, 2-manifold solid; the
 //! assembled parts share no volume (point sampling with winding numbers, beside the exact cell
 //! check the mold stage runs itself); the cavity the parts leave in the block is the cast part
-//! plus its sprue and vents, and the part as cast plus its sealed print holes is the design.
+//! plus its sprues and vents, and the part as cast plus its sealed print holes is the design.
 
 use softbot::frontend;
 use softbot::geometry::mold::{self, Mold, Role};
@@ -110,10 +110,10 @@ fn assembled_parts_share_no_volume() {
     }
 }
 
-/// The block less every part is the cast part, its sprue and vents, and the keys' clearance
+/// The block less every part is the cast part, its sprues and vents, and the keys' clearance
 /// gaps; the part as cast plus its print holes is the design's own volume (the closed forms).
 #[test]
-fn the_cavity_holds_the_cast_part_sprue_and_vents() {
+fn the_cavity_holds_the_cast_part_sprues_and_vents() {
     for name in SPECS {
         let model = spec(name);
         let all = molds(&model);

@@ -8,8 +8,8 @@ For every mold in OUTDIR/report.json:
   * the assembled mold (NAME.mold.glb: every part in the part's frame, so shared faces are the
     same f32 numbers) has no two parts sharing volume (pairwise intersections by manifold3d);
   * the cavity, the block less every part, has the volume of the silicone to mix (the cast part
-    plus sprue and vents) and is one connected region that reaches the top of the block (the
-    sprue's mouth).
+    plus sprues and vents) and is one connected region that reaches the top of the block (the
+    sprues' mouths).
 Prints an ok/FAIL line per check; exits 1 if any failed.
 """
 
@@ -99,7 +99,7 @@ def check_assembly(label, glb, mold):
     block = manifold3d.Manifold.cube([hi[k] - lo[k] for k in range(3)]).translate(lo)
     cavity = block - union
     silicone = mold["silicone"]["total_volume"] * 1e9
-    # The space the parts leave: the cavity, open at the sprue's mouth on the block's top, and
+    # The space the parts leave: the cavity, open at the sprues' mouths on the block's top, and
     # the small closed gaps around the registration keys (inside the keys' pockets).
     pieces = cavity.decompose()
     top = hi[1]
@@ -116,7 +116,7 @@ def check_assembly(label, glb, mold):
     gaps = [p for p in pieces if p not in open_top]
     report(
         len(open_top) == 1 and all(in_a_pocket(p) for p in gaps),
-        f"{label}: the cavity is one region open at the sprue ({len(open_top)}), "
+        f"{label}: the cavity is one region open at the sprues ({len(open_top)}), "
         f"the {len(gaps)} other gaps are the keys' clearances",
     )
     if len(open_top) == 1:
