@@ -321,9 +321,31 @@ fn syntax_error(source: &str, offset: usize, e: &pest::error::Error<Rule>) -> Er
         .hint("every setting, field and statement ends with `;`");
     }
     let char_len = source[at.min(source.len())..].chars().next().map_or(0, char::len_utf8);
-    Error::new(ErrorKind::Syntax, Span::new(at, at + char_len), format!("expected {wanted}, found {found}"))
-        .label(format!("expected {wanted}"))
+    let e = Error::new(ErrorKind::Syntax, Span::new(at, at + char_len), format!("expected {wanted}, found {found}"))
+        .label(format!("expected {wanted}"));
+    // A misspelt keyword (`mould { ... }`, `prsim`): say which one.
+    let word = found.trim_matches('`');
+    match crate::diagnostic::did_you_mean(word, KEYWORDS) {
+        Some(k) if word.chars().all(|c| c.is_alphanumeric() || c == '_') => e.hint(format!("did you mean `{k}`?")),
+        _ => e,
+    }
 }
+
+/// The words that start an item, a statement or a block.
+const KEYWORDS: [&str; 12] = [
+    "material",
+    "param",
+    "segment",
+    "body",
+    "symmetry",
+    "let",
+    "prism",
+    "wall",
+    "constraint",
+    "target",
+    "anchor",
+    "mold",
+];
 
 // ---- pairs → AST ----------------------------------------------------------------------
 
