@@ -46,18 +46,8 @@ enum Command {
         /// Output folder (created if missing).
         #[arg(short = 'o', long = "out", value_name = "OUTDIR")]
         out: PathBuf,
-        /// Override a top-level parameter, e.g. -D Lga=20mm (repeatable).
-        #[arg(short = 'D', value_name = "NAME=VALUE")]
-        define: Vec<String>,
-        /// Override or add a target, e.g. --target mass=21g or --target hitch_segment.Ixx=2.9e-6kg*m^2.
-        #[arg(long = "target", value_name = "[SEGMENT.]QUANTITY=VALUE")]
-        targets: Vec<String>,
-        /// Seed of the multistart's Latin hypercube.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Number of starts (the spec's start point, then Latin-hypercube points).
-        #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=100000))]
-        starts: u64,
+        #[command(flatten)]
+        solve: SolveArgs,
         /// Outputs to write, comma-separated: stl, glb, scad, py, json (default: all).
         #[arg(long, value_delimiter = ',', default_value = "stl,glb,scad,py,json")]
         format: Vec<String>,
@@ -96,18 +86,8 @@ enum Command {
         /// Output folder (created if missing).
         #[arg(short = 'o', long = "out", value_name = "OUTDIR", default_value = "softbot-out")]
         out: PathBuf,
-        /// Override a top-level parameter (repeatable).
-        #[arg(short = 'D', value_name = "NAME=VALUE")]
-        define: Vec<String>,
-        /// Override or add a target (repeatable).
-        #[arg(long = "target", value_name = "[SEGMENT.]QUANTITY=VALUE")]
-        targets: Vec<String>,
-        /// Seed of the multistart's Latin hypercube.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Number of starts.
-        #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=100000))]
-        starts: u64,
+        #[command(flatten)]
+        solve: SolveArgs,
         /// Record solve and FEA times in report.json.
         #[arg(long)]
         timings: bool,
@@ -122,18 +102,8 @@ enum Command {
         /// Output folder (created if missing).
         #[arg(short = 'o', long = "out", value_name = "OUTDIR")]
         out: PathBuf,
-        /// Override a top-level parameter (repeatable).
-        #[arg(short = 'D', value_name = "NAME=VALUE")]
-        define: Vec<String>,
-        /// Override or add a target (repeatable).
-        #[arg(long = "target", value_name = "[SEGMENT.]QUANTITY=VALUE")]
-        targets: Vec<String>,
-        /// Seed of the multistart's Latin hypercube.
-        #[arg(long, default_value_t = 0)]
-        seed: u64,
-        /// Number of starts.
-        #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=100000))]
-        starts: u64,
+        #[command(flatten)]
+        solve: SolveArgs,
         /// Write ASCII STL instead of binary.
         #[arg(long)]
         stl_ascii: bool,
@@ -158,6 +128,29 @@ enum Command {
         #[arg(long, conflicts_with = "check")]
         write: bool,
     },
+}
+
+/// The spec's overrides and the multistart (`compile`, `verify`, `mold`).
+#[derive(Args, Clone, Debug)]
+struct SolveArgs {
+    /// Override a top-level parameter, e.g. -D Lga=20mm (repeatable).
+    #[arg(short = 'D', value_name = "NAME=VALUE")]
+    define: Vec<String>,
+    /// Override or add a target, e.g. --target mass=21g or --target hitch_segment.Ixx=2.9e-6kg*m^2.
+    #[arg(long = "target", value_name = "[SEGMENT.]QUANTITY=VALUE")]
+    targets: Vec<String>,
+    /// Seed of the multistart's Latin hypercube.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Number of starts (the spec's start point, then Latin-hypercube points).
+    #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=100000))]
+    starts: u64,
+}
+
+impl SolveArgs {
+    fn options(&self) -> softbot::solve::Options {
+        softbot::solve::Options { starts: self.starts as usize, seed: self.seed, ..Default::default() }
+    }
 }
 
 /// Settings of the FEA (`verify`, `compile --fea`, `--fea-loop`).
@@ -210,10 +203,7 @@ fn main() -> ExitCode {
         Command::Compile {
             spec,
             out,
-            define,
-            targets,
-            seed,
-            starts,
+            solve: solve_args,
             format,
             timings,
             method,
@@ -229,7 +219,7 @@ fn main() -> ExitCode {
                 MethodArg::GaussNewton => softbot::solve::Method::GaussNewton,
                 MethodArg::Slsqp => softbot::solve::Method::Slsqp,
             };
-            let solve = softbot::solve::Options { starts: starts as usize, seed, method, ..Default::default() };
+            let solve = softbot::solve::Options { method, ..solve_args.options() };
             let formats = match format.iter().map(|f| softbot::emit::outputs::Format::from_name(f).ok_or(f)).collect() {
                 Ok(formats) => formats,
                 Err(f) => {
@@ -252,31 +242,24 @@ fn main() -> ExitCode {
             } else {
                 Fea::Off
             };
-            compile(&spec, &out, &define, &targets, solve, &outputs, timings, mode)
+            compile(&spec, &out, &solve_args, solve, &outputs, timings, mode)
         }
-        Command::Verify { spec, out, define, targets, seed, starts, timings, fea_args } => {
-            let solve = softbot::solve::Options { starts: starts as usize, seed, ..Default::default() };
+        Command::Verify { spec, out, solve, timings, fea_args } => {
             let outputs = softbot::emit::outputs::OutputOptions {
                 formats: vec![softbot::emit::outputs::Format::Json],
-                stl_ascii: false,
-                debug_voids: false,
-                molds: false,
-                anchor_holes: false,
-                mold_only: Vec::new(),
+                ..Default::default()
             };
-            compile(&spec, &out, &define, &targets, solve, &outputs, timings, Fea::Verify(fea_args))
+            compile(&spec, &out, &solve, solve.options(), &outputs, timings, Fea::Verify(fea_args))
         }
-        Command::Mold { spec, out, define, targets, seed, starts, stl_ascii, only } => {
-            let solve = softbot::solve::Options { starts: starts as usize, seed, ..Default::default() };
+        Command::Mold { spec, out, solve, stl_ascii, only } => {
             let outputs = softbot::emit::outputs::OutputOptions {
                 formats: vec![softbot::emit::outputs::Format::Json],
                 stl_ascii,
-                debug_voids: false,
-                anchor_holes: false,
                 molds: true,
                 mold_only: only,
+                ..Default::default()
             };
-            compile(&spec, &out, &define, &targets, solve, &outputs, false, Fea::Off)
+            compile(&spec, &out, &solve, solve.options(), &outputs, false, Fea::Off)
         }
         Command::Eval { spec, define } => eval(&spec, &define),
     }
@@ -315,19 +298,18 @@ fn fea_failed(errors: &[softbot::diagnostic::Error]) -> ExitCode {
 fn compile(
     path: &Path,
     out: &Path,
-    define: &[String],
-    targets: &[String],
+    args: &SolveArgs,
     solve: softbot::solve::Options,
     outputs: &softbot::emit::outputs::OutputOptions,
     timings: bool,
     fea: Fea,
 ) -> ExitCode {
-    let (model, text) = match load(path, define) {
+    let (model, text) = match load(path, &args.define) {
         Ok(m) => m,
         Err(code) => return code,
     };
     let mut overrides = Vec::new();
-    for t in targets {
+    for t in &args.targets {
         match softbot::compile::parse_target(t) {
             Ok(o) => overrides.push(o),
             Err(e) => {

@@ -149,6 +149,37 @@ impl Builder {
         })
     }
 
+    fn new() -> Builder {
+        let mut b = Builder { root: json::Root::default(), bin: Vec::new() };
+        b.root.asset.generator = Some(format!("softbot {}", env!("CARGO_PKG_VERSION")));
+        b
+    }
+
+    /// The GLB: a scene `name` of one root node `name` over `children`, and the buffer.
+    fn finish(mut self, name: &str, children: Vec<json::Index<json::Node>>) -> Vec<u8> {
+        let root_node =
+            self.root.push(json::Node { name: Some(name.to_string()), children: Some(children), ..Default::default() });
+        let scene = self.root.push(json::Scene {
+            extensions: None,
+            extras: Default::default(),
+            name: Some(name.to_string()),
+            nodes: vec![root_node],
+        });
+        self.root.scene = Some(scene);
+        while self.bin.len() % 4 != 0 {
+            self.bin.push(0);
+        }
+        self.root.push(json::Buffer {
+            byte_length: USize64::from(self.bin.len()),
+            name: None,
+            uri: None,
+            extensions: None,
+            extras: Default::default(),
+        });
+        let text = json::serialize::to_string(&self.root).expect("the glTF document serializes");
+        container(text.into_bytes(), self.bin)
+    }
+
     /// A node named `name` with the triangles of `mesh`, or `None` for no triangles.
     fn node(
         &mut self,
@@ -187,8 +218,7 @@ impl Builder {
 
 /// The .glb of a checked solid: a node per segment copy; with `debug_voids`, the voids too.
 pub fn glb(solid: &Solid, debug_voids: bool) -> Vec<u8> {
-    let mut b = Builder { root: json::Root::default(), bin: Vec::new() };
-    b.root.asset.generator = Some(format!("softbot {}", env!("CARGO_PKG_VERSION")));
+    let mut b = Builder::new();
     let material = b.material(solid.name.clone(), SILICONE);
     let mut children = Vec::new();
     for (c, name) in solid.copies.iter().enumerate() {
@@ -220,27 +250,7 @@ pub fn glb(solid: &Solid, debug_voids: bool) -> Vec<u8> {
             children.extend(b.node(format!("{name} voids"), &part, voids));
         }
     }
-    let root_node =
-        b.root.push(json::Node { name: Some(solid.name.clone()), children: Some(children), ..Default::default() });
-    let scene = b.root.push(json::Scene {
-        extensions: None,
-        extras: Default::default(),
-        name: Some(solid.name.clone()),
-        nodes: vec![root_node],
-    });
-    b.root.scene = Some(scene);
-    while b.bin.len() % 4 != 0 {
-        b.bin.push(0);
-    }
-    b.root.push(json::Buffer {
-        byte_length: USize64::from(b.bin.len()),
-        name: None,
-        uri: None,
-        extensions: None,
-        extras: Default::default(),
-    });
-    let text = json::serialize::to_string(&b.root).expect("the glTF document serializes");
-    container(text.into_bytes(), b.bin)
+    b.finish(&solid.name, children)
 }
 
 /// The GLB container: header, JSON chunk (space-padded), BIN chunk (zero-padded).
@@ -270,32 +280,11 @@ fn container(mut json_chunk: Vec<u8>, mut bin: Vec<u8>) -> Vec<u8> {
 /// A .glb of named meshes under one root node `name`, each with its own colour (a
 /// translucent colour is blended, double-sided): a mold part laid flat, or a mold assembled.
 pub fn meshes(name: &str, parts: &[(String, &Mesh, [f32; 4])]) -> Vec<u8> {
-    let mut b = Builder { root: json::Root::default(), bin: Vec::new() };
-    b.root.asset.generator = Some(format!("softbot {}", env!("CARGO_PKG_VERSION")));
+    let mut b = Builder::new();
     let mut children = Vec::new();
     for (part, mesh, color) in parts {
         let material = b.material(part.clone(), *color);
         children.extend(b.node(part.clone(), mesh, material));
     }
-    let root_node =
-        b.root.push(json::Node { name: Some(name.to_string()), children: Some(children), ..Default::default() });
-    let scene = b.root.push(json::Scene {
-        extensions: None,
-        extras: Default::default(),
-        name: Some(name.to_string()),
-        nodes: vec![root_node],
-    });
-    b.root.scene = Some(scene);
-    while b.bin.len() % 4 != 0 {
-        b.bin.push(0);
-    }
-    b.root.push(json::Buffer {
-        byte_length: USize64::from(b.bin.len()),
-        name: None,
-        uri: None,
-        extensions: None,
-        extras: Default::default(),
-    });
-    let text = json::serialize::to_string(&b.root).expect("the glTF document serializes");
-    container(text.into_bytes(), b.bin)
+    b.finish(name, children)
 }

@@ -331,15 +331,6 @@ pub fn hole_effect(
 
 /// A box as a void prism.
 pub fn void_prism(b: &Aabb) -> PrismValues<f64> {
-    let mid = |k: usize| 0.5 * (b.lo[k] + b.hi[k]);
-    PrismValues {
-        sign: -1.0,
-        foot: false,
-        l: b.hi[0] - b.lo[0],
-        h: b.hi[1] - b.lo[1],
-        w: b.hi[2] - b.lo[2],
-        xc: mid(0),
-        yc: mid(1),
-        zc: mid(2),
-    }
+    let void = PrismValues { sign: -1.0, foot: false, l: 0.0, h: 0.0, w: 0.0, xc: 0.0, yc: 0.0, zc: 0.0 };
+    b.to_prism(&void)
 }

@@ -47,6 +47,19 @@ impl Aabb {
             hi: [p.xc + 0.5 * p.l, p.yc + 0.5 * p.h, p.zc + 0.5 * p.w],
         }
     }
+    /// The prism of this box, with `like`'s sign and foot flag (the inverse of [`Aabb::of_prism`]).
+    pub fn to_prism(&self, like: &PrismValues<f64>) -> PrismValues<f64> {
+        let mid = |k: usize| 0.5 * (self.lo[k] + self.hi[k]);
+        PrismValues {
+            l: self.hi[0] - self.lo[0],
+            h: self.hi[1] - self.lo[1],
+            w: self.hi[2] - self.lo[2],
+            xc: mid(0),
+            yc: mid(1),
+            zc: mid(2),
+            ..*like
+        }
+    }
     pub fn translated(self, d: [f64; 3]) -> Aabb {
         Aabb {
             lo: [self.lo[0] + d[0], self.lo[1] + d[1], self.lo[2] + d[2]],

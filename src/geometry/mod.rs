@@ -137,26 +137,13 @@ pub fn build_with(model: &Model, designs: &[Vec<f64>], options: BuildOptions) ->
 /// [`boolean::snap`]): the snapped prisms (copy after copy, each in the model's order), whose
 /// closed forms the mesh is held to, and one part per copy.
 pub fn snapped(values: &[PrismValues<f64>], shifts: &[f64]) -> (Vec<PrismValues<f64>>, Vec<Part>) {
-    let mut boxes: Vec<Aabb> = shifts
-        .iter()
-        .flat_map(|&shift| values.iter().map(move |v| Aabb::of_prism(v).translated([shift, 0.0, 0.0])))
-        .collect();
-    boolean::snap(&mut boxes);
+    let boxes = snapped_boxes(values, shifts);
     let mut prisms = Vec::with_capacity(boxes.len());
     let mut parts = Vec::with_capacity(shifts.len());
     for copy in boxes.chunks(values.len().max(1)) {
         let mut part = Part::default();
         for (v, b) in values.iter().zip(copy) {
-            let mid = |k: usize| 0.5 * (b.lo[k] + b.hi[k]);
-            prisms.push(PrismValues {
-                l: b.hi[0] - b.lo[0],
-                h: b.hi[1] - b.lo[1],
-                w: b.hi[2] - b.lo[2],
-                xc: mid(0),
-                yc: mid(1),
-                zc: mid(2),
-                ..*v
-            });
+            prisms.push(b.to_prism(v));
             if v.sign > 0.0 {
                 part.positive.push(*b);
             } else {
@@ -166,6 +153,17 @@ pub fn snapped(values: &[PrismValues<f64>], shifts: &[f64]) -> (Vec<PrismValues<
         parts.push(part);
     }
     (prisms, parts)
+}
+
+/// The boxes of `values` placed at each of `shifts` along x (copy after copy, each in the
+/// model's order), snapped together (see [`boolean::snap`]).
+pub fn snapped_boxes(values: &[PrismValues<f64>], shifts: &[f64]) -> Vec<Aabb> {
+    let mut boxes: Vec<Aabb> = shifts
+        .iter()
+        .flat_map(|&shift| values.iter().map(move |v| Aabb::of_prism(v).translated([shift, 0.0, 0.0])))
+        .collect();
+    boolean::snap(&mut boxes);
+    boxes
 }
 
 /// Prisms that cannot be built: a non-finite or non-positive dimension.

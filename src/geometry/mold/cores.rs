@@ -207,21 +207,22 @@ pub(super) fn lost_core(
 pub(super) type LostCore = (String, Vec<Aabb>);
 
 /// The lost cores of the closed voids among `voids` (named `VOID_core`), with the holes their
-/// prints leave; a diagnostic for each void no print can reach.
+/// prints leave (`all_voids`: every void's box, in which a print must not run); a diagnostic
+/// for each void no print can reach.
 pub(super) fn lost_cores(
     name: &str,
     span: Span,
     voids: &[&Piece],
+    all_voids: &[Aabb],
     envelope: &[Aabb],
     s: &MoldSettings,
     socket: f64,
 ) -> Result<(Vec<LostCore>, Vec<PrintHole>), Vec<Error>> {
-    let all_voids: Vec<Aabb> = voids.iter().map(|v| v.b).collect();
     let mut lost = Vec::new();
     let mut holes = Vec::new();
     let mut errors = Vec::new();
     for v in voids.iter().filter(|v| !v.open_x) {
-        match lost_core(v, envelope, &all_voids, s, socket) {
+        match lost_core(v, envelope, all_voids, s, socket) {
             Ok((core, hole)) => {
                 lost.push((format!("{}_core", v.name), core));
                 holes.push(PrintHole { void: v.label.clone(), hole });

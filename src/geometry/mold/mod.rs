@@ -264,13 +264,8 @@ pub fn mold(
 ) -> Result<Mold, Vec<Error>> {
     let values = seg.prism_values(x);
     let count = count.max(1);
-    let mut boxes: Vec<Aabb> = (0..count)
-        .flat_map(|i| {
-            let shift = copy_shift(i, count, seg.length);
-            values.iter().map(move |v| Aabb::of_prism(v).translated([shift, 0.0, 0.0]))
-        })
-        .collect();
-    boolean::snap(&mut boxes);
+    let shifts: Vec<f64> = (0..count).map(|i| copy_shift(i, count, seg.length)).collect();
+    let boxes = super::snapped_boxes(&values, &shifts);
     let pieces: Vec<Piece> = boxes
         .iter()
         .enumerate()
@@ -323,7 +318,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     }
     // Lost cores of the closed voids, with their prints.
     let all_voids: Vec<Aabb> = voids.iter().map(|v| v.b).collect();
-    let (lost, holes) = lost_cores(name, span, &voids, &envelope, s, socket)?;
+    let (lost, holes) = lost_cores(name, span, &voids, &all_voids, &envelope, s, socket)?;
 
     // The parting plane.
     let core_boxes: Vec<Aabb> = open_cores
