@@ -17,7 +17,8 @@ use softbot::model::Model;
 
 fn load(spec: &str) -> (Model, Compiled, Vec<Vec<f64>>) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs").join(spec);
-    let model = frontend::check(spec, &std::fs::read_to_string(path).unwrap(), &[]).model.unwrap();
+    let model =
+        frontend::check(&path.display().to_string(), &std::fs::read_to_string(&path).unwrap(), &[]).model.unwrap();
     let compiled = compile::compile(&model, spec, &CompileOptions::default(), &mut |_, _, _| {});
     let designs = outputs::designs(&model, &compiled);
     (model, compiled, designs)

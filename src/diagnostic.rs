@@ -68,6 +68,8 @@ pub enum ErrorKind {
     Tool,
     /// The run was stopped by Ctrl-C.
     Interrupted,
+    /// An `import` or `use` that cannot be followed (a missing file, a cycle).
+    Import,
 }
 
 impl ErrorKind {
@@ -86,6 +88,7 @@ impl ErrorKind {
             ErrorKind::Geometry => "softbot::geometry",
             ErrorKind::Tool => "softbot::tool",
             ErrorKind::Interrupted => "softbot::interrupted",
+            ErrorKind::Import => "softbot::import",
         }
     }
 }
@@ -193,9 +196,18 @@ impl fmt::Display for Rendered<'_> {
 
 impl std::error::Error for Rendered<'_> {}
 
-fn clamp(span: Span, len: usize) -> SourceSpan {
+/// A label spans at most this many lines; a longer one (a whole segment) is shown by its first
+/// line, so a diagnostic prints the lines around its label, not the whole block.
+const MAX_LABEL_LINES: usize = 3;
+
+fn clamp(span: Span, text: &str) -> SourceSpan {
+    let len = text.len();
     let start = span.start.min(len);
-    let end = span.end.clamp(start, len);
+    let mut end = span.end.clamp(start, len);
+    let body = text.get(start..end).unwrap_or("");
+    if body.matches('\n').count() >= MAX_LABEL_LINES {
+        end = start + body.find('\n').unwrap_or(body.len());
+    }
     SourceSpan::new(start.into(), end - start)
 }
 
@@ -220,14 +232,102 @@ impl miette::Diagnostic for Rendered<'_> {
         Some(self.source)
     }
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
-        let len = self.source.inner().len();
+        let text = self.source.inner().as_str();
         let primary = LabeledSpan::new_primary_with_span(
             (!self.error.label.is_empty()).then(|| self.error.label.clone()),
-            clamp(self.error.span, len),
+            clamp(self.error.span, text),
         );
         let rest =
-            self.error.related.iter().map(move |(s, l)| LabeledSpan::new_with_span(Some(l.clone()), clamp(*s, len)));
+            self.error.related.iter().map(move |(s, l)| LabeledSpan::new_with_span(Some(l.clone()), clamp(*s, text)));
         Some(Box::new(std::iter::once(primary).chain(rest)))
+    }
+}
+
+/// Every source text of one run — the spec, the files it imports, the text of each `-D` — each
+/// at its own range of byte offsets, so a [`Span`] alone says which source it points into. The
+/// spec starts at 0 (its spans are plain offsets into it); each later source starts one byte
+/// past the end of the one before.
+#[derive(Debug, Clone, Default)]
+pub struct SourceMap {
+    sources: Vec<(String, String, usize)>,
+}
+
+impl SourceMap {
+    /// Add a source; returns the offset its spans start at.
+    pub fn add(&mut self, name: impl Into<String>, text: impl Into<String>) -> usize {
+        let base = self.sources.last().map_or(0, |(_, t, b)| b + t.len() + 1);
+        self.sources.push((name.into(), text.into(), base));
+        base
+    }
+
+    /// The source `offset` points into: (name, text, base).
+    fn find(&self, offset: usize) -> Option<&(String, String, usize)> {
+        self.sources.iter().rev().find(|(_, _, b)| *b <= offset)
+    }
+
+    /// `file:line:column` of an offset, for a label that points into another source.
+    pub fn locate(&self, offset: usize) -> String {
+        match self.find(offset) {
+            Some((name, text, base)) => {
+                let local = (offset - base).min(text.len());
+                let before = &text[..text.floor_char_boundary_compat(local)];
+                let line = before.matches('\n').count() + 1;
+                let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+                format!("{name}:{line}:{column}")
+            }
+            None => "?".to_string(),
+        }
+    }
+
+    /// Pair each error with the source it points into, spans made local to that source; a
+    /// secondary label in another source becomes a help line naming its place.
+    pub fn diagnostics(&self, errors: Vec<Error>) -> Vec<Diagnostics> {
+        let mut groups: Vec<(usize, Vec<Error>)> = Vec::new();
+        for mut e in errors {
+            let index = self.sources.iter().rposition(|(_, _, b)| *b <= e.span.start).unwrap_or(0);
+            let base = self.sources.get(index).map_or(0, |s| s.2);
+            let end = self.sources.get(index + 1).map_or(usize::MAX, |s| s.2);
+            e.span = Span::new(e.span.start - base, e.span.end.saturating_sub(base));
+            let related = std::mem::take(&mut e.related);
+            for (span, label) in related {
+                if span.start >= base && span.start < end {
+                    e.related.push((Span::new(span.start - base, span.end.saturating_sub(base)), label));
+                } else {
+                    e.hints.push(format!("{label}: {}", self.locate(span.start)));
+                }
+            }
+            match groups.iter_mut().find(|(i, _)| *i == index) {
+                Some((_, g)) => g.push(e),
+                None => groups.push((index, vec![e])),
+            }
+        }
+        groups
+            .into_iter()
+            .map(|(i, errors)| match self.sources.get(i) {
+                Some((name, text, _)) => Diagnostics::new(name, text.clone(), errors),
+                None => Diagnostics::new("softbot", String::new(), errors),
+            })
+            .collect()
+    }
+
+    /// Render errors that point into these sources.
+    pub fn render(&self, errors: Vec<Error>, color: bool) -> String {
+        self.diagnostics(errors).iter().map(|d| d.render(color)).collect()
+    }
+}
+
+/// `str::floor_char_boundary` is unstable; the same for our use.
+trait FloorCharBoundary {
+    fn floor_char_boundary_compat(&self, index: usize) -> usize;
+}
+
+impl FloorCharBoundary for str {
+    fn floor_char_boundary_compat(&self, index: usize) -> usize {
+        let mut i = index.min(self.len());
+        while !self.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
     }
 }
 

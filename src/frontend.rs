@@ -1,7 +1,10 @@
 //! The front end as one call: bytes of a spec (and `-D` overrides) → a model or diagnostics.
-//! Used by every command of the CLI, by the tests and by the examples.
+//! Used by every command of the CLI, by the tests and by the examples. Imports are followed
+//! here (see [`imports`]); every file read is kept in the run's [`SourceMap`].
 
-use crate::diagnostic::{Diagnostics, Error, ErrorKind, Span};
+mod imports;
+
+use crate::diagnostic::{Diagnostics, Error, ErrorKind, SourceMap, Span};
 use crate::model::Model;
 use crate::semantic::{self, Override};
 use crate::syntax;
@@ -12,6 +15,9 @@ use crate::syntax;
 pub struct Checked {
     pub model: Option<Model>,
     pub diagnostics: Vec<Diagnostics>,
+    /// The spec and every file it imports: later stages render their errors (which carry the
+    /// model's spans) with [`SourceMap::render`].
+    pub sources: SourceMap,
 }
 
 impl Checked {
@@ -24,10 +30,33 @@ impl Checked {
     }
 }
 
-/// Decode a spec's bytes as UTF-8, or explain where it is not.
+/// Where the first byte that no text file holds (a NUL, or a control character other than tab,
+/// newline, carriage return and form feed) is, if any.
+fn first_binary(text: &str) -> Option<usize> {
+    text.char_indices().find(|(_, c)| c.is_control() && !matches!(c, '\t' | '\n' | '\r' | '\u{c}')).map(|(i, _)| i)
+}
+
+/// The text of a spec's bytes, when they are UTF-8 text.
+fn text_of(bytes: &[u8]) -> Option<String> {
+    let text = std::str::from_utf8(bytes).ok()?;
+    first_binary(text).is_none().then(|| text.to_string())
+}
+
+/// Decode a spec's bytes as UTF-8 text, or explain where it is not. A binary file is not
+/// shown: the snippet holds only the text before its first binary byte.
 pub fn decode(name: &str, bytes: &[u8]) -> Result<String, Diagnostics> {
     match std::str::from_utf8(bytes) {
-        Ok(text) => Ok(text.to_string()),
+        Ok(text) => match first_binary(text) {
+            None => Ok(text.to_string()),
+            Some(at) => {
+                let shown = &text[..at];
+                let c = text[at..].chars().next().unwrap_or('\0');
+                let error = Error::new(ErrorKind::Syntax, Span::new(at, at), "this file is not a text spec")
+                    .label(format!("binary data from here (byte {at}: {:?})", c))
+                    .hint("a .softbot spec is a UTF-8 text file; is this the right file?");
+                Err(Diagnostics::new(name, shown.to_string(), vec![error]))
+            }
+        },
         Err(e) => {
             let at = e.valid_up_to();
             let lossy = String::from_utf8_lossy(bytes).into_owned();
@@ -35,12 +64,20 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<String, Diagnostics> {
             let error = Error::new(ErrorKind::Syntax, Span::new(at, at + len), "this file is not UTF-8 text")
                 .label(format!("invalid byte at offset {at}"))
                 .hint("a .softbot spec is a UTF-8 text file; is this the right file?");
-            Err(Diagnostics::new(name, lossy, vec![error]))
+            // Show the lines up to the bad byte's line, not a binary file's rest.
+            let line_end = lossy[at..].find('\n').map_or(lossy.len(), |n| at + n);
+            let shown = &lossy[..line_end];
+            let shown = match first_binary(shown) {
+                Some(b) => &shown[..b.max(at + len).min(shown.len())],
+                None => shown,
+            };
+            Err(Diagnostics::new(name, shown.to_string(), vec![error]))
         }
     }
 }
 
-/// Parse and analyze `text` (named `name` in diagnostics) with `-D NAME=VALUE` overrides.
+/// Parse and analyze `text` (named `name` in diagnostics) with `-D NAME=VALUE` overrides. `name`
+/// is also the spec's path: its imports are read relative to its folder.
 pub fn check(name: &str, text: &str, defines: &[String]) -> Checked {
     let mut diagnostics = Vec::new();
     let mut overrides = Vec::new();
@@ -54,19 +91,24 @@ pub fn check(name: &str, text: &str, defines: &[String]) -> Checked {
             }
         }
     }
+    let mut sources = SourceMap::default();
+    sources.add(name, text);
     let (file, mut errors) = syntax::parse(text);
+    let mut resolver = imports::Resolver::new(&mut sources);
+    let file = resolver.expand_spec(file, std::path::Path::new(name));
+    errors.append(&mut resolver.errors);
     let analysis = semantic::analyze(&file, &overrides);
     let syntax_failed = errors.iter().any(Error::is_error);
     errors.extend(analysis.errors);
     errors.sort_by_key(|e| (e.span.start, e.span.end));
     errors.dedup();
-    if !errors.is_empty() {
-        diagnostics.insert(0, Diagnostics::new(name, text.to_string(), errors));
+    for (i, d) in sources.diagnostics(errors).into_iter().enumerate() {
+        diagnostics.insert(i, d);
     }
     for (i, e) in analysis.override_errors {
         let o: &Override = &overrides[i];
         diagnostics.push(Diagnostics::new(format!("-D {}", o.text), o.text.clone(), vec![e]));
     }
     let model = if syntax_failed || bad_override { None } else { analysis.model };
-    Checked { model, diagnostics }
+    Checked { model, diagnostics, sources }
 }

@@ -17,7 +17,7 @@ fn specs() -> Vec<(String, Model)> {
         .iter()
         .map(|p| {
             let name = p.file_name().unwrap().to_string_lossy().into_owned();
-            let checked = frontend::check(&name, &std::fs::read_to_string(p).unwrap(), &[]);
+            let checked = frontend::check(&p.display().to_string(), &std::fs::read_to_string(p).unwrap(), &[]);
             let model = checked.model.clone().unwrap_or_else(|| panic!("{}", checked.render(false)));
             (name, model)
         })

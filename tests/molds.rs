@@ -12,7 +12,7 @@ use softbot::physics;
 
 fn spec(name: &str) -> Model {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs").join(name);
-    let checked = frontend::check(name, &std::fs::read_to_string(path).unwrap(), &[]);
+    let checked = frontend::check(&path.display().to_string(), &std::fs::read_to_string(&path).unwrap(), &[]);
     checked.model.clone().unwrap_or_else(|| panic!("{}", checked.render(false)))
 }
 

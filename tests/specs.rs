@@ -40,7 +40,7 @@ fn specs_cover_the_papers_three_models_and_the_body() {
         let path = entry.unwrap().path();
         let text = std::fs::read_to_string(&path).unwrap();
         assert!(text.contains("mchugh2009.json"), "{} must say where its numbers come from", path.display());
-        let model = frontend::check("spec", &text, &[]).model.unwrap();
+        let model = frontend::check(&path.display().to_string(), &text, &[]).model.unwrap();
         for s in &model.segments {
             layouts.insert(s.name.clone());
             // The paper's targets, in SI.

@@ -322,10 +322,19 @@ impl<'a> Checker<'a> {
         None
     }
 
+    /// Whether `name` appears in text a syntax error dropped: it may be defined there, so its
+    /// uses are not reported (the syntax error is).
+    pub(super) fn maybe_dropped(&self, name: &str) -> bool {
+        self.file.dropped_names.binary_search_by(|n| n.as_str().cmp(name)).is_ok()
+    }
+
     /// Report a name that resolves to nothing, with the best explanation we have.
     pub(super) fn unknown_name(&mut self, parts: &[ast::Ident], span: Span) {
         let first = &parts[0];
         let name = first.name.as_str();
+        if self.maybe_dropped(name) {
+            return;
+        }
         if parts.len() == 2 {
             if let Some(owner) = self.prism_owner.get(name) {
                 let here = self.seg.as_ref().map(|s| s.name.clone());

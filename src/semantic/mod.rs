@@ -254,7 +254,12 @@ impl<'a> Checker<'a> {
                 ast::Item::Material(b) | ast::Item::Body(b) => &b.name,
                 ast::Item::Param(p) => &p.name,
                 ast::Item::Segment(s) => &s.name,
+                // Resolved by the front end before analysis (src/frontend/imports.rs).
+                ast::Item::Import(_) | ast::Item::Use(_) | ast::Item::Defaults(_) => continue,
             };
+            if let ast::Item::Param(p) = item {
+                self.not_a_unit(&p.name, "a parameter");
+            }
             if let Some(first) = self.top_names.get(name.name.as_str()) {
                 let first = *first;
                 self.err(
@@ -277,6 +282,25 @@ impl<'a> Checker<'a> {
                     }
                 }
             }
+        }
+    }
+
+    /// The rule for units and names: a unit may follow a number, so no value may be named like
+    /// a unit (`param m = 2;` would make `2 mm * m` ambiguous). Reported at the definition.
+    fn not_a_unit(&mut self, name: &ast::Ident, what: &str) {
+        if units::lookup(&name.name).is_some() {
+            self.err(
+                Error::new(
+                    ErrorKind::Name,
+                    name.span,
+                    format!("`{}` is a unit; {what} cannot be named like one", name.name),
+                )
+                .label("named like a unit")
+                .hint(format!(
+                    "after a number `{0}` reads as the unit (`2 mm * {0}`), so rename it, e.g. `{0}_1`",
+                    name.name
+                )),
+            );
         }
     }
 
@@ -591,7 +615,7 @@ fn text_of(o: &Override) -> &str {
 /// in scope: for command-line values. Returns its SI value and dimension.
 pub fn eval_fixed(text: &str) -> Result<(f64, Dim), Error> {
     let expr = crate::syntax::parse_expr(text).map_err(|mut e| e.remove(0))?;
-    let file = ast::File { items: Vec::new(), comments: Vec::new(), complete: true };
+    let file = ast::File { items: Vec::new(), dropped_names: Vec::new(), comments: Vec::new(), complete: true };
     let mut ck = Checker::new(&file, &[]);
     let lowered = ck.lower(&expr);
     if let Some(e) = ck.errors.into_iter().next() {

@@ -336,6 +336,7 @@ impl<'a> Checker<'a> {
             );
             return false;
         }
+        self.not_a_unit(id, "a prism or `let`");
         if let Some(first) = names.get(name) {
             let first = *first;
             self.err(
@@ -821,6 +822,9 @@ impl<'a> Checker<'a> {
         }
         let field = &parts[1];
         let Some(&p) = self.seg().prism_index.get(name) else {
+            if self.maybe_dropped(name) {
+                return None;
+            }
             if self.prism_owner.contains_key(name) {
                 self.unknown_name(parts, span);
             } else {

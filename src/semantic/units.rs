@@ -9,7 +9,6 @@ pub const UNITS: &[(&str, f64, Dim)] = &[
     ("mm", 1e-3, Dim::LENGTH),
     ("kg", 1.0, Dim::MASS),
     ("g", 1e-3, Dim::MASS),
-    ("s", 1.0, Dim::new(0, 0, 1)),
     ("N", 1.0, Dim::new(1, 1, -2)),
     ("Pa", 1.0, Dim::PRESSURE),
     ("kPa", 1e3, Dim::PRESSURE),

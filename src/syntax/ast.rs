@@ -9,6 +9,9 @@ use crate::diagnostic::Span;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct File {
     pub items: Vec<Item>,
+    /// The words in text that did not parse (after a syntax error): names defined there are
+    /// missing, so their uses are not reported as unknown.
+    pub dropped_names: Vec<String>,
     pub comments: Vec<Comment>,
     /// False when syntax errors dropped part of the text: later stages then do not report
     /// what is missing (it may be in the part that did not parse).
@@ -34,6 +37,51 @@ pub enum Item {
     Param(Param),
     Segment(Segment),
     Body(Block),
+    /// `import "file.softbot";`
+    Import(Import),
+    /// `use SEGMENT from "file.softbot" [with { ... }];`
+    Use(Use),
+    /// `defaults { tolerance = ...; weight = ...; }`
+    Defaults(Defaults),
+}
+
+/// A quoted file path as written (without the quotes); `span` covers the quotes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PathLit {
+    pub text: String,
+    pub span: Span,
+}
+
+/// `import "file.softbot";`: every item of another spec.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Import {
+    pub path: PathLit,
+    pub span: Span,
+}
+
+/// `use SEGMENT from "file.softbot" with { ... };`: one segment of another spec (with that
+/// spec's parameters and materials). `with` holds parameter overrides (`E = 0.3 MPa;`) and
+/// statements that refine the segment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Use {
+    pub name: Ident,
+    pub path: PathLit,
+    pub with: Option<With>,
+    pub span: Span,
+}
+
+/// The `with { ... }` block of a `use`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct With {
+    pub statements: Vec<Statement>,
+    pub span: Span,
+}
+
+/// `defaults { key = expr; ... }`: spec-wide target options.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Defaults {
+    pub settings: Vec<Setting>,
+    pub span: Span,
 }
 
 /// `mold { key = expr; ... }` inside a segment or a body.
@@ -57,6 +105,9 @@ impl Item {
             Item::Material(b) | Item::Body(b) => b.span,
             Item::Param(p) => p.span,
             Item::Segment(s) => s.span,
+            Item::Import(i) => i.span,
+            Item::Use(u) => u.span,
+            Item::Defaults(d) => d.span,
         }
     }
 }
@@ -112,6 +163,9 @@ pub enum Statement {
     Target(Target),
     Mold(Mold),
     Anchor(Anchor),
+    /// `length = free MIN .. MAX [start S];` (a segment setting given as a design variable;
+    /// `name` is the setting's key)
+    FreeSetting(Let),
 }
 
 impl Statement {
@@ -126,6 +180,7 @@ impl Statement {
             Statement::Target(t) => t.span,
             Statement::Mold(m) => m.span,
             Statement::Anchor(a) => a.span,
+            Statement::FreeSetting(l) => l.span,
         }
     }
 }

@@ -23,14 +23,22 @@ pub fn format(file: &File, source: &str) -> String {
             }
             Item::Segment(s) => {
                 p.open(0, &format!("segment {} {{", s.name.name));
-                let mut prev = None;
-                for st in &s.statements {
-                    p.leading(st.span(), 1, prev);
-                    p.statement(st, 1);
-                    prev = Some(st.span().end);
-                }
+                p.statements(&s.statements, 1);
                 p.close(0, s.span);
             }
+            Item::Import(i) => p.line(0, &format!("import \"{}\";", i.path.text), i.span),
+            Item::Use(u) => {
+                let head = format!("use {} from \"{}\"", u.name.name, u.path.text);
+                match &u.with {
+                    None => p.line(0, &format!("{head};"), u.span),
+                    Some(w) => {
+                        p.open(0, &format!("{head} with {{"));
+                        p.statements(&w.statements, 1);
+                        p.close_with(0, w.span, "};", u.span);
+                    }
+                }
+            }
+            Item::Defaults(d) => p.settings_block("defaults", &d.settings, d.span, 0),
         }
         prev_end = Some(item.span().end);
     }
@@ -174,8 +182,23 @@ impl Printer<'_> {
         self.out.push('\n');
     }
 
+    fn statements(&mut self, statements: &[Statement], level: usize) {
+        let mut prev = None;
+        for st in statements {
+            self.leading(st.span(), level, prev);
+            self.statement(st, level);
+            prev = Some(st.span().end);
+        }
+    }
+
     /// Comments left inside the block, then `}`.
     fn close(&mut self, level: usize, span: Span) {
+        self.close_with(level, span, "}", span);
+    }
+
+    /// Comments left inside the block `span`, then `closing`; a comment after `end` stays on
+    /// the closing line.
+    fn close_with(&mut self, level: usize, span: Span, closing: &str, end: Span) {
         let close_at = span.end.saturating_sub(1);
         while let Some(c) = self.comments.get(self.next) {
             if c.span.start >= close_at {
@@ -187,8 +210,8 @@ impl Printer<'_> {
             self.next += 1;
         }
         self.indent(level);
-        self.out.push('}');
-        self.trailing(span.end);
+        self.out.push_str(closing);
+        self.trailing(end.end);
         self.out.push('\n');
     }
 
@@ -240,6 +263,9 @@ impl Printer<'_> {
             }
             Statement::Let(l) => {
                 self.line(level, &format!("let {} = {};", l.name.name, format_value(&l.value)), l.span)
+            }
+            Statement::FreeSetting(l) => {
+                self.line(level, &format!("{} = {};", l.name.name, format_value(&l.value)), l.span)
             }
             Statement::Prism(p) => {
                 let mut header = format!("prism {} {}", p.name.name, if p.sign == Sign::Plus { "+" } else { "-" });

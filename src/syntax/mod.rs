@@ -6,4 +6,4 @@ mod format;
 mod parser;
 
 pub use format::{format, format_expr};
-pub use parser::{parse, parse_expr, scan_comments, MAX_NESTING, MAX_SOURCE_BYTES};
+pub use parser::{parse, parse_at, parse_expr, scan_comments, MAX_NESTING, MAX_SOURCE_BYTES};

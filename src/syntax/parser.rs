@@ -41,7 +41,15 @@ static PRATT: LazyLock<PrattParser<Rule>> = LazyLock::new(|| {
 
 /// Parse a whole spec. Returns the items that parsed and every error found.
 pub fn parse(source: &str) -> (File, Vec<Error>) {
-    let comments = scan_comments(source);
+    parse_at(source, 0)
+}
+
+/// Parse a spec whose spans start at byte `base` (an imported file: every source of a run has
+/// its own range of offsets, so a span alone says which file it points into).
+pub fn parse_at(source: &str, base: usize) -> (File, Vec<Error>) {
+    let comments: Vec<Comment> =
+        scan_comments(source).into_iter().map(|c| Comment { text: c.text, span: c.span.shift(base) }).collect();
+    let whole = words(source);
     let mut errors = Vec::new();
     if source.len() > MAX_SOURCE_BYTES {
         errors.push(
@@ -57,20 +65,28 @@ pub fn parse(source: &str) -> (File, Vec<Error>) {
             .label("file too large")
             .hint("a spec describes a few segments: split generated data into smaller files"),
         );
-        return (File { items: vec![], comments, complete: false }, errors);
+        errors.iter_mut().for_each(|e| e.span = e.span.shift(base));
+        return (File { items: vec![], dropped_names: whole, comments, complete: false }, errors);
     }
-    if let Some(error) = check_nesting(source) {
-        return (File { items: vec![], comments, complete: false }, vec![error]);
+    if let Some(mut error) = check_nesting(source) {
+        error.span = error.span.shift(base);
+        return (File { items: vec![], dropped_names: whole, comments, complete: false }, vec![error]);
     }
     // Track the expected tokens (`;`, `}`, ...) for messages. The switch is process-global in
     // pest, so it is only ever turned on: toggling it would race with parses on other threads.
     pest::set_error_detail(true);
     let boundaries = item_boundaries(source);
     let mut items = Vec::new();
-    parse_range(source, 0, source.len(), &boundaries, &mut items, &mut errors);
+    let mut dropped = Vec::new();
+    let mut out = Parsed { base, items: &mut items, dropped: &mut dropped };
+    parse_range(source, 0, source.len(), &boundaries, &mut out, &mut errors);
     items.sort_by_key(|i: &Item| i.span().start);
+    let mut dropped_names: Vec<String> =
+        dropped.iter().flat_map(|s| words(&source[s.start - base..s.end - base])).collect();
+    dropped_names.sort();
+    dropped_names.dedup();
     let complete = errors.is_empty();
-    (File { items, comments, complete }, errors)
+    (File { items, dropped_names, comments, complete }, errors)
 }
 
 /// Parse a lone expression (a `-D` value or a `--target` value).
@@ -98,57 +114,79 @@ pub fn parse_expr(source: &str) -> Result<Expr, Vec<Error>> {
     }
 }
 
+/// What the recovering parser collects: the items that parsed and the ranges that did not.
+struct Parsed<'a> {
+    /// Where this source's offsets start (see [`parse_at`]).
+    base: usize,
+    items: &'a mut Vec<Item>,
+    dropped: &'a mut Vec<Span>,
+}
+
 fn parse_range(
     source: &str,
     start: usize,
     end: usize,
     boundaries: &[usize],
-    items: &mut Vec<Item>,
+    out: &mut Parsed<'_>,
     errors: &mut Vec<Error>,
 ) {
-    if start >= end || source[start..end].trim().is_empty() || errors.len() >= MAX_SYNTAX_ERRORS {
+    if start >= end || source[start..end].trim().is_empty() {
+        return;
+    }
+    if errors.len() >= MAX_SYNTAX_ERRORS {
+        out.dropped.push(Span::new(start, end).shift(out.base));
         return;
     }
     match Grammar::parse(Rule::file, &source[start..end]) {
         Ok(mut pairs) => {
             let file = pairs.next().expect("file rule yields one pair");
-            let mut b = Builder { offset: start, errors: Vec::new() };
+            let mut b = Builder { offset: start + out.base, errors: Vec::new() };
             for pair in file.into_inner() {
                 if pair.as_rule() != Rule::EOI {
-                    items.push(b.item(pair));
+                    out.items.push(b.item(pair));
                 }
             }
             errors.append(&mut b.errors);
         }
         Err(e) => {
-            let error = syntax_error(source, start, &e);
+            let mut error = syntax_error(source, start, &e);
             let at = error.span.start;
+            error.span = error.span.shift(out.base);
             errors.push(error);
             // Resume: what precedes the broken item, then what follows it.
             let before = boundaries.iter().rev().find(|b| **b > start && **b <= at).copied();
             let after = boundaries.iter().find(|b| **b > at && **b < end).copied();
+            out.dropped.push(Span::new(before.unwrap_or(start), after.unwrap_or(end)).shift(out.base));
             if let Some(b0) = before {
-                parse_range(source, start, b0, boundaries, items, errors);
+                parse_range(source, start, b0, boundaries, out, errors);
             }
             if let Some(b1) = after {
-                parse_range(source, b1, end, boundaries, items, errors);
+                parse_range(source, b1, end, boundaries, out, errors);
             }
         }
     }
 }
 
-/// Byte offsets of lines that start a top-level item (`material`, `param`, `segment`, `body`).
+/// Byte offsets of lines that start a top-level item (`material`, `param`, `segment`, `body`,
+/// `use`, `import`, `defaults`).
 fn item_boundaries(source: &str) -> Vec<usize> {
     let mut out = Vec::new();
     let mut line_start = 0;
     for line in source.split_inclusive('\n') {
         let trimmed = line.trim_start();
         let indent = line.len() - trimmed.len();
-        for kw in ["material", "param", "segment", "body"] {
+        for kw in ["material", "param", "segment", "body", "use", "import", "defaults"] {
             if let Some(rest) = trimmed.strip_prefix(kw) {
                 // `material M {` starts an item; `material = M;` inside a segment does not.
-                let name = rest.trim_start_matches([' ', '\t']);
-                if rest.starts_with([' ', '\t']) && name.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_') {
+                let next = rest.trim_start_matches([' ', '\t']);
+                let starts = match kw {
+                    "import" => next.starts_with('"'),
+                    "defaults" => next.starts_with('{'),
+                    _ => {
+                        rest.starts_with([' ', '\t']) && next.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_')
+                    }
+                };
+                if starts {
                     out.push(line_start + indent);
                 }
             }
@@ -162,10 +200,16 @@ fn item_boundaries(source: &str) -> Vec<usize> {
 fn check_nesting(source: &str) -> Option<Error> {
     let mut depth = 0usize;
     let mut in_comment = false;
+    let mut in_string = false;
     for (i, b) in source.bytes().enumerate() {
         match b {
-            b'\n' => in_comment = false,
+            b'\n' => {
+                in_comment = false;
+                in_string = false;
+            }
             _ if in_comment => {}
+            b'"' => in_string = !in_string,
+            _ if in_string => {}
             b'/' if source.as_bytes().get(i + 1) == Some(&b'/') => in_comment = true,
             b'(' | b'{' => {
                 depth += 1;
@@ -188,12 +232,12 @@ fn check_nesting(source: &str) -> Option<Error> {
     None
 }
 
-/// Every `//` comment, in order (the language has no strings, so `//` always starts one).
+/// Every `//` comment, in order (a `//` inside a quoted import path does not start one).
 pub fn scan_comments(source: &str) -> Vec<Comment> {
     let mut out = Vec::new();
     let mut offset = 0;
     for line in source.split_inclusive('\n') {
-        if let Some(i) = line.find("//") {
+        if let Some(i) = comment_start(line) {
             let text = line[i..].trim_end_matches(['\n', '\r']).trim_end();
             out.push(Comment { text: text.to_string(), span: Span::new(offset + i, offset + i + text.len()) });
         }
@@ -202,14 +246,47 @@ pub fn scan_comments(source: &str) -> Vec<Comment> {
     out
 }
 
+/// The identifiers in a piece of text (comments included: they cost nothing here).
+fn words(text: &str) -> Vec<String> {
+    let mut out: Vec<String> = text
+        .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+        .filter(|w| w.starts_with(|c: char| c.is_ascii_alphabetic() || c == '_'))
+        .map(str::to_string)
+        .collect();
+    out.sort();
+    out.dedup();
+    out
+}
+
+/// Where a `//` comment starts on one line, outside double quotes.
+fn comment_start(line: &str) -> Option<usize> {
+    let mut quoted = false;
+    let bytes = line.as_bytes();
+    for (i, &b) in bytes.iter().enumerate() {
+        match b {
+            b'"' => quoted = !quoted,
+            b'/' if !quoted && bytes.get(i + 1) == Some(&b'/') => return Some(i),
+            _ => {}
+        }
+    }
+    None
+}
+
 // ---- syntax errors in words -----------------------------------------------------------------
 
 fn rule_words(rule: Rule) -> Option<&'static str> {
     Some(match rule {
         Rule::EOI => "end of file",
-        Rule::item | Rule::material | Rule::param | Rule::segment | Rule::body => {
-            "`material`, `param`, `segment` or `body`"
+        Rule::item | Rule::material | Rule::param | Rule::segment | Rule::body | Rule::defaults => {
+            "`material`, `param`, `segment`, `body`, `import`, `use` or `defaults`"
         }
+        Rule::import | Rule::kw_import => "`import`",
+        Rule::use_item | Rule::kw_use => "`use`",
+        Rule::kw_defaults => "`defaults`",
+        Rule::kw_from => "`from`",
+        Rule::with_block | Rule::kw_with => "`with { ... }`",
+        Rule::string | Rule::string_text => "a file name in double quotes",
+        Rule::free_setting => "a setting (`name = value;`)",
         Rule::kw_material => "`material`",
         Rule::kw_param => "`param`",
         Rule::kw_segment => "`segment`",
@@ -332,7 +409,10 @@ fn syntax_error(source: &str, offset: usize, e: &pest::error::Error<Rule>) -> Er
 }
 
 /// The words that start an item, a statement or a block.
-const KEYWORDS: [&str; 12] = [
+const KEYWORDS: [&str; 15] = [
+    "import",
+    "use",
+    "defaults",
     "material",
     "param",
     "segment",
@@ -398,8 +478,33 @@ impl Builder {
                 let statements = inner.map(|p| self.statement(p)).collect();
                 Item::Segment(Segment { name, statements, span })
             }
+            Rule::import => {
+                let path = self.path_lit(inner.next().expect("import path"));
+                Item::Import(Import { path, span })
+            }
+            Rule::use_item => {
+                let name = self.ident(inner.next().expect("used segment"));
+                let path = self.path_lit(inner.next().expect("use path"));
+                let with = inner.next().map(|w| {
+                    let wspan = self.span(&w);
+                    let statements = skip_keywords(w.into_inner()).map(|p| self.statement(p)).collect();
+                    With { statements, span: wspan }
+                });
+                Item::Use(Use { name, path, with, span })
+            }
+            Rule::defaults => {
+                let settings = inner.map(|p| self.setting(p)).collect();
+                Item::Defaults(Defaults { settings, span })
+            }
             other => unreachable!("not an item: {other:?}"),
         }
+    }
+
+    fn path_lit(&self, pair: Pair<Rule>) -> PathLit {
+        debug_assert_eq!(pair.as_rule(), Rule::string);
+        let span = self.span(&pair);
+        let text = pair.into_inner().next().map_or(String::new(), |t| t.as_str().to_string());
+        PathLit { text, span }
     }
 
     fn setting(&mut self, pair: Pair<Rule>) -> Setting {
@@ -420,6 +525,12 @@ impl Builder {
         let span = self.span(&pair);
         match pair.as_rule() {
             Rule::setting => Statement::Setting(self.setting(pair)),
+            Rule::free_setting => {
+                let mut inner = pair.into_inner();
+                let name = self.ident(inner.next().expect("setting key"));
+                let value = self.value(inner.next().expect("free value"));
+                Statement::FreeSetting(Let { name, value, span })
+            }
             Rule::mold => Statement::Mold(self.mold(pair)),
             Rule::anchor => {
                 let mut inner = skip_keywords(pair.into_inner());
@@ -695,6 +806,11 @@ fn skip_keywords(pairs: Pairs<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>>
                 | Rule::kw_tolerance
                 | Rule::kw_mold
                 | Rule::kw_anchor
+                | Rule::kw_import
+                | Rule::kw_use
+                | Rule::kw_from
+                | Rule::kw_with
+                | Rule::kw_defaults
         )
     })
 }
