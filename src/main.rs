@@ -266,12 +266,12 @@ fn main() -> ExitCode {
 }
 
 /// Read, decode and check a spec; on failure print the diagnostics and return the exit code.
-fn load(path: &Path, define: &[String]) -> Result<(softbot::model::Model, String), ExitCode> {
+fn load(path: &Path, define: &[String]) -> Result<(softbot::model::Model, softbot::diagnostic::SourceMap), ExitCode> {
     let text = read(path)?;
     let checked = frontend::check(&path.display().to_string(), &text, define);
     eprint!("{}", checked.render(color()));
     match checked.model {
-        Some(model) if !checked.has_errors() => Ok((model, text)),
+        Some(model) if !checked.has_errors() => Ok((model, checked.sources)),
         _ => Err(ExitCode::from(1)),
     }
 }
@@ -304,7 +304,7 @@ fn compile(
     timings: bool,
     fea: Fea,
 ) -> ExitCode {
-    let (model, text) = match load(path, &args.define) {
+    let (model, sources) = match load(path, &args.define) {
         Ok(m) => m,
         Err(code) => return code,
     };
@@ -427,8 +427,7 @@ fn compile(
             for file in written {
                 println!("wrote {}", file.display());
             }
-            let d = softbot::diagnostic::Diagnostics::new(path.display().to_string(), text, errors);
-            eprint!("{}", d.render(color()));
+            eprint!("{}", sources.render(errors, color()));
             return ExitCode::from(1);
         }
     }

@@ -61,7 +61,11 @@ fn several_mistakes_are_all_reported() {
 fn parse_errors_speak_in_words_not_rule_names() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad");
     for entry in std::fs::read_dir(dir).unwrap() {
-        let (rendered, _) = render(&entry.unwrap().path());
+        let path = entry.unwrap().path();
+        if path.is_dir() {
+            continue; // tests/bad/imported: files the cases import
+        }
+        let (rendered, _) = render(&path);
         for rule in ["kw_", "quantity_literal", "unit_first", "let_stmt", "expr_only", "EOI", "WHITESPACE"] {
             assert!(!rendered.contains(rule), "rule name {rule} leaked into:\n{rendered}");
         }

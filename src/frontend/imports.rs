@@ -42,6 +42,13 @@ pub(super) struct Resolver<'s> {
     emitted: HashSet<(PathBuf, usize)>,
 }
 
+/// A file or folder: its canonical path (to compare and read) and the path as the user would
+/// write it (the spec's path joined with the import paths), for messages.
+struct Place {
+    canonical: PathBuf,
+    shown: PathBuf,
+}
+
 #[derive(Clone)]
 struct Loaded {
     items: Vec<ast::Item>,
@@ -59,9 +66,10 @@ impl<'s> Resolver<'s> {
     pub(super) fn expand_spec(&mut self, file: ast::File, path: &Path) -> ast::File {
         let canonical = std::fs::canonicalize(path).unwrap_or_else(|_| path.to_path_buf());
         let mut stack = vec![canonical.clone()];
-        let mut out = self.expand(file.items, &canonical, &mut stack);
+        let mut out = self.expand(file.items, &Place { canonical, shown: path.to_path_buf() }, &mut stack);
         let mut dropped_names = file.dropped_names;
-        let mut complete = file.complete;
+        // A failed import left out what it would have brought: do not report it missing.
+        let mut complete = file.complete && self.errors.is_empty();
         for l in self.loaded.values().flatten() {
             dropped_names.extend(l.dropped_names.iter().cloned());
             complete &= l.complete;
@@ -73,10 +81,13 @@ impl<'s> Resolver<'s> {
     }
 
     /// The items of one file, imports replaced by what they bring.
-    fn expand(&mut self, items: Vec<ast::Item>, file: &Path, stack: &mut Vec<PathBuf>) -> Vec<ast::Item> {
+    fn expand(&mut self, items: Vec<ast::Item>, file: &Place, stack: &mut Vec<PathBuf>) -> Vec<ast::Item> {
         let mut items = items;
         self.apply_defaults(&mut items);
-        let dir = file.parent().map(Path::to_path_buf).unwrap_or_default();
+        let dir = Place {
+            canonical: file.canonical.parent().map(Path::to_path_buf).unwrap_or_default(),
+            shown: file.shown.parent().map(Path::to_path_buf).unwrap_or_default(),
+        };
         let mut out = Vec::new();
         for item in items {
             match item {
@@ -102,9 +113,10 @@ impl<'s> Resolver<'s> {
     }
 
     /// Read, parse and expand the file `path` names (relative to `dir`), once per run.
-    fn load(&mut self, dir: &Path, path: &ast::PathLit, stack: &mut Vec<PathBuf>) -> Option<(PathBuf, Loaded)> {
-        let joined = dir.join(&path.text);
-        let shown = joined.display().to_string();
+    fn load(&mut self, dir: &Place, path: &ast::PathLit, stack: &mut Vec<PathBuf>) -> Option<(PathBuf, Loaded)> {
+        let joined = dir.canonical.join(&path.text);
+        let shown_path = dir.shown.join(&path.text);
+        let shown = shown_path.display().to_string();
         if path.text.trim().is_empty() {
             self.errors.push(
                 Error::new(ErrorKind::Import, path.span, "an import needs a file name")
@@ -176,7 +188,7 @@ impl<'s> Resolver<'s> {
         let (file, mut errors) = syntax::parse_at(&text, base);
         self.errors.append(&mut errors);
         stack.push(canonical.clone());
-        let items = self.expand(file.items, &canonical, stack);
+        let items = self.expand(file.items, &Place { canonical: canonical.clone(), shown: shown_path }, stack);
         stack.pop();
         let loaded = Loaded { items, dropped_names: file.dropped_names, complete: file.complete };
         self.loaded.insert(canonical.clone(), Some(loaded.clone()));
@@ -184,7 +196,7 @@ impl<'s> Resolver<'s> {
     }
 
     /// `use SEG from "f" with { ... }`: the segment, refined, and f's parameters and materials.
-    fn use_segment(&mut self, dir: &Path, u: ast::Use, stack: &mut Vec<PathBuf>, out: &mut Vec<ast::Item>) {
+    fn use_segment(&mut self, dir: &Place, u: ast::Use, stack: &mut Vec<PathBuf>, out: &mut Vec<ast::Item>) {
         let Some((canonical, loaded)) = self.load(dir, &u.path, stack) else {
             return;
         };

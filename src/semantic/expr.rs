@@ -38,6 +38,11 @@ impl<'a> Checker<'a> {
             format!("`{what}` must be {}, but this is {}", want.describe(), t.dim.describe()),
         )
         .label(format!("this is {}", t.dim.describe()));
+        if let Some((def, name)) = &t.defined {
+            if *def != span && self.sink == super::Sink::Spec {
+                e = e.related(*def, format!("`{name}` is defined here as {}", t.dim.describe()));
+            }
+        }
         if t.bare && !want.is_none() {
             e.kind = ErrorKind::Unit;
             e = e.hint(format!("add a unit: `{} {}`", number_text(t), want.example_unit()));
@@ -60,7 +65,7 @@ impl<'a> Checker<'a> {
             ExprKind::Call { func, args } => self.call(func, args, e.span),
             ExprKind::Neg(a) => {
                 let t = self.lower(a)?;
-                Some(Typed { expr: Expr::neg(t.expr), dim: t.dim, bare: t.bare })
+                Some(Typed { expr: Expr::neg(t.expr), dim: t.dim, bare: t.bare, defined: None })
             }
             ExprKind::Binary(op, a, b) => {
                 let (ta, tb) = (self.lower(a), self.lower(b));
@@ -83,7 +88,7 @@ impl<'a> Checker<'a> {
             }
         };
         let Some(unit) = unit else {
-            return Some(Typed { expr: Expr::Const(value), dim: Dim::NONE, bare: true });
+            return Some(Typed { expr: Expr::Const(value), dim: Dim::NONE, bare: true, defined: None });
         };
         let mut scale = 1.0;
         let mut dim = Dim::NONE;
@@ -110,7 +115,7 @@ impl<'a> Checker<'a> {
             );
             return None;
         }
-        Some(Typed { expr: Expr::Const(v), dim, bare: false })
+        Some(Typed { expr: Expr::Const(v), dim, bare: false, defined: None })
     }
 
     fn unknown_unit(&mut self, name: &ast::Ident) {
@@ -120,7 +125,9 @@ impl<'a> Checker<'a> {
             || self.seg.as_ref().is_some_and(|s| s.has_value_name(&name.name));
         if is_value {
             e = e.hint(format!("to multiply by `{}`, write `* {}`", name.name, name.name));
-        } else if let Some(m) = did_you_mean(&name.name, names) {
+        } else if name.name == "s" {
+            e = e.hint("the language has no unit of time: its quantities are lengths, masses, densities, moduli, stiffnesses and inertias");
+        } else if let Some(m) = did_you_mean(&name.name, names).filter(|_| name.name.chars().count() > 1) {
             e = e.hint(format!("did you mean `{m}`?"));
         } else {
             let all: Vec<&str> = units::UNITS.iter().map(|(n, _, _)| *n).collect();
@@ -190,7 +197,7 @@ impl<'a> Checker<'a> {
                 (Expr::pow(a.expr, b.expr), dim)
             }
         };
-        self.finite(Typed { expr, dim, bare }, span)
+        self.finite(Typed { expr, dim, bare, defined: None }, span)
     }
 
     fn dim_op(&mut self, d: Option<Dim>, span: Span) -> Option<Dim> {
@@ -267,11 +274,11 @@ impl<'a> Checker<'a> {
                     );
                     return None;
                 };
-                Typed { expr: Expr::sqrt(a.expr), dim, bare: a.bare }
+                Typed { expr: Expr::sqrt(a.expr), dim, bare: a.bare, defined: None }
             }
             "abs" => {
                 let a = lowered.into_iter().next()?;
-                Typed { expr: Expr::abs(a.expr), dim: a.dim, bare: a.bare }
+                Typed { expr: Expr::abs(a.expr), dim: a.dim, bare: a.bare, defined: None }
             }
             _ => {
                 let dim = lowered[0].dim;
@@ -302,7 +309,7 @@ impl<'a> Checker<'a> {
                         }
                     },
                 );
-                Typed { expr, dim, bare }
+                Typed { expr, dim, bare, defined: None }
             }
         };
         self.finite(out, span)
@@ -315,11 +322,18 @@ impl<'a> Checker<'a> {
         let first = &parts[0];
         if parts.len() == 1 {
             if let Some(&i) = self.param_index.get(first.name.as_str()) {
-                return self.resolve_param(i, first.span);
+                return self.param_use(i, first.span);
             }
         }
         self.unknown_name(parts, span);
         None
+    }
+
+    /// A use of parameter `i`: its value, remembering where it is defined.
+    pub(super) fn param_use(&mut self, i: usize, use_span: Span) -> Option<Typed> {
+        let def = self.params[i].ast.value.span;
+        let name = self.params[i].ast.name.name.clone();
+        self.resolve_param(i, use_span).map(|t| Typed { defined: Some((def, name)), ..t })
     }
 
     /// Whether `name` appears in text a syntax error dropped: it may be defined there, so its

@@ -122,6 +122,9 @@ struct Typed {
     dim: Dim,
     /// A number written without a unit (for the "add a unit" hint).
     bare: bool,
+    /// When the expression is one name: where that name is defined and the name, so an error
+    /// about its dimension can point at the definition too.
+    defined: Option<(Span, String)>,
 }
 
 /// Definitions may refer to definitions this deep, at most.

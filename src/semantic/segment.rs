@@ -679,7 +679,7 @@ impl<'a> Checker<'a> {
         }
         let Some(value) = value else {
             if f == XC || f == ZC {
-                return Some(Typed { expr: Expr::Const(0.0), dim: Dim::LENGTH, bare: false });
+                return Some(Typed { expr: Expr::Const(0.0), dim: Dim::LENGTH, bare: false, defined: None });
             }
             let what =
                 ["the height (along y)", "the width (along z)", "the length (along x)", "", "the centre height", ""][f];
@@ -792,7 +792,7 @@ impl<'a> Checker<'a> {
         let seg = self.seg_mut();
         let index = seg.vars.len();
         seg.vars.push(Variable { name: name.to_string(), min: lo, max: hi, start, dim, span: free.span });
-        Some(Typed { expr: Expr::Var(index), dim, bare: false })
+        Some(Typed { expr: Expr::Var(index), dim, bare: false, defined: None })
     }
 
     /// `name`, `name.field` or `length` inside a segment.
@@ -804,10 +804,13 @@ impl<'a> Checker<'a> {
                 return self.resolve(Key::Length, first.span);
             }
             if let Some(&i) = self.seg().let_index.get(name) {
-                return self.resolve(Key::Let(i), first.span);
+                let def = self.seg().lets[i].ast.span;
+                return self
+                    .resolve(Key::Let(i), first.span)
+                    .map(|t| Typed { defined: Some((def, name.to_string())), ..t });
             }
             if let Some(&i) = self.param_index.get(name) {
-                return self.resolve_param(i, first.span);
+                return self.param_use(i, first.span);
             }
             if self.seg().prism_index.contains_key(name) {
                 self.err(
@@ -888,7 +891,7 @@ impl<'a> Checker<'a> {
             let copies = if fore_aft && !xc.expr.is_zero() { 2.0 } else { 1.0 };
             total = Expr::add(total, Expr::mul(Expr::Const(copies), l.expr));
         }
-        Some(Typed { expr: total, dim: Dim::LENGTH, bare: false })
+        Some(Typed { expr: total, dim: Dim::LENGTH, bare: false, defined: None })
     }
 
     /// Declared prisms followed by their mirror copies. Returns the prisms and, for each

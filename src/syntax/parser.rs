@@ -191,6 +191,22 @@ fn item_boundaries(source: &str) -> Vec<usize> {
                 }
             }
         }
+        // A misspelt item keyword at the start of a line (`parm L = ...`) starts an item too,
+        // so recovery drops that item alone, not the one before it.
+        if indent == 0 && !out.last().is_some_and(|b| *b == line_start) {
+            let word: String = trimmed.chars().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect();
+            let rest = &trimmed[word.len()..];
+            if !word.is_empty()
+                && rest.starts_with([' ', '\t'])
+                && crate::diagnostic::did_you_mean(
+                    &word,
+                    ["material", "param", "segment", "body", "import", "use", "defaults"],
+                )
+                .is_some()
+            {
+                out.push(line_start);
+            }
+        }
         line_start += line.len();
     }
     out
@@ -379,7 +395,7 @@ fn syntax_error(source: &str, offset: usize, e: &pest::error::Error<Rule>) -> Er
     }
     let list: Vec<String> = expected.into_iter().collect();
     let wanted = match list.len() {
-        0 => "something else".to_string(),
+        0 => "`material`, `param`, `segment`, `body`, `import`, `use` or `defaults`".to_string(),
         1 => list[0].clone(),
         n => format!("{} or {}", list[..n - 1].join(", "), list[n - 1]),
     };
