@@ -158,6 +158,11 @@ impl Diagnostics {
         Diagnostics { source: Arc::new(NamedSource::new(name, text.into())), errors }
     }
 
+    /// Errors about no text (a tool that is missing, Ctrl-C): rendered without a location.
+    pub fn unplaced(errors: Vec<Error>) -> Diagnostics {
+        Diagnostics::new("", String::new(), errors)
+    }
+
     pub fn has_errors(&self) -> bool {
         self.errors.iter().any(Error::is_error)
     }
@@ -196,6 +201,13 @@ impl fmt::Display for Rendered<'_> {
 
 impl std::error::Error for Rendered<'_> {}
 
+impl Rendered<'_> {
+    /// No source to show (see [`Diagnostics::unplaced`]).
+    fn unplaced(&self) -> bool {
+        self.source.name().is_empty() && self.source.inner().is_empty()
+    }
+}
+
 /// A label spans at most this many lines; a longer one (a whole segment) is shown by its first
 /// line, so a diagnostic prints the lines around its label, not the whole block.
 const MAX_LABEL_LINES: usize = 3;
@@ -229,9 +241,12 @@ impl miette::Diagnostic for Rendered<'_> {
         }
     }
     fn source_code(&self) -> Option<&dyn miette::SourceCode> {
-        Some(self.source)
+        (!self.unplaced()).then_some(self.source as &dyn miette::SourceCode)
     }
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        if self.unplaced() {
+            return None;
+        }
         let text = self.source.inner().as_str();
         let primary = LabeledSpan::new_primary_with_span(
             (!self.error.label.is_empty()).then(|| self.error.label.clone()),

@@ -4,7 +4,8 @@
 //! (diagnostics on stderr), 2 usage error or unreadable file, 3 targets not met or constraints
 //! unsatisfiable (the best design is still written; for `--fea-loop` also: the FEA stiffness
 //! did not converge to its target), 4 the FEA could not run (gmsh or ccx missing or failing),
-//! 130 interrupted by Ctrl-C.
+//! 5 `verify` (or `compile --fea`): every target met, but k_axial by FEA misses its target by
+//! more than the target's tolerance, 130 interrupted by Ctrl-C.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -285,7 +286,7 @@ enum Fea {
 
 /// Print FEA errors (a missing tool, a failed run, Ctrl-C) and return the exit code.
 fn fea_failed(errors: &[softbot::diagnostic::Error]) -> ExitCode {
-    let d = softbot::diagnostic::Diagnostics::new("softbot", String::new(), errors.to_vec());
+    let d = softbot::diagnostic::Diagnostics::unplaced(errors.to_vec());
     eprint!("{}", d.render(color()));
     if errors.iter().any(|e| e.kind == softbot::diagnostic::ErrorKind::Interrupted) {
         ExitCode::from(130)
@@ -435,12 +436,47 @@ fn compile(
         eprintln!("softbot: the FEA stiffness did not converge to its target (see the FEA loop above)");
         return ExitCode::from(3);
     }
-    if compiled.all_met() {
-        ExitCode::SUCCESS
-    } else {
+    if !compiled.all_met() {
         eprintln!("softbot: not every target was met within its tolerance (see the notes above)");
-        ExitCode::from(3)
+        return ExitCode::from(3);
     }
+    if matches!(fea, Fea::Verify(_)) {
+        let off = fea_off_target(&model, &compiled.report);
+        if !off.is_empty() {
+            for line in &off {
+                eprintln!("softbot: {line}");
+            }
+            return ExitCode::from(5);
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+/// Segments whose k_axial by FEA misses the k_axial target by more than its tolerance (the
+/// closed form met it, the part as FEA sees it does not): exit code 5 of `verify` and
+/// `compile --fea`.
+fn fea_off_target(model: &softbot::model::Model, report: &softbot::emit::report::Report) -> Vec<String> {
+    use softbot::model::{Quantity, Tolerance};
+    let mut out = Vec::new();
+    for (seg, r) in model.segments.iter().zip(&report.segments) {
+        let (Some(fea), Some(target)) = (&r.fea, seg.targets.iter().find(|t| t.quantity == Quantity::KAxial)) else {
+            continue;
+        };
+        let (allowed, shown) = match target.tolerance {
+            Tolerance::Relative(rel) => (rel * target.value.abs(), format!("{} %", rel * 100.0)),
+            Tolerance::Absolute(abs) => (abs, format!("{abs} N/m")),
+        };
+        if (fea.k_axial - target.value).abs() > allowed {
+            out.push(format!(
+                "segment {}: k_axial by FEA is {:.4} N/m, {:+.2} % off the target {} N/m (tolerance {shown}); `compile --fea-loop` matches it",
+                seg.name,
+                fea.k_axial,
+                100.0 * (fea.k_axial - target.value) / target.value,
+                target.value
+            ));
+        }
+    }
+    out
 }
 
 fn eval(path: &Path, define: &[String]) -> ExitCode {

@@ -4,7 +4,10 @@ use std::fmt::Write;
 
 use crate::model::{ConstraintKind, Dim, Model, Relation, Tolerance};
 
-fn si(v: f64, dim: Dim) -> String {
+/// A value in the unit a user writes for its dimension, rounded as `check` prints it (so
+/// 0.069 MPa reads `0.069 MPa`, not `0.06899999999999999`): the one formatter of spec values
+/// for the `check` summary and the `compile`/`eval` table.
+pub fn si(v: f64, dim: Dim) -> String {
     let trim = |s: String| {
         if s.contains('.') && !s.contains('e') {
             s.trim_end_matches('0').trim_end_matches('.').to_string()

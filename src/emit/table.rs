@@ -52,11 +52,11 @@ fn pct(e: f64) -> String {
 fn segment(out: &mut String, s: &SegmentReport, seconds: Option<f64>) {
     let _ = writeln!(
         out,
-        "segment {} — {} (density {} kg/m^3, E {} MPa)",
+        "segment {} — {} (density {}, E {})",
         s.name,
         s.material.name,
-        s.material.density,
-        s.material.youngs_modulus * 1e-6
+        super::summary::si(s.material.density, Dim::DENSITY),
+        super::summary::si(s.material.youngs_modulus, Dim::PRESSURE)
     );
     if let Some(solver) = &s.solver {
         let time = seconds.map(|t| format!(", {:.1} ms", t * 1e3)).unwrap_or_default();
