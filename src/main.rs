@@ -4,7 +4,8 @@
 //! (diagnostics on stderr), 2 usage error or unreadable file, 3 targets not met or constraints
 //! unsatisfiable (the best design is still written; for `--fea-loop` also: the FEA stiffness
 //! did not converge to its target), 4 the FEA could not run (gmsh or ccx missing or failing),
-//! 130 interrupted by Ctrl-C.
+//! 5 `verify` (or `compile --fea`): every target met, but k_axial by FEA misses its target by
+//! more than the target's tolerance, 130 interrupted by Ctrl-C.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -266,12 +267,12 @@ fn main() -> ExitCode {
 }
 
 /// Read, decode and check a spec; on failure print the diagnostics and return the exit code.
-fn load(path: &Path, define: &[String]) -> Result<(softbot::model::Model, String), ExitCode> {
+fn load(path: &Path, define: &[String]) -> Result<(softbot::model::Model, softbot::diagnostic::SourceMap), ExitCode> {
     let text = read(path)?;
     let checked = frontend::check(&path.display().to_string(), &text, define);
     eprint!("{}", checked.render(color()));
     match checked.model {
-        Some(model) if !checked.has_errors() => Ok((model, text)),
+        Some(model) if !checked.has_errors() => Ok((model, checked.sources)),
         _ => Err(ExitCode::from(1)),
     }
 }
@@ -285,7 +286,7 @@ enum Fea {
 
 /// Print FEA errors (a missing tool, a failed run, Ctrl-C) and return the exit code.
 fn fea_failed(errors: &[softbot::diagnostic::Error]) -> ExitCode {
-    let d = softbot::diagnostic::Diagnostics::new("softbot", String::new(), errors.to_vec());
+    let d = softbot::diagnostic::Diagnostics::unplaced(errors.to_vec());
     eprint!("{}", d.render(color()));
     if errors.iter().any(|e| e.kind == softbot::diagnostic::ErrorKind::Interrupted) {
         ExitCode::from(130)
@@ -304,7 +305,7 @@ fn compile(
     timings: bool,
     fea: Fea,
 ) -> ExitCode {
-    let (model, text) = match load(path, &args.define) {
+    let (model, sources) = match load(path, &args.define) {
         Ok(m) => m,
         Err(code) => return code,
     };
@@ -427,8 +428,7 @@ fn compile(
             for file in written {
                 println!("wrote {}", file.display());
             }
-            let d = softbot::diagnostic::Diagnostics::new(path.display().to_string(), text, errors);
-            eprint!("{}", d.render(color()));
+            eprint!("{}", sources.render(errors, color()));
             return ExitCode::from(1);
         }
     }
@@ -436,12 +436,47 @@ fn compile(
         eprintln!("softbot: the FEA stiffness did not converge to its target (see the FEA loop above)");
         return ExitCode::from(3);
     }
-    if compiled.all_met() {
-        ExitCode::SUCCESS
-    } else {
+    if !compiled.all_met() {
         eprintln!("softbot: not every target was met within its tolerance (see the notes above)");
-        ExitCode::from(3)
+        return ExitCode::from(3);
     }
+    if matches!(fea, Fea::Verify(_)) {
+        let off = fea_off_target(&model, &compiled.report);
+        if !off.is_empty() {
+            for line in &off {
+                eprintln!("softbot: {line}");
+            }
+            return ExitCode::from(5);
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+/// Segments whose k_axial by FEA misses the k_axial target by more than its tolerance (the
+/// closed form met it, the part as FEA sees it does not): exit code 5 of `verify` and
+/// `compile --fea`.
+fn fea_off_target(model: &softbot::model::Model, report: &softbot::emit::report::Report) -> Vec<String> {
+    use softbot::model::{Quantity, Tolerance};
+    let mut out = Vec::new();
+    for (seg, r) in model.segments.iter().zip(&report.segments) {
+        let (Some(fea), Some(target)) = (&r.fea, seg.targets.iter().find(|t| t.quantity == Quantity::KAxial)) else {
+            continue;
+        };
+        let (allowed, shown) = match target.tolerance {
+            Tolerance::Relative(rel) => (rel * target.value.abs(), format!("{} %", rel * 100.0)),
+            Tolerance::Absolute(abs) => (abs, format!("{abs} N/m")),
+        };
+        if (fea.k_axial - target.value).abs() > allowed {
+            out.push(format!(
+                "segment {}: k_axial by FEA is {:.4} N/m, {:+.2} % off the target {} N/m (tolerance {shown}); `compile --fea-loop` matches it",
+                seg.name,
+                fea.k_axial,
+                100.0 * (fea.k_axial - target.value) / target.value,
+                target.value
+            ));
+        }
+    }
+    out
 }
 
 fn eval(path: &Path, define: &[String]) -> ExitCode {
