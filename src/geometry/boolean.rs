@@ -88,25 +88,69 @@ pub fn snap(boxes: &mut [Aabb]) {
     let largest = boxes.iter().flat_map(|b| b.lo.iter().chain(&b.hi)).fold(0.0f64, |m, c| m.max(c.abs()));
     let tol = SNAP * largest;
     for k in 0..3 {
-        let mut coords: Vec<f64> = boxes.iter().flat_map(|b| [b.lo[k], b.hi[k]]).collect();
-        coords.sort_by(f64::total_cmp);
-        coords.dedup();
-        // Each coordinate's representative: the first of its run of close neighbours.
-        let mut reps: Vec<(f64, f64)> = Vec::with_capacity(coords.len());
-        for c in coords {
-            let rep = match reps.last() {
-                Some(&(previous, rep)) if c - previous <= tol => rep,
-                _ => c,
-            };
-            reps.push((c, rep));
-        }
-        let snapped = |v: f64| match reps.binary_search_by(|(c, _)| c.total_cmp(&v)) {
-            Ok(i) => reps[i].1,
-            Err(_) => v,
-        };
+        let reps = runs(boxes.iter().flat_map(|b| [b.lo[k], b.hi[k]]).collect(), tol);
         for b in boxes.iter_mut() {
-            b.lo[k] = snapped(b.lo[k]);
-            b.hi[k] = snapped(b.hi[k]);
+            b.lo[k] = represented(&reps, b.lo[k]);
+            b.hi[k] = represented(&reps, b.hi[k]);
+        }
+    }
+}
+
+/// Each of `coords` (sorted, deduplicated) with its representative: the first of its run of
+/// neighbours closer than `tol`.
+fn runs(mut coords: Vec<f64>, tol: f64) -> Vec<(f64, f64)> {
+    coords.sort_by(f64::total_cmp);
+    coords.dedup();
+    let mut reps: Vec<(f64, f64)> = Vec::with_capacity(coords.len());
+    for c in coords {
+        let rep = match reps.last() {
+            Some(&(previous, rep)) if c - previous <= tol => rep,
+            _ => c,
+        };
+        reps.push((c, rep));
+    }
+    reps
+}
+
+/// `v`'s representative in `reps` (from [`runs`]), or `v` itself.
+fn represented(reps: &[(f64, f64)], v: f64) -> f64 {
+    match reps.binary_search_by(|(c, _)| c.total_cmp(&v)) {
+        Ok(i) => reps[i].1,
+        Err(_) => v,
+    }
+}
+
+/// Snap the faces of `moving` onto those of `fixed` (already snapped, left as they are): on
+/// each axis, a coordinate of a moving box within [`SNAP`] of the largest |coordinate| of a
+/// fixed face coordinate becomes that coordinate; the others are snapped among themselves as
+/// [`snap`] does. A coordinate's image depends only on its value, so moving boxes computed
+/// from the same numbers stay equal. The mold stage uses it for the boxes it derives from the
+/// part's (cores, prints, sprues, vents, the block halves), which would otherwise leave sliver
+/// cells a rounding wide where they should meet a face or each other.
+pub fn snap_onto(fixed: &[Aabb], moving: &mut [&mut Aabb]) {
+    let largest = fixed
+        .iter()
+        .chain(moving.iter().map(|b| &**b))
+        .flat_map(|b| b.lo.iter().chain(&b.hi))
+        .fold(0.0f64, |m, c| m.max(c.abs()));
+    let tol = SNAP * largest;
+    for k in 0..3 {
+        let anchors = runs(fixed.iter().flat_map(|b| [b.lo[k], b.hi[k]]).collect(), 0.0);
+        // The fixed coordinate nearest `v`, if within the tolerance.
+        let nearest = |v: f64| {
+            let i = anchors.partition_point(|&(a, _)| a < v);
+            [i.wrapping_sub(1), i]
+                .into_iter()
+                .filter_map(|j| anchors.get(j).map(|&(a, _)| a))
+                .filter(|a| (a - v).abs() <= tol)
+                .min_by(|a, b| (a - v).abs().total_cmp(&(b - v).abs()))
+        };
+        let free: Vec<f64> = moving.iter().flat_map(|b| [b.lo[k], b.hi[k]]).filter(|&v| nearest(v).is_none()).collect();
+        let reps = runs(free, tol);
+        for b in moving.iter_mut() {
+            for v in [&mut b.lo[k], &mut b.hi[k]] {
+                *v = nearest(*v).unwrap_or_else(|| represented(&reps, *v));
+            }
         }
     }
 }
@@ -331,6 +375,19 @@ mod tests {
         snap(&mut boxes);
         assert_eq!(boxes[0].hi[1], boxes[1].lo[1]);
         assert_eq!(check::check(&union(&boxes)).map(|t| t.shells), Ok(1));
+    }
+
+    #[test]
+    fn snapping_onto_fixed_faces_moves_only_the_moving_boxes() {
+        let fixed = [mm([0.0; 3], [1.0, 1.0, 1.0])];
+        // A box a rounding off the fixed box's top, and two a rounding off each other.
+        let mut a = mm([0.2, 1.0 + 1e-9, 0.2], [0.4, 2.0, 0.4]);
+        let mut b = mm([0.5, 1.5, 0.2], [0.7, 2.0, 0.4 + 1e-9]);
+        let mut c = mm([0.5, 1.5 + 1e-9, 0.4], [0.7, 2.0, 0.6]);
+        snap_onto(&fixed, &mut [&mut a, &mut b, &mut c]);
+        assert_eq!(a.lo[1], fixed[0].hi[1]);
+        assert_eq!((b.hi[2], b.lo[1]), (c.lo[2], c.lo[1]));
+        assert_eq!(fixed[0], mm([0.0; 3], [1.0, 1.0, 1.0]));
     }
 
     #[test]

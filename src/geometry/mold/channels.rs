@@ -142,6 +142,13 @@ impl Channel {
         }
     }
 
+    /// Take the faces of `column` (its [`Channel::column`], snapped).
+    pub(super) fn snap_to(&mut self, column: &Aabb) {
+        self.bottom = column.lo[1];
+        self.x = [column.lo[0], column.hi[0]];
+        self.z = [column.lo[2], column.hi[2]];
+    }
+
     /// Its box, up to `top`.
     pub fn column(&self, top: f64) -> Aabb {
         Aabb { lo: [self.x[0], self.bottom, self.z[0]], hi: [self.x[1], top, self.z[1]] }

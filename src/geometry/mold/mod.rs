@@ -312,13 +312,25 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         cells::measures(&[Part { positive: envelope.clone(), voids: voids.iter().map(|v| v.b).collect() }]).volume;
 
     // Cores of the open voids.
-    let (open_cores, errors) = open_cores(name, span, pieces, &voids, &envelope, &bounds, socket);
+    let (mut open_cores, errors) = open_cores(name, span, pieces, &voids, &envelope, &bounds, socket);
     if !errors.is_empty() {
         return Err(errors);
     }
     // Lost cores of the closed voids, with their prints.
     let all_voids: Vec<Aabb> = voids.iter().map(|v| v.b).collect();
-    let (lost, holes) = lost_cores(name, span, &voids, &all_voids, &envelope, s, socket)?;
+    let (mut lost, mut holes) = lost_cores(name, span, &voids, &all_voids, &envelope, s, socket)?;
+    // Every box the mold derives is snapped onto the part's faces (and onto each other), so
+    // that no two faces end up a rounding apart (a sliver cell, degenerate triangles).
+    let design: Vec<Aabb> = envelope.iter().chain(&all_voids).copied().collect();
+    boolean::snap_onto(
+        &design,
+        &mut open_cores
+            .iter_mut()
+            .flat_map(|c| c.boxes.iter_mut())
+            .chain(lost.iter_mut().flat_map(|(_, c)| c.iter_mut()))
+            .chain(holes.iter_mut().map(|h| &mut h.hole))
+            .collect::<Vec<_>>(),
+    );
 
     // The parting plane.
     let core_boxes: Vec<Aabb> = open_cores
@@ -340,7 +352,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
 
     // Sprue and vents.
     let tops = top_regions(&envelope, &all_voids, &core_boxes);
-    let Some((sprue_channels, vent_channels)) = channels(&tops, s) else {
+    let Some((mut sprue_channels, mut vent_channels)) = channels(&tops, s) else {
         return Err(vec![mold_error(
             at(s.spans.sprue, s, span),
             format!("`{name}` has no top surface to pour into"),
@@ -349,8 +361,17 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         )]);
     };
 
-    let sprues: Vec<Aabb> = sprue_channels.iter().map(|c| c.column(block.hi[1])).collect();
-    let vents: Vec<Aabb> = vent_channels.iter().map(|v| v.column(block.hi[1])).collect();
+    let mut sprues: Vec<Aabb> = sprue_channels.iter().map(|c| c.column(block.hi[1])).collect();
+    let mut vents: Vec<Aabb> = vent_channels.iter().map(|v| v.column(block.hi[1])).collect();
+    let fixed: Vec<Aabb> = design.iter().chain(&core_boxes).copied().collect();
+    boolean::snap_onto(
+        &fixed,
+        &mut sprues.iter_mut().chain(vents.iter_mut()).chain([&mut lower_box, &mut upper_box]).collect::<Vec<_>>(),
+    );
+    for (c, b) in sprue_channels.iter_mut().chain(vent_channels.iter_mut()).zip(sprues.iter().chain(&vents)) {
+        c.snap_to(b);
+    }
+    let (parting, block) = (lower_box.hi[1], Aabb { lo: lower_box.lo, hi: upper_box.hi });
 
     // Registration keys at the four corners of the wall band.
     let keys = keys(&bounds, parting, s);
