@@ -235,6 +235,11 @@ pub fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::
                 joints_ok = false;
                 notes.push(format!("{overlaps} prism pairs of neighbouring segments overlap"));
             }
+            let carrying = crate::geometry::connect::pieces(&prisms, solved.prisms.len(), |p| !p.foot).len();
+            if carrying > 1 {
+                joints_ok = false;
+                notes.push(format!("the material outside the feet is in {carrying} pieces: no load path along x"));
+            }
             let inertia = mp.inertia;
             let (anchors, springs) = body_anchors(seg, b.count, &offsets, &solved.anchors);
             report::BodyReport {

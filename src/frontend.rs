@@ -58,6 +58,9 @@ pub fn check(name: &str, text: &str, defines: &[String]) -> Checked {
     let analysis = semantic::analyze(&file, &overrides);
     let syntax_failed = errors.iter().any(Error::is_error);
     errors.extend(analysis.errors);
+    if let Some(model) = analysis.model.as_ref().filter(|_| !syntax_failed && !errors.iter().any(Error::is_error)) {
+        errors.extend(crate::geometry::connect::decided_at_check(model));
+    }
     errors.sort_by_key(|e| (e.span.start, e.span.end));
     errors.dedup();
     if !errors.is_empty() {

@@ -340,6 +340,72 @@ proptest! {
     }
 }
 
+/// The mesh's connected pieces of material, counted from the triangles alone: components of
+/// triangles sharing a vertex, each an outer shell (positive enclosed volume) or the surface of
+/// a cavity inside one (negative); the pieces are the outer shells.
+fn outer_shells(mesh: &geometry::Mesh) -> usize {
+    let mut root: Vec<usize> = (0..mesh.vertices.len()).collect();
+    fn find(r: &mut [usize], mut i: usize) -> usize {
+        while r[i] != i {
+            r[i] = r[r[i]];
+            i = r[i];
+        }
+        i
+    }
+    for t in &mesh.triangles {
+        for e in [(t[0], t[1]), (t[1], t[2])] {
+            let (a, b) = (find(&mut root, e.0 as usize), find(&mut root, e.1 as usize));
+            root[a.max(b)] = a.min(b);
+        }
+    }
+    let mut volume = std::collections::BTreeMap::<usize, f64>::new();
+    for t in &mesh.triangles {
+        let [a, b, c] = t.map(|v| mesh.vertices[v as usize]);
+        let cross = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+        let six_v = cross[0] * c[0] + cross[1] * c[1] + cross[2] * c[2];
+        *volume.entry(find(&mut root, t[0] as usize)).or_default() += six_v;
+    }
+    volume.values().filter(|&&v| v > 0.0).count()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    /// Random designs, some in pieces, some with feet: the connectivity check's pieces are the
+    /// mesh's outer shells, counted independently from its triangles; and a design whose
+    /// material outside the feet is in pieces is reported as a broken load path.
+    #[test]
+    fn connectivity_agrees_with_the_mesh_shells(
+        positive in prop::collection::vec((any_box(), prop::bool::weighted(0.25)), 1..6),
+        voids in prop::collection::vec(any_box(), 0..3),
+    ) {
+        let mut values: Vec<PrismValues<f64>> = positive
+            .iter()
+            .map(|(b, foot)| PrismValues { foot: *foot, ..values_of(&[*b], 1.0)[0] })
+            .collect();
+        values.extend(values_of(&voids, -1.0));
+        let pieces = geometry::connect::pieces(&values, values.len(), |_| true);
+        let (snapped, parts) = geometry::snapped(&values, &[0.0]);
+        let mesh = boolean::solid(&parts);
+        if mesh.is_empty() || pinched(&parts) {
+            return Ok(());
+        }
+        check::check(&mesh).map_err(|d| TestCaseError::fail(d.to_string()))?;
+        prop_assert_eq!(pieces.len(), outer_shells(&mesh));
+        let volume: f64 = pieces.iter().map(|p| p.volume).sum();
+        prop_assert!((volume - cells::measures(&parts).volume).abs() <= 1e-12 * volume);
+        let names: Vec<String> = (0..values.len()).map(|i| format!("p{i}")).collect();
+        let spans = vec![softbot::diagnostic::Span::default(); values.len()];
+        let subject = geometry::connect::Subject { what: "segment `s`", span: Default::default(), names: &names, spans: &spans, when: "" };
+        let carrying = geometry::connect::pieces(&values, values.len(), |p| !p.foot).len();
+        match geometry::connect::check(&subject, &snapped, values.len()) {
+            None => prop_assert!(pieces.len() == 1 && carrying <= 1),
+            Some(e) if pieces.len() > 1 => prop_assert!(e.message.contains(&format!("in {} pieces", pieces.len())), "{}", e.message),
+            Some(e) => prop_assert!(carrying > 1 && e.message.contains("load path"), "{}", e.message),
+        }
+    }
+}
+
 /// The coplanar unions that made manifold-rust 0.19.6 fail (docs/geometry.md): the mesher
 /// gets each exactly.
 #[test]

@@ -27,6 +27,7 @@ pub mod anchors;
 pub mod boolean;
 pub mod cells;
 pub mod check;
+pub mod connect;
 pub mod mass;
 pub mod mesh;
 pub mod mold;
@@ -38,6 +39,9 @@ pub use mesh::Mesh;
 use crate::diagnostic::{Error, ErrorKind, Span};
 use crate::model::{Model, PrismValues, Segment};
 use crate::physics::{self, MassProperties, ViolationKind};
+
+/// How the connectivity diagnostics of [`build`] say when they hold.
+const AT_DESIGN: &str = " at the design";
 
 /// Relative agreement required between the mesh's mass properties and the closed forms (and
 /// between the mesh and the cell decomposition).
@@ -210,6 +214,11 @@ fn segment_solid(seg: &Segment, x: &[f64], options: BuildOptions) -> Result<(Sol
     if let Some(what) = disagreement(&measured, &closed_form, &mesh) {
         return Err(overlap_errors(seg, &prisms, &measured, &closed_form, &what));
     }
+    let prism_names = connect::prism_names(seg);
+    let subject = connect::Subject { what: &what, span: seg.span, names: &prism_names, spans: &spans, when: AT_DESIGN };
+    if let Some(e) = connect::check(&subject, &prisms, prisms.len()) {
+        return Err(vec![e]);
+    }
     let layout = anchors::layout(seg, &prisms);
     if !layout.errors.is_empty() {
         return Err(layout.errors);
@@ -348,6 +357,12 @@ fn body_solid(
             "copies are placed end to end, so every prism must stay within x = ±length/2 = ±{:.4} mm",
             seg.length * 5e2
         )));
+    }
+    let copy_names: Vec<String> = names.iter().map(|n| n.to_string()).collect();
+    let what = format!("body `{name}`");
+    let subject = connect::Subject { what: &what, span, names: &copy_names, spans: &spans, when: AT_DESIGN };
+    if let Some(e) = connect::check(&subject, &prisms, values.len()) {
+        return Err(e.related(seg.span, format!("{count} copies of this segment")));
     }
     let names: Vec<String> = (1..=count).map(|i| format!("{}_{i}", seg.name)).collect();
     let copy_of =
