@@ -3,7 +3,7 @@
 
 use crate::diagnostic::{Error, ErrorKind, Span};
 use crate::emit::report::{self, Report};
-use crate::model::{Dim, Model, Quantity, Target, Tolerance, DEFAULT_TOLERANCE};
+use crate::model::{Body, Dim, Model, Quantity, Segment, Target, Tolerance, DEFAULT_TOLERANCE};
 use crate::semantic;
 use crate::solve::{self, Options, Solution, SolveError};
 
@@ -121,22 +121,35 @@ pub struct Compiled {
 
 impl Compiled {
     /// Every segment solved, feasible and within its targets' tolerances, and every body's
-    /// segments meet face to face.
+    /// segments meet face to face and its body targets are met.
     pub fn all_met(&self) -> bool {
-        self.report.segments.iter().all(|s| s.met) && self.report.body.iter().all(|b| b.joints_ok)
+        self.report.segments.iter().all(|s| s.met)
+            && self.report.body.iter().all(|b| b.joints_ok && b.targets_met != Some(false))
     }
 }
 
 /// Solve every segment of `model` and build the report. `progress(segment, done, total)`.
+/// The segments of a body with body targets are solved jointly, once, with the body.
 pub fn compile(
     model: &Model,
     spec_name: &str,
     options: &CompileOptions,
     progress: &mut dyn FnMut(&str, usize, usize),
 ) -> Compiled {
+    let n = model.segments.len();
+    let mut solved: Vec<Option<(report::SegmentReport, Option<f64>)>> = vec![None; n];
+    let mut joint_notes = vec![Vec::new(); model.bodies.len()];
+    for (b, body) in model.bodies.iter().enumerate().filter(|(_, b)| !b.targets.is_empty()) {
+        joint_notes[b] = solve_jointly(model, body, options, progress, &mut solved);
+    }
     let mut segments = Vec::new();
     let mut seconds = Vec::new();
-    for seg in &model.segments {
+    for (seg, done) in model.segments.iter().zip(solved) {
+        if let Some((report, s)) = done {
+            segments.push(report);
+            seconds.push(s);
+            continue;
+        }
         let targets = targets_for(seg, &options.targets);
         let result = if targets.is_empty() {
             Err(SolveError::NothingFree)
@@ -155,24 +168,80 @@ pub fn compile(
         seconds.push(solution.as_ref().map(|s| s.seconds));
         segments.push(report::segment(seg, &targets, &x, solution.as_ref(), options.timings));
     }
-    let body = bodies(model, &segments);
+    let mut body = bodies(model, &segments);
+    for (b, notes) in body.iter_mut().zip(joint_notes) {
+        // What limits the body's targets matters only when they are not met.
+        b.notes.extend(
+            notes.into_iter().filter(|n| b.targets_met == Some(false) || !n.starts_with("body targets limited")),
+        );
+    }
     Compiled { report: Report { spec: spec_name.to_string(), segments, body, molds: Vec::new() }, seconds }
 }
 
-/// The prisms of a body at the solved designs: `count` copies of its segment's prisms, copy
-/// i shifted by (i − (count − 1)/2) · length along x.
+/// Solve the distinct segments of `body` jointly with its body targets; fill their reports
+/// into `solved`. Returns notes on the joint solve for the body's report.
+fn solve_jointly(
+    model: &Model,
+    body: &Body,
+    options: &CompileOptions,
+    progress: &mut dyn FnMut(&str, usize, usize),
+    solved: &mut [Option<(report::SegmentReport, Option<f64>)>],
+) -> Vec<String> {
+    let distinct = body.distinct_segments();
+    let segs: Vec<&Segment> = distinct.iter().map(|&i| &model.segments[i]).collect();
+    let targets: Vec<Vec<Target>> = segs.iter().map(|s| targets_for(s, &options.targets)).collect();
+    let copies: Vec<(usize, f64)> = body
+        .copy_segments()
+        .iter()
+        .zip(body.offsets(&model.segments))
+        .map(|(s, dx)| (distinct.iter().position(|d| d == s).expect("a distinct segment"), dx))
+        .collect();
+    let result = solve::solve_body(&body.name, &segs, &targets, &copies, &body.targets, &options.solve, &mut |d, t| {
+        progress(&body.name, d, t)
+    });
+    let mut notes = Vec::new();
+    for (k, (&i, seg)) in distinct.iter().zip(&segs).enumerate() {
+        let t = &targets[k];
+        solved[i] = Some(match &result {
+            Ok((solution, xs, _)) => {
+                let own = Solution { x: xs[k].clone(), ..solution.clone() };
+                (report::segment(seg, t, &xs[k], Some(&own), options.timings), Some(solution.seconds))
+            }
+            Err(SolveError::NothingFree) => (report::segment(seg, t, &seg.start(), None, options.timings), None),
+            Err(SolveError::Lower(_)) => match solve::Problem::new(seg, t.clone()) {
+                Err(own) => (report::segment_unsolvable(seg, t, &own), None),
+                Ok(_) => {
+                    let mut r = report::segment(seg, t, &seg.start(), None, options.timings);
+                    r.met = false;
+                    (r, None)
+                }
+            },
+        });
+    }
+    match &result {
+        Ok((_, _, limits)) if !limits.is_empty() => {
+            notes.push(format!("body targets limited most by {}", limits.join(", ")))
+        }
+        Err(SolveError::Lower(solve::LowerError::TooManyVariables(n))) => notes.push(format!(
+            "the body's segments have {n} free variables together; the joint solve handles at most {}",
+            solve::MAX_VARIABLES
+        )),
+        _ => {}
+    }
+    notes
+}
+
+/// Every copy of `body` laid out: its segment's index, its centre's x and its prisms at the
+/// solved design, in the body frame.
 pub fn body_prisms(
     model: &Model,
-    body: &crate::model::Body,
+    body: &Body,
     segment_reports: &[report::SegmentReport],
 ) -> (Vec<f64>, Vec<crate::model::PrismValues>) {
-    let seg = &model.segments[body.segment];
-    let solved = &segment_reports[body.segment];
-    let n = body.count as usize;
-    let offsets: Vec<f64> = (0..n).map(|i| (i as f64 - (n as f64 - 1.0) / 2.0) * seg.length).collect();
+    let offsets = body.offsets(&model.segments);
     let mut prisms = Vec::new();
-    for &dx in &offsets {
-        for p in &solved.prisms {
+    for (&s, &dx) in body.copy_segments().iter().zip(&offsets) {
+        for p in &segment_reports[s].prisms {
             prisms.push(crate::model::PrismValues {
                 sign: f64::from(p.sign),
                 foot: p.foot,
@@ -195,8 +264,8 @@ pub fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::
         .bodies
         .iter()
         .map(|b| {
+            let order = b.copy_segments();
             let seg = &model.segments[b.segment];
-            let solved = &segments[b.segment];
             let (offsets, prisms) = body_prisms(model, b, segments);
             let mp = physics::mass_properties(&prisms, seg.material.density);
             let k = physics::axial_stiffness_model(
@@ -206,50 +275,118 @@ pub fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::
                 seg.stiffness_model,
             )
             .ok();
-            let k_seg = solved.quantities.as_ref().and_then(|q| q.k_axial);
+            let k_of = |s: usize| segments[s].quantities.as_ref().and_then(|q| q.k_axial);
+            let k_series = if b.copies.is_empty() {
+                k_of(b.segment).map(|k| k / f64::from(b.count))
+            } else {
+                order.iter().map(|&s| k_of(s)).collect::<Option<Vec<f64>>>().map(|ks| physics::body::series_stiffness(&ks))
+            };
             let mut notes = Vec::new();
-            // The segment must span exactly [-length/2, length/2] along x to meet its neighbours.
-            let body_prisms: Vec<&report::PrismReport> =
-                solved.prisms.iter().filter(|p| p.sign > 0 && !p.foot).collect();
-            let lo = body_prisms.iter().map(|p| p.xc - p.l / 2.0).fold(f64::INFINITY, f64::min);
-            let hi = body_prisms.iter().map(|p| p.xc + p.l / 2.0).fold(f64::NEG_INFINITY, f64::max);
-            let half = seg.length / 2.0;
-            let tol = 1e-9 * seg.length;
-            let mut joints_ok = (lo + half).abs() <= tol && (hi - half).abs() <= tol;
-            if !joints_ok {
-                notes.push(format!(
-                    "segment `{}` spans x = {:.6} .. {:.6} mm but its length is {:.6} mm: copies {} their neighbours",
-                    seg.name,
-                    lo * 1e3,
-                    hi * 1e3,
-                    seg.length * 1e3,
-                    if hi - lo < seg.length { "leave a gap to" } else { "overlap" }
-                ));
+            let mut joints_ok = true;
+            // Each segment must span exactly [-length/2, length/2] along x to meet its neighbours.
+            for s in b.distinct_segments() {
+                let seg = &model.segments[s];
+                let body_prisms: Vec<&report::PrismReport> =
+                    segments[s].prisms.iter().filter(|p| p.sign > 0 && !p.foot).collect();
+                let lo = body_prisms.iter().map(|p| p.xc - p.l / 2.0).fold(f64::INFINITY, f64::min);
+                let hi = body_prisms.iter().map(|p| p.xc + p.l / 2.0).fold(f64::NEG_INFINITY, f64::max);
+                let half = seg.length / 2.0;
+                let tol = 1e-9 * seg.length;
+                if !((lo + half).abs() <= tol && (hi - half).abs() <= tol) {
+                    joints_ok = false;
+                    notes.push(format!(
+                        "segment `{}` spans x = {:.6} .. {:.6} mm but its length is {:.6} mm: copies {} their neighbours",
+                        seg.name,
+                        lo * 1e3,
+                        hi * 1e3,
+                        seg.length * 1e3,
+                        if hi - lo < seg.length { "leave a gap to" } else { "overlap" }
+                    ));
+                }
             }
+            // Neighbours' facing end sections share area.
+            let values = |s: usize| -> Vec<crate::model::PrismValues> {
+                segments[s]
+                    .prisms
+                    .iter()
+                    .map(|p| crate::model::PrismValues {
+                        sign: f64::from(p.sign),
+                        foot: p.foot,
+                        h: p.h,
+                        w: p.w,
+                        l: p.l,
+                        xc: p.xc,
+                        yc: p.yc,
+                        zc: p.zc,
+                    })
+                    .collect()
+            };
+            for (i, pair) in order.windows(2).enumerate() {
+                let (a, c) = (&model.segments[pair[0]], &model.segments[pair[1]]);
+                if joints_ok && crate::geometry::joints::shared_end_area(a, &values(pair[0]), c, &values(pair[1])) <= 0.0 {
+                    joints_ok = false;
+                    notes.push(format!(
+                        "copies {} (`{}`) and {} (`{}`) do not meet face to face: their facing end sections share no area",
+                        i + 1,
+                        a.name,
+                        i + 2,
+                        c.name
+                    ));
+                }
+            }
+            let copy_of_prism: Vec<usize> =
+                order.iter().enumerate().flat_map(|(i, &s)| std::iter::repeat(i).take(segments[s].prisms.len())).collect();
             let overlaps = physics::check_assumptions(&prisms, &vec![None; prisms.len()])
                 .into_iter()
                 .filter(|v| v.kind == physics::ViolationKind::Overlap)
-                .filter(|v| (v.a / solved.prisms.len()) != (v.b / solved.prisms.len()))
+                .filter(|v| copy_of_prism[v.a] != copy_of_prism[v.b])
                 .count();
             if overlaps > 0 {
                 joints_ok = false;
                 notes.push(format!("{overlaps} prism pairs of neighbouring segments overlap"));
             }
             let inertia = mp.inertia;
-            let (anchors, springs) = body_anchors(seg, b.count, &offsets, &solved.anchors);
+            let (anchors, springs) = body_anchors(model, &order, &offsets, segments);
+            let undefined = physics::SliceError { x0: 0.0, x1: 0.0, area: 0.0 };
+            let quantities = physics::Quantities {
+                mass: mp.mass,
+                com: mp.com,
+                inertia,
+                k_axial: k_series.ok_or(undefined),
+                k_bend_y: Err(undefined),
+                k_bend_z: Err(undefined),
+            };
+            let (targets, targets_met) = if b.targets.is_empty() {
+                (None, None)
+            } else {
+                let (t, met, note) = report::body_targets(&b.targets, &quantities);
+                notes.extend(note);
+                (Some(t), Some(met))
+            };
             report::BodyReport {
                 name: b.name.clone(),
                 segment: seg.name.clone(),
                 count: b.count,
-                length: seg.length * f64::from(b.count),
-                segment_offsets: offsets,
+                length: if b.copies.is_empty() { seg.length * f64::from(b.count) } else { b.length(&model.segments) },
+                segment_offsets: offsets.clone(),
+                copies: if b.copies.is_empty() {
+                    Vec::new()
+                } else {
+                    order
+                        .iter()
+                        .zip(&offsets)
+                        .map(|(&s, &x)| report::CopyReport { segment: model.segments[s].name.clone(), offset: x })
+                        .collect()
+                },
                 mass: mp.mass,
                 com: mp.com,
                 inertia_tensor: inertia,
                 principal_inertia: physics::principal_moments(&inertia),
                 k_axial: k,
-                k_axial_series_of_segments: k_seg.map(|k| k / f64::from(b.count)),
+                k_axial_series_of_segments: k_series,
                 joints_ok,
+                targets,
+                targets_met,
                 notes,
                 anchors,
                 springs,
@@ -259,24 +396,25 @@ pub fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::
 }
 
 /// Every copy's anchors in the body frame, and a spring from each anchor of copy i to the
-/// same-named anchor of copy i + 1 (rest length: their distance).
+/// same-named anchor of copy i + 1 where both have it (rest length: their distance).
 fn body_anchors(
-    seg: &crate::model::Segment,
-    count: u32,
+    model: &Model,
+    order: &[usize],
     offsets: &[f64],
-    anchors: &[report::AnchorReport],
+    segments: &[report::SegmentReport],
 ) -> (Vec<report::BodyAnchorReport>, Vec<report::SpringReport>) {
-    let name = |i: usize, a: &report::AnchorReport| format!("{}_{}/{}", seg.name, i + 1, a.name);
+    let name = |i: usize, a: &report::AnchorReport| format!("{}_{}/{}", model.segments[order[i]].name, i + 1, a.name);
     let at = |i: usize, a: &report::AnchorReport| [a.position[0] + offsets[i], a.position[1], a.position[2]];
     let mut out = Vec::new();
     let mut springs = Vec::new();
-    for (i, _) in offsets.iter().enumerate() {
-        for a in anchors {
+    for (i, &s) in order.iter().enumerate() {
+        for a in &segments[s].anchors {
             out.push(report::BodyAnchorReport { name: name(i, a), position: at(i, a) });
-            if i + 1 < count as usize {
-                let (p, q) = (at(i, a), at(i + 1, a));
+            let Some(&next) = order.get(i + 1) else { continue };
+            if let Some(b) = segments[next].anchors.iter().find(|b| b.name == a.name) {
+                let (p, q) = (at(i, a), at(i + 1, b));
                 let rest_length = (0..3).map(|k| (q[k] - p[k]).powi(2)).sum::<f64>().sqrt();
-                springs.push(report::SpringReport { from: name(i, a), to: name(i + 1, a), rest_length });
+                springs.push(report::SpringReport { from: name(i, a), to: name(i + 1, b), rest_length });
             }
         }
     }

@@ -24,7 +24,18 @@ fn header(out: &mut String, name: &str, what: &str, spec: &str) {
 }
 
 fn variables(out: &mut String, seg: &Segment, x: &[f64]) -> Vec<String> {
-    let names = identifiers(seg.variables.iter().map(|v| v.name.as_str()));
+    let names = design(out, seg, x, "");
+    box_function(out);
+    names
+}
+
+/// The solved design of `seg` as Python variables, each identifier prefixed (the segments of
+/// a mixed body share one file).
+fn design(out: &mut String, seg: &Segment, x: &[f64], prefix: &str) -> Vec<String> {
+    let names: Vec<String> = identifiers(seg.variables.iter().map(|v| v.name.as_str()))
+        .into_iter()
+        .map(|n| format!("{prefix}{n}"))
+        .collect();
     let _ = writeln!(out, "# The solved design of segment {} (free variables, with the spec's bounds).", seg.name);
     for ((v, id), value) in seg.variables.iter().zip(&names).zip(x) {
         let s = script::scale(v.dim);
@@ -39,11 +50,14 @@ fn variables(out: &mut String, seg: &Segment, x: &[f64]) -> Vec<String> {
             number(v.max * s)
         );
     }
+    names
+}
+
+fn box_function(out: &mut String) {
     out.push_str("\n\n");
     out.push_str("def box(l, h, w, xc, yc, zc):\n");
     out.push_str("    \"\"\"A prism: l along x, h along y, w along z, centred on (xc, yc, zc).\"\"\"\n");
     out.push_str("    return cq.Workplane(\"XY\").box(l, h, w).translate((xc, yc, zc))\n\n\n");
-    names
 }
 
 fn function(out: &mut String, seg: &Segment, x: &[f64], names: &[String], anchors: &Anchors) {
@@ -122,6 +136,44 @@ pub fn body(body: &Body, seg: &Segment, x: &[f64], anchors: &Anchors, spec: &str
     out.push_str("    body = None\n");
     out.push_str("    for i in range(count):\n");
     out.push_str("        copy = piece.translate(((i - (count - 1) / 2) * length, 0, 0))\n");
+    out.push_str("        body = copy if body is None else body.union(copy)\n");
+    out.push_str("    return body\n\n\n");
+    main(&mut out, &body.name);
+    out
+}
+
+/// The CadQuery script of a mixed body: a function per distinct segment (its variables
+/// prefixed with its name), and the body placing each copy at its centre.
+pub fn mixed_body(
+    body: &Body,
+    parts: &[(&Segment, &[f64], Anchors)],
+    offsets: &[f64],
+    order: &[&str],
+    spec: &str,
+) -> String {
+    let mut out = String::new();
+    header(&mut out, &body.name, &format!("Body {} ({})", body.name, order.join(", ")), spec);
+    let names: Vec<Vec<String>> = parts
+        .iter()
+        .map(|(seg, x, _)| {
+            let names = design(&mut out, seg, x, &format!("{}_", seg.name));
+            out.push('\n');
+            names
+        })
+        .collect();
+    box_function(&mut out);
+    for ((seg, x, anchors), names) in parts.iter().zip(&names) {
+        function(&mut out, seg, x, names, anchors);
+    }
+    let _ = writeln!(out, "def {}():", body.name);
+    let _ = writeln!(out, "    \"\"\"Body {}: each copy at its centre along x (mm), end to end.\"\"\"", body.name);
+    out.push_str("    body = None\n");
+    out.push_str("    for piece, x in [\n");
+    for (name, dx) in order.iter().zip(offsets) {
+        let _ = writeln!(out, "        ({name}, {}),", number(dx * 1e3));
+    }
+    out.push_str("    ]:\n");
+    out.push_str("        copy = piece().translate((x, 0, 0))\n");
     out.push_str("        body = copy if body is None else body.union(copy)\n");
     out.push_str("    return body\n\n\n");
     main(&mut out, &body.name);

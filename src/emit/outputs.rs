@@ -147,6 +147,31 @@ pub fn render(
             continue;
         };
         let s = stem(&body.name);
+        if !body.copies.is_empty() {
+            let order: Vec<&str> = body.copies.iter().map(|&c| model.segments[c].name.as_str()).collect();
+            let parts: Vec<(&crate::model::Segment, &[f64], Anchors)> = body
+                .distinct_segments()
+                .into_iter()
+                .map(|i| {
+                    let anchors = geometry.segments.get(i).map(Anchors::of).unwrap_or_default();
+                    (&model.segments[i], designs[i].as_slice(), anchors)
+                })
+                .collect();
+            let offsets = body.offsets(&model.segments);
+            if wants(Format::Stl) {
+                push(&s, "stl", stl_bytes(&solid.mesh, &s, options.stl_ascii));
+            }
+            if wants(Format::Glb) {
+                push(&s, "glb", glb::glb(solid, options.debug_voids));
+            }
+            if wants(Format::Scad) {
+                push(&s, "scad", scad::mixed_body(body, &parts, &offsets, &order, spec).into_bytes());
+            }
+            if wants(Format::Py) {
+                push(&s, "py", cadquery::mixed_body(body, &parts, &offsets, &order, spec).into_bytes());
+            }
+            continue;
+        }
         let anchors = geometry.segments.get(body.segment).map(Anchors::of).unwrap_or_default();
         if wants(Format::Stl) {
             push(&s, "stl", stl_bytes(&solid.mesh, &s, options.stl_ascii));
@@ -182,9 +207,18 @@ pub fn molds(
         }
     }
     for body in model.bodies.iter().filter(|b| wanted(&b.name)) {
-        let (Some(seg), Some(x)) = (model.segments.get(body.segment), designs.get(body.segment)) else { continue };
-        match geometry::mold::mold(&body.name, body.span, seg, x, body.count, &body.mold) {
-            Ok(m) => out.push((m, seg.material.density, holes(seg) * body.count as usize)),
+        let order = body.copy_segments();
+        if order.iter().any(|&s| s >= model.segments.len() || s >= designs.len()) {
+            continue;
+        }
+        let copies: Vec<(&crate::model::Segment, &[f64], f64)> = order
+            .iter()
+            .zip(body.offsets(&model.segments))
+            .map(|(&s, dx)| (&model.segments[s], designs[s].as_slice(), dx))
+            .collect();
+        let density = model.segments[body.segment].material.density;
+        match geometry::mold::mold_copies(&body.name, body.span, &copies, &body.mold) {
+            Ok(m) => out.push((m, density, order.iter().map(|&s| holes(&model.segments[s])).sum())),
             Err(mut e) => errors.append(&mut e),
         }
     }

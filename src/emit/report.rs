@@ -40,8 +40,19 @@ pub struct BodyReport {
     pub k_axial: Option<f64>,
     /// N/m, 1 / Σ 1/k_i over the segments (the paper's Eq. 1–2)
     pub k_axial_series_of_segments: Option<f64>,
+    /// A mixed body's copies in order along x: each one's segment and centre (absent for a
+    /// body of one segment).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub copies: Vec<CopyReport>,
     /// The segments meet face to face: no gap, no overlap.
     pub joints_ok: bool,
+    /// Body-level targets against the body's quantities (k_axial: the copies' in series);
+    /// absent when the body has none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub targets: Option<Targets>,
+    /// Every body target within its tolerance (absent when the body has none).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub targets_met: Option<bool>,
     pub notes: Vec<String>,
     /// Every copy's SMA anchors in the body frame (absent when the segment has none).
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -49,6 +60,14 @@ pub struct BodyReport {
     /// A spring from each anchor of copy i to the same-named anchor of copy i + 1.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub springs: Vec<SpringReport>,
+}
+
+/// One copy of a mixed body.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CopyReport {
+    pub segment: String,
+    /// m: x of the copy's centre in the body frame
+    pub offset: f64,
 }
 
 /// An anchor of one copy of a body's segment.
@@ -257,6 +276,65 @@ fn kind_name(k: &ConstraintKind) -> &'static str {
     }
 }
 
+/// Target against achieved for `targets` at quantities `q`, in the order of
+/// [`crate::model::Quantity::ALL`]; the mean relative error; whether every target is met.
+fn target_reports(
+    targets: &[Target],
+    q: &physics::Quantities<f64>,
+) -> (Vec<(String, TargetReport)>, Option<f64>, bool) {
+    let mut entries = Vec::new();
+    let mut sum = 0.0;
+    let mut count = 0usize;
+    let mut all_met = true;
+    let mut ordered: Vec<&Target> = targets.iter().collect();
+    ordered.sort_by_key(|t| t.quantity);
+    for t in ordered {
+        let c = solve::check_target(t, q);
+        if let Some(e) = c.rel_error {
+            sum += e;
+            count += 1;
+        }
+        all_met &= c.met;
+        let (tolerance_kind, tolerance) = match t.tolerance {
+            Tolerance::Relative(r) => ("relative", r),
+            Tolerance::Absolute(a) => ("absolute", a),
+        };
+        entries.push((
+            t.quantity.name().to_string(),
+            TargetReport {
+                target: t.value,
+                achieved: c.achieved,
+                rel_error: c.rel_error,
+                tolerance_kind,
+                tolerance,
+                weight: t.weight,
+                met: c.met,
+            },
+        ));
+    }
+    (entries, (count > 0).then(|| sum / count as f64), all_met)
+}
+
+/// A body's targets against its quantities (k_axial: its copies' in series), whether all are
+/// met, and a note naming those that are not.
+pub fn body_targets(targets: &[Target], q: &physics::Quantities<f64>) -> (Targets, bool, Option<String>) {
+    let (entries, _, met) = target_reports(targets, q);
+    let note = (!met).then(|| format!("body targets not met: {}", off_targets(&entries).join(", ")));
+    (Targets(entries), met, note)
+}
+
+/// The unmet targets of `entries`, each with its signed error: `k_axial +3.20 %`.
+fn off_targets(entries: &[(String, TargetReport)]) -> Vec<String> {
+    entries
+        .iter()
+        .filter(|(_, t)| !t.met)
+        .map(|(n, t)| match (t.achieved, t.rel_error) {
+            (Some(a), Some(e)) => format!("{n} {:+.2} %", 100.0 * e * (a - t.target).signum()),
+            _ => format!("{n} undefined"),
+        })
+        .collect()
+}
+
 /// The report of a segment whose constraints could not even be lowered.
 pub fn segment_unsolvable(seg: &Segment, targets: &[Target], e: &LowerError) -> SegmentReport {
     let mut r = segment(seg, targets, &seg.start(), None, false);
@@ -286,37 +364,7 @@ pub fn segment(
     let prism_values = seg.prism_values(x);
     let mut notes = Vec::new();
 
-    let mut entries = Vec::new();
-    let mut sum = 0.0;
-    let mut count = 0usize;
-    let mut all_met = true;
-    let mut ordered: Vec<&Target> = targets.iter().collect();
-    ordered.sort_by_key(|t| t.quantity);
-    for t in ordered {
-        let c = solve::check_target(t, &q);
-        if let Some(e) = c.rel_error {
-            sum += e;
-            count += 1;
-        }
-        all_met &= c.met;
-        let (tolerance_kind, tolerance) = match t.tolerance {
-            Tolerance::Relative(r) => ("relative", r),
-            Tolerance::Absolute(a) => ("absolute", a),
-        };
-        entries.push((
-            t.quantity.name().to_string(),
-            TargetReport {
-                target: t.value,
-                achieved: c.achieved,
-                rel_error: c.rel_error,
-                tolerance_kind,
-                tolerance,
-                weight: t.weight,
-                met: c.met,
-            },
-        ));
-    }
-    let mean_rel_error = (count > 0).then(|| sum / count as f64);
+    let (entries, mean_rel_error, all_met) = target_reports(targets, &q);
 
     let quantities = q.mass.is_finite().then(|| QuantitiesReport {
         mass: q.mass,
@@ -480,14 +528,7 @@ pub fn segment(
     let (anchors, hole_effect, anchor_notes) = anchor_reports(seg, &prism_values);
     notes.extend(anchor_notes);
     if solution.is_some() && feasible && !all_met {
-        let off: Vec<String> = entries
-            .iter()
-            .filter(|(_, t)| !t.met)
-            .map(|(n, t)| match (t.achieved, t.rel_error) {
-                (Some(a), Some(e)) => format!("{n} {:+.2} %", 100.0 * e * (a - t.target).signum()),
-                _ => format!("{n} undefined"),
-            })
-            .collect();
+        let off = off_targets(&entries);
         let mut limits: Vec<(String, f64)> = constraints
             .iter()
             .filter_map(|c| c.multiplier.filter(|l| *l > 1e-12).map(|l| (format!("constraint `{}`", c.name), l)))

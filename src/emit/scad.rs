@@ -21,7 +21,15 @@ fn header(out: &mut String, what: &str, spec: &str) {
 
 /// The Customizer section of a segment's free variables, and their identifiers.
 fn variables(out: &mut String, seg: &Segment, x: &[f64]) -> Vec<String> {
-    let names = identifiers(seg.variables.iter().map(|v| v.name.as_str()));
+    variables_prefixed(out, seg, x, "")
+}
+
+/// [`variables`] with each identifier prefixed (the segments of a mixed body share one file).
+fn variables_prefixed(out: &mut String, seg: &Segment, x: &[f64], prefix: &str) -> Vec<String> {
+    let names: Vec<String> = identifiers(seg.variables.iter().map(|v| v.name.as_str()))
+        .into_iter()
+        .map(|n| format!("{prefix}{n}"))
+        .collect();
     let _ = writeln!(out, "/* [{}] */", seg.name);
     for ((v, id), value) in seg.variables.iter().zip(&names).zip(x) {
         let s = script::scale(v.dim);
@@ -100,6 +108,32 @@ pub fn body(body: &Body, seg: &Segment, x: &[f64], anchors: &Anchors, spec: &str
         "    for (i = [0 : {count} - 1]) translate([(i - ({count} - 1) / 2) * {length}, 0, 0]) {}();",
         seg.name
     );
+    out.push_str("}\n\n");
+    let _ = writeln!(out, "{}();", body.name);
+    out
+}
+
+/// The .scad of a mixed body: a module per distinct segment (its variables prefixed with its
+/// name), and the body placing each copy at its centre.
+pub fn mixed_body(
+    body: &Body,
+    parts: &[(&Segment, &[f64], Anchors)],
+    offsets: &[f64],
+    order: &[&str],
+    spec: &str,
+) -> String {
+    let mut out = String::new();
+    header(&mut out, &format!("body {} ({})", body.name, order.join(", ")), spec);
+    let names: Vec<Vec<String>> =
+        parts.iter().map(|(seg, x, _)| variables_prefixed(&mut out, seg, x, &format!("{}_", seg.name))).collect();
+    for ((seg, x, anchors), names) in parts.iter().zip(&names) {
+        module(&mut out, seg, x, names, anchors);
+    }
+    let _ = writeln!(out, "// Body {}: each copy at its centre along x (mm), end to end.", body.name);
+    let _ = writeln!(out, "module {}() {{", body.name);
+    for (name, dx) in order.iter().zip(offsets) {
+        let _ = writeln!(out, "    translate([{}, 0, 0]) {name}();", number(dx * 1e3));
+    }
     out.push_str("}\n\n");
     let _ = writeln!(out, "{}();", body.name);
     out

@@ -129,31 +129,53 @@ pub fn summary(model: &Model, spec_name: &str) -> String {
         }
         let _ = writeln!(s, "  targets ({}):", seg.targets.len());
         for t in &seg.targets {
-            let tol = match t.tolerance {
-                Tolerance::Relative(r) => format!("±{}%", si(r * 100.0, Dim::NONE)),
-                Tolerance::Absolute(a) => format!("±{}", si(a, t.quantity.dim())),
-            };
-            let _ = writeln!(
-                s,
-                "    {:<8} = {}  (weight {}, tolerance {tol})",
-                t.quantity.name(),
-                si(t.value, t.quantity.dim()),
-                si(t.weight, Dim::NONE)
-            );
+            let _ = writeln!(s, "    {}", target_line(t));
         }
     }
     for b in &model.bodies {
         let seg = &model.segments[b.segment];
-        let _ = writeln!(
-            s,
-            "\nbody {}: {} × segment {}, {} long",
-            b.name,
-            b.count,
-            seg.name,
-            si(seg.length * f64::from(b.count), Dim::LENGTH)
-        );
+        if b.copies.is_empty() {
+            let _ = writeln!(
+                s,
+                "\nbody {}: {} × segment {}, {} long",
+                b.name,
+                b.count,
+                seg.name,
+                si(seg.length * f64::from(b.count), Dim::LENGTH)
+            );
+        } else {
+            let names: Vec<&str> = b.copies.iter().map(|&c| model.segments[c].name.as_str()).collect();
+            let _ = writeln!(
+                s,
+                "\nbody {}: {} copies ({}), {} long",
+                b.name,
+                b.count,
+                names.join(", "),
+                si(b.length(&model.segments), Dim::LENGTH)
+            );
+        }
+        if !b.targets.is_empty() {
+            let _ = writeln!(s, "  body targets ({}, solved jointly with its segments):", b.targets.len());
+        }
+        for t in &b.targets {
+            let _ = writeln!(s, "    {}", target_line(t));
+        }
     }
     s
+}
+
+/// `mass     = 20.6 g  (weight 1, tolerance ±0.1%)`
+fn target_line(t: &crate::model::Target) -> String {
+    let tol = match t.tolerance {
+        Tolerance::Relative(r) => format!("±{}%", si(r * 100.0, Dim::NONE)),
+        Tolerance::Absolute(a) => format!("±{}", si(a, t.quantity.dim())),
+    };
+    format!(
+        "{:<8} = {}  (weight {}, tolerance {tol})",
+        t.quantity.name(),
+        si(t.value, t.quantity.dim()),
+        si(t.weight, Dim::NONE)
+    )
 }
 
 fn mm(v: f64) -> String {

@@ -3,7 +3,7 @@
 
 use std::fmt::Write;
 
-use super::report::{Report, SegmentReport};
+use super::report::{CopyReport, Report, SegmentReport, Targets};
 use crate::model::{Dim, Quantity};
 
 /// A value in the unit a designer reads for its quantity.
@@ -45,8 +45,41 @@ fn mass_line(mass: f64, com: &[f64; 3], principal: &[f64; 3]) -> String {
     )
 }
 
+/// A mixed body's copies, runs of one segment counted: `head, 4 × middle, tail`.
+fn copy_runs(copies: &[CopyReport]) -> String {
+    let mut runs: Vec<(usize, &str)> = Vec::new();
+    for c in copies {
+        match runs.last_mut() {
+            Some((n, s)) if *s == c.segment => *n += 1,
+            _ => runs.push((1, &c.segment)),
+        }
+    }
+    let runs: Vec<String> =
+        runs.iter().map(|(n, s)| if *n == 1 { s.to_string() } else { format!("{n} × {s}") }).collect();
+    runs.join(", ")
+}
+
 fn pct(e: f64) -> String {
     format!("{:.4} %", 100.0 * e)
+}
+
+/// Target, achieved, error and met, one row per target.
+fn targets(out: &mut String, targets: &Targets) {
+    let _ = writeln!(out, "  {:<10} {:>18} {:>18} {:>12}  met", "quantity", "target", "achieved", "error");
+    for (name, t) in &targets.0 {
+        let q = Quantity::from_name(name).expect("report names are quantity names");
+        let achieved = t.achieved.map_or("undefined".to_string(), |a| show(q, a));
+        let err = t.rel_error.map_or("-".to_string(), pct);
+        let _ = writeln!(
+            out,
+            "  {:<10} {:>18} {:>18} {:>12}  {}",
+            name,
+            show(q, t.target),
+            achieved,
+            err,
+            if t.met { "yes" } else { "NO" }
+        );
+    }
 }
 
 fn segment(out: &mut String, s: &SegmentReport, seconds: Option<f64>) {
@@ -68,21 +101,7 @@ fn segment(out: &mut String, s: &SegmentReport, seconds: Option<f64>) {
     } else {
         let _ = writeln!(out, "  evaluated at the spec's start point (not solved)");
     }
-    let _ = writeln!(out, "  {:<10} {:>18} {:>18} {:>12}  met", "quantity", "target", "achieved", "error");
-    for (name, t) in &s.targets.0 {
-        let q = Quantity::from_name(name).expect("report names are quantity names");
-        let achieved = t.achieved.map_or("undefined".to_string(), |a| show(q, a));
-        let err = t.rel_error.map_or("-".to_string(), pct);
-        let _ = writeln!(
-            out,
-            "  {:<10} {:>18} {:>18} {:>12}  {}",
-            name,
-            show(q, t.target),
-            achieved,
-            err,
-            if t.met { "yes" } else { "NO" }
-        );
-    }
+    targets(out, &s.targets);
     if let Some(m) = s.mean_rel_error {
         let _ = writeln!(out, "  mean relative error (the paper's metric): {}", pct(m));
     }
@@ -196,16 +215,32 @@ pub fn table(report: &Report, seconds: &[Option<f64>]) -> String {
         segment(&mut out, s, seconds.get(i).copied().flatten());
     }
     for b in &report.body {
-        let _ = writeln!(out, "\nbody {} — {} × segment {}, {:.3} mm long", b.name, b.count, b.segment, b.length * 1e3);
-        let _ = writeln!(out, "  {}", mass_line(b.mass, &b.com, &b.principal_inertia));
         let k = |v: Option<f64>| v.map_or("undefined".to_string(), |v| format!("{v:.3} N/m"));
-        let _ = writeln!(
-            out,
-            "  k_axial {} (springs in series over the body; k_segment / {} = {})",
-            k(b.k_axial),
-            b.count,
-            k(b.k_axial_series_of_segments)
-        );
+        if b.copies.is_empty() {
+            let _ =
+                writeln!(out, "\nbody {} — {} × segment {}, {:.3} mm long", b.name, b.count, b.segment, b.length * 1e3);
+            let _ = writeln!(out, "  {}", mass_line(b.mass, &b.com, &b.principal_inertia));
+            let _ = writeln!(
+                out,
+                "  k_axial {} (springs in series over the body; k_segment / {} = {})",
+                k(b.k_axial),
+                b.count,
+                k(b.k_axial_series_of_segments)
+            );
+        } else {
+            let _ = writeln!(out, "\nbody {} — {}, {:.3} mm long", b.name, copy_runs(&b.copies), b.length * 1e3);
+            let _ = writeln!(out, "  {}", mass_line(b.mass, &b.com, &b.principal_inertia));
+            let _ = writeln!(
+                out,
+                "  k_axial {} (springs in series over the body; the copies' k in series = {})",
+                k(b.k_axial),
+                k(b.k_axial_series_of_segments)
+            );
+        }
+        if let Some(t) = &b.targets {
+            let _ = writeln!(out, "  body targets (solved jointly with its segments):");
+            targets(&mut out, t);
+        }
         let _ = writeln!(out, "  joints: {}", if b.joints_ok { "segments meet face to face" } else { "BROKEN" });
         if let Some(first) = b.springs.first() {
             let _ = writeln!(

@@ -27,6 +27,7 @@ pub mod anchors;
 pub mod boolean;
 pub mod cells;
 pub mod check;
+pub mod joints;
 pub mod mass;
 pub mod mesh;
 pub mod mold;
@@ -36,7 +37,7 @@ pub use check::{Defect, Topology};
 pub use mesh::Mesh;
 
 use crate::diagnostic::{Error, ErrorKind, Span};
-use crate::model::{Model, PrismValues, Segment};
+use crate::model::{Body, Model, PrismValues, Segment};
 use crate::physics::{self, MassProperties, ViolationKind};
 
 /// Relative agreement required between the mesh's mass properties and the closed forms (and
@@ -115,12 +116,11 @@ pub fn build_with(model: &Model, designs: &[Vec<f64>], options: BuildOptions) ->
     let mut bodies = Vec::new();
     if errors.is_empty() {
         for body in &model.bodies {
-            let (Some(seg), Some(x)) = (model.segments.get(body.segment), designs.get(body.segment)) else {
+            if body.copy_segments().iter().any(|&s| s >= model.segments.len()) {
                 errors.push(Error::new(ErrorKind::Geometry, body.span, "internal: the body names no segment"));
                 continue;
-            };
-            let layout = &layouts[body.segment];
-            match body_solid(&body.name, body.span, body.count, seg, x, layout, options) {
+            }
+            match body_solid(body, &model.segments, designs, &layouts, options) {
                 Ok(s) => bodies.push(s),
                 Err(e) => errors.push(e),
             }
@@ -137,10 +137,19 @@ pub fn build_with(model: &Model, designs: &[Vec<f64>], options: BuildOptions) ->
 /// [`boolean::snap`]): the snapped prisms (copy after copy, each in the model's order), whose
 /// closed forms the mesh is held to, and one part per copy.
 pub fn snapped(values: &[PrismValues<f64>], shifts: &[f64]) -> (Vec<PrismValues<f64>>, Vec<Part>) {
-    let boxes = snapped_boxes(values, shifts);
+    let placed: Vec<(&[PrismValues<f64>], f64)> = shifts.iter().map(|&dx| (values, dx)).collect();
+    snapped_placed(&placed)
+}
+
+/// [`snapped`] for copies of different segments: each copy's prisms and its shift along x.
+pub fn snapped_placed(copies: &[(&[PrismValues<f64>], f64)]) -> (Vec<PrismValues<f64>>, Vec<Part>) {
+    let boxes = snapped_boxes_placed(copies);
     let mut prisms = Vec::with_capacity(boxes.len());
-    let mut parts = Vec::with_capacity(shifts.len());
-    for copy in boxes.chunks(values.len().max(1)) {
+    let mut parts = Vec::with_capacity(copies.len());
+    let mut rest = boxes.as_slice();
+    for (values, _) in copies {
+        let (copy, tail) = rest.split_at(values.len());
+        rest = tail;
         let mut part = Part::default();
         for (v, b) in values.iter().zip(copy) {
             prisms.push(b.to_prism(v));
@@ -158,9 +167,15 @@ pub fn snapped(values: &[PrismValues<f64>], shifts: &[f64]) -> (Vec<PrismValues<
 /// The boxes of `values` placed at each of `shifts` along x (copy after copy, each in the
 /// model's order), snapped together (see [`boolean::snap`]).
 pub fn snapped_boxes(values: &[PrismValues<f64>], shifts: &[f64]) -> Vec<Aabb> {
-    let mut boxes: Vec<Aabb> = shifts
+    let placed: Vec<(&[PrismValues<f64>], f64)> = shifts.iter().map(|&dx| (values, dx)).collect();
+    snapped_boxes_placed(&placed)
+}
+
+/// [`snapped_boxes`] for copies of different segments: each copy's prisms and its shift.
+pub fn snapped_boxes_placed(copies: &[(&[PrismValues<f64>], f64)]) -> Vec<Aabb> {
+    let mut boxes: Vec<Aabb> = copies
         .iter()
-        .flat_map(|&shift| values.iter().map(move |v| Aabb::of_prism(v).translated([shift, 0.0, 0.0])))
+        .flat_map(|&(values, shift)| values.iter().map(move |v| Aabb::of_prism(v).translated([shift, 0.0, 0.0])))
         .collect();
     boolean::snap(&mut boxes);
     boxes
@@ -308,55 +323,78 @@ pub fn copy_shift(i: u32, count: u32, length: f64) -> f64 {
 }
 
 fn body_solid(
-    name: &str,
-    span: Span,
-    count: u32,
-    seg: &Segment,
-    x: &[f64],
-    layout: &anchors::Layout,
+    body: &Body,
+    segments: &[Segment],
+    designs: &[Vec<f64>],
+    layouts: &[anchors::Layout],
     options: BuildOptions,
 ) -> Result<Solid, Error> {
-    let values = seg.prism_values(x);
+    let (name, span) = (body.name.as_str(), body.span);
+    let order = body.copy_segments();
+    let count = order.len() as u32;
+    let copies: Vec<(&Segment, Vec<PrismValues<f64>>)> =
+        order.iter().map(|&s| (&segments[s], segments[s].prism_values(&designs[s]))).collect();
     if count > 1 {
-        joint_gap(name, span, count, seg, &values)?;
+        joints::check(name, span, &copies)?;
     }
-    let shifts: Vec<f64> = (0..count).map(|i| copy_shift(i, count, seg.length)).collect();
-    let (prisms, parts) = snapped(&values, &shifts);
+    let shifts = body.offsets(segments);
+    let placed: Vec<(&[PrismValues<f64>], f64)> =
+        copies.iter().zip(&shifts).map(|((_, v), &dx)| (v.as_slice(), dx)).collect();
+    let (prisms, parts) = snapped_placed(&placed);
     let closed_form = physics::mass_properties(&prisms, 1.0);
-    let joints: Vec<f64> = (1..count).map(|i| copy_shift(i, count, seg.length) - 0.5 * seg.length).collect();
+    let joints: Vec<f64> = (1..copies.len()).map(|i| shifts[i] - 0.5 * copies[i].0.length).collect();
     let mesh = boolean::solid_split(&parts, &joints);
     let void_boxes: Vec<Aabb> = parts.iter().flat_map(|p| p.voids.iter().copied()).collect();
     let voids = boolean::solid_split(&[Part { positive: void_boxes, voids: Vec::new() }], &joints);
-    let names: Vec<String> =
-        (1..=count).flat_map(|i| seg.prisms.iter().map(move |p| format!("{} of copy {i}", p.name))).collect();
+    let names: Vec<String> = copies
+        .iter()
+        .enumerate()
+        .flat_map(|(i, (seg, _))| seg.prisms.iter().map(move |p| format!("{} of copy {}", p.name, i + 1)))
+        .collect();
     let names: Vec<&str> = names.iter().map(String::as_str).collect();
-    let spans: Vec<Span> = (0..count).flat_map(|_| seg.prisms.iter().map(|p| p.span)).collect();
+    let spans: Vec<Span> = copies.iter().flat_map(|(seg, _)| seg.prisms.iter().map(|p| p.span)).collect();
     let (topology, measured) =
         verify(&mesh, &parts).map_err(|e| e.into_error(&format!("body `{name}`"), span, &prisms, &names, &spans))?;
     if let Some(what) = disagreement(&measured, &closed_form, &mesh) {
+        let (seg, values) = &copies[0];
         let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
             (lo.min(v.xc - 0.5 * v.l), hi.max(v.xc + 0.5 * v.l))
         });
-        return Err(Error::new(
-            ErrorKind::Geometry,
-            span,
-            format!("the copies of segment `{}` in body `{name}` overlap: {what}", seg.name),
-        )
-        .label(format!("{count} copies, {} mm apart", seg.length * 1e3))
-        .related(seg.span, format!("its prisms reach x = {:.4} .. {:.4} mm", lo * 1e3, hi * 1e3))
-        .hint(format!(
-            "copies are placed end to end, so every prism must stay within x = ±length/2 = ±{:.4} mm",
-            seg.length * 5e2
-        )));
+        let e = if body.copies.is_empty() {
+            Error::new(
+                ErrorKind::Geometry,
+                span,
+                format!("the copies of segment `{}` in body `{name}` overlap: {what}", seg.name),
+            )
+            .label(format!("{count} copies, {} mm apart", seg.length * 1e3))
+            .related(seg.span, format!("its prisms reach x = {:.4} .. {:.4} mm", lo * 1e3, hi * 1e3))
+        } else {
+            Error::new(ErrorKind::Geometry, span, format!("neighbouring copies in body `{name}` overlap: {what}"))
+                .label(format!("{count} copies, each placed by its own length"))
+        };
+        return Err(e.hint(if body.copies.is_empty() {
+            format!(
+                "copies are placed end to end, so every prism must stay within x = ±length/2 = ±{:.4} mm",
+                seg.length * 5e2
+            )
+        } else {
+            "copies are placed end to end, so every prism of a segment must stay within x = ±length/2".to_string()
+        }));
     }
-    let names: Vec<String> = (1..=count).map(|i| format!("{}_{i}", seg.name)).collect();
-    let copy_of =
-        |m: &Mesh| -> Vec<u32> { (0..m.triangles.len()).map(|t| copy_index(m, t, count, seg.length)).collect() };
-    let anchors = shifts
+    let copy_names: Vec<String> =
+        copies.iter().enumerate().map(|(i, (seg, _))| format!("{}_{}", seg.name, i + 1)).collect();
+    let bounds: Vec<f64> = std::iter::once(shifts[0] - 0.5 * copies[0].0.length)
+        .chain(joints.iter().copied())
+        .chain(std::iter::once(shifts[copies.len() - 1] + 0.5 * copies[copies.len() - 1].0.length))
+        .collect();
+    let tol = 1e-9 * copies.iter().map(|(s, _)| s.length).fold(f64::INFINITY, f64::min);
+    let copy_of = |m: &Mesh| -> Vec<u32> { (0..m.triangles.len()).map(|t| copy_index(m, t, &bounds, tol)).collect() };
+    let anchors = order
         .iter()
+        .zip(&shifts)
         .enumerate()
-        .flat_map(|(i, &dx)| {
-            layout
+        .flat_map(|(i, (&s, &dx))| {
+            layouts[s]
                 .anchors
                 .iter()
                 .map(move |a| (i as u32, a.name.clone(), [a.position[0] + dx, a.position[1], a.position[2]]))
@@ -364,12 +402,12 @@ fn body_solid(
         .collect();
     let mut solid = Solid {
         name: name.to_string(),
-        material: seg.material.name.clone(),
+        material: copies[0].0.material.name.clone(),
         copy_of_triangle: Vec::new(),
         copy_of_void_triangle: Vec::new(),
         mesh,
         voids,
-        copies: names,
+        copies: copy_names,
         measured,
         closed_form,
         topology,
@@ -377,11 +415,13 @@ fn body_solid(
         without_holes: None,
         holes: Vec::new(),
     };
-    let holes = layout.hole_boxes();
-    if options.anchor_holes && !holes.is_empty() {
-        solid.holes = named_holes(layout);
-        let per_copy: Vec<Vec<Aabb>> =
-            shifts.iter().map(|&dx| holes.iter().map(|h| h.translated([dx, 0.0, 0.0])).collect()).collect();
+    let per_copy: Vec<Vec<Aabb>> = order
+        .iter()
+        .zip(&shifts)
+        .map(|(&s, &dx)| layouts[s].hole_boxes().iter().map(|h| h.translated([dx, 0.0, 0.0])).collect())
+        .collect();
+    if options.anchor_holes && per_copy.iter().any(|h| !h.is_empty()) {
+        solid.holes = named_holes(&layouts[order[0]]);
         cut_holes(&mut solid, parts, &prisms, &per_copy, &joints)
             .map_err(|e| internal(span, &format!("body `{name}` with its anchor holes"), &e))?;
     }
@@ -390,88 +430,28 @@ fn body_solid(
     Ok(solid)
 }
 
-/// Whether the copies of `seg` in body `name` meet: the segment's material must reach both
-/// ends, x = ±length/2, and its two end faces must share area in (y, z), so that each copy's
-/// front face presses on its neighbour's back face. A diagnostic otherwise.
-fn joint_gap(name: &str, span: Span, count: u32, seg: &Segment, values: &[PrismValues<f64>]) -> Result<(), Error> {
-    let half = 0.5 * seg.length;
-    let tol = 1e-9 * seg.length;
-    let boxes: Vec<(usize, Aabb)> =
-        values.iter().enumerate().filter(|(_, v)| v.sign > 0.0).map(|(i, v)| (i, Aabb::of_prism(v))).collect();
-    let lo = boxes.iter().map(|(_, b)| b.lo[0]).fold(f64::INFINITY, f64::min);
-    let hi = boxes.iter().map(|(_, b)| b.hi[0]).fold(f64::NEG_INFINITY, f64::max);
-    let front: Vec<&Aabb> = boxes.iter().filter(|(_, b)| (b.hi[0] - half).abs() <= tol).map(|(_, b)| b).collect();
-    let back: Vec<&Aabb> = boxes.iter().filter(|(_, b)| (b.lo[0] + half).abs() <= tol).map(|(_, b)| b).collect();
-    let shared: f64 = front
-        .iter()
-        .flat_map(|f| back.iter().map(move |b| (f, b)))
-        .map(|(f, b)| (1..3).map(|k| (f.hi[k].min(b.hi[k]) - f.lo[k].max(b.lo[k])).max(0.0)).product::<f64>())
-        .sum();
-    let reaches = lo <= -half + tol && hi >= half - tol;
-    if reaches && shared > 0.0 {
-        return Ok(());
-    }
-    let message = if reaches {
-        format!(
-            "the copies of segment `{}` in body `{name}` do not meet: its end faces at x = ±{:.4} mm share no area",
-            seg.name,
-            half * 1e3
-        )
-    } else {
-        format!(
-            "the copies of segment `{}` in body `{name}` do not meet: its material spans x = {:.4} .. {:.4} mm, \
-             its length is {:.4} mm",
-            seg.name,
-            lo * 1e3,
-            hi * 1e3,
-            seg.length * 1e3
-        )
-    };
-    let end_prism = boxes.iter().max_by(|a, b| a.1.hi[0].total_cmp(&b.1.hi[0])).and_then(|(i, _)| seg.prisms.get(*i));
-    let mut e = Error::new(ErrorKind::Geometry, span, message).label(format!(
-        "{count} copies of `{}`, {} mm apart",
-        seg.name,
-        seg.length * 1e3
-    ));
-    if let Some(p) = end_prism {
-        e = e.related(p.span, "the segment's front end");
-    }
-    Err(e.hint(if reaches {
-        "a copy's front face must press on its neighbour's back face: give the ends a common section (e.g. \
-         hitches at the same height)"
-            .to_string()
-    } else {
-        format!(
-            "the segments would leave a {:.4} mm gap: make the prisms reach x = ±length/2 = ±{:.4} mm, or shorten \
-             `length`",
-            (seg.length - (hi - lo)) * 1e3,
-            half * 1e3
-        )
-    }))
-}
-
-/// Which copy triangle `t` of a body's mesh belongs to: by its centroid's x; a triangle in a
-/// joint's plane goes to the copy whose end face it is (by its normal).
-fn copy_index(mesh: &Mesh, t: usize, count: u32, length: f64) -> u32 {
-    if count <= 1 || length <= 0.0 {
+/// Which copy triangle `t` of a body's mesh belongs to, the copies lying between consecutive
+/// `bounds` along x: by its centroid's x; a triangle in a joint's plane (within `tol`) goes to
+/// the copy whose end face it is (by its normal).
+fn copy_index(mesh: &Mesh, t: usize, bounds: &[f64], tol: f64) -> u32 {
+    let count = bounds.len().saturating_sub(1);
+    if count <= 1 {
         return 0;
     }
     let [a, b, c] = mesh.corners(t);
     let cx = (a[0] + b[0] + c[0]) / 3.0;
-    let start = -0.5 * f64::from(count) * length;
-    let u = (cx - start) / length;
-    let nearest = u.round();
     let n = mesh.normal(t);
-    let i = if (u - nearest).abs() < 1e-9 && n[0].abs() > 0.5 {
-        if n[0] > 0.0 {
-            nearest - 1.0
-        } else {
-            nearest
+    let i = match bounds.iter().position(|x| (cx - x).abs() < tol) {
+        Some(k) if n[0].abs() > 0.5 => {
+            if n[0] > 0.0 {
+                k.saturating_sub(1)
+            } else {
+                k
+            }
         }
-    } else {
-        u.floor()
+        _ => bounds[1..count].iter().filter(|&&x| x <= cx).count(),
     };
-    i.clamp(0.0, f64::from(count - 1)) as u32
+    i.min(count - 1) as u32
 }
 
 /// Why a mesh failed its checks.

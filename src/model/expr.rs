@@ -119,6 +119,26 @@ impl Expr {
         }
     }
 
+    /// The same expression over a longer vector of variables in which this one's start at
+    /// index `by` (a segment's variables inside a jointly solved body).
+    pub fn shifted(&self, by: usize) -> Expr {
+        let b = |e: &Expr| Box::new(e.shifted(by));
+        match self {
+            Expr::Const(v) => Expr::Const(*v),
+            Expr::Var(i) => Expr::Var(i + by),
+            Expr::Neg(a) => Expr::Neg(b(a)),
+            Expr::Add(x, y) => Expr::Add(b(x), b(y)),
+            Expr::Sub(x, y) => Expr::Sub(b(x), b(y)),
+            Expr::Mul(x, y) => Expr::Mul(b(x), b(y)),
+            Expr::Div(x, y) => Expr::Div(b(x), b(y)),
+            Expr::Pow(x, y) => Expr::Pow(b(x), b(y)),
+            Expr::Sqrt(a) => Expr::Sqrt(b(a)),
+            Expr::Abs(a) => Expr::Abs(b(a)),
+            Expr::Min(x, y) => Expr::Min(b(x), b(y)),
+            Expr::Max(x, y) => Expr::Max(b(x), b(y)),
+        }
+    }
+
     /// The value when the expression depends on no variable.
     pub fn as_const(&self) -> Option<f64> {
         match self {

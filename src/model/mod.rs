@@ -443,14 +443,77 @@ pub struct Target {
     pub span: Span,
 }
 
-/// `count` copies of a segment joined end to end along x.
+/// Copies of segments joined end to end along x, centred on x = 0: `count` copies of one
+/// segment (`segment = NAME; count = N;`), or a mixed list (`segments = head, 4 * middle, tail;`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Body {
     pub name: String,
-    /// Index into [`Model::segments`].
+    /// Index into [`Model::segments`] of the first copy's segment (of every copy's when
+    /// `copies` is empty).
     pub segment: usize,
+    /// The number of copies.
     pub count: u32,
+    /// A mixed body: the segment of each copy, in order along +x (indices into
+    /// [`Model::segments`]); empty when every copy is `segment`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub copies: Vec<usize>,
+    /// Body-level targets, solved jointly over the body's segments.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub targets: Vec<Target>,
     /// How `softbot mold` casts this body.
     pub mold: MoldSettings,
     pub span: Span,
+}
+
+impl Body {
+    /// The segment of each copy, in order along +x.
+    pub fn copy_segments(&self) -> Vec<usize> {
+        if self.copies.is_empty() {
+            vec![self.segment; self.count as usize]
+        } else {
+            self.copies.clone()
+        }
+    }
+
+    /// The distinct segments of the body, in order of first appearance.
+    pub fn distinct_segments(&self) -> Vec<usize> {
+        let mut out: Vec<usize> = Vec::new();
+        for s in self.copy_segments() {
+            if !out.contains(&s) {
+                out.push(s);
+            }
+        }
+        out
+    }
+
+    /// The x of each copy's centre in the body frame (m): the copies laid end to end by their
+    /// own lengths, the whole centred on x = 0.
+    pub fn offsets(&self, segments: &[Segment]) -> Vec<f64> {
+        let lengths: Vec<f64> = self.copy_segments().iter().map(|&s| segments[s].length).collect();
+        copy_offsets(&lengths)
+    }
+
+    /// The body's length along x (m).
+    pub fn length(&self, segments: &[Segment]) -> f64 {
+        self.copy_segments().iter().map(|&s| segments[s].length).sum()
+    }
+}
+
+/// The centres of copies of lengths `lengths` laid end to end along x, centred on 0. Copies of
+/// one length are at `(i − (n − 1)/2) · length`, exactly.
+pub fn copy_offsets(lengths: &[f64]) -> Vec<f64> {
+    let n = lengths.len();
+    if lengths.iter().all(|l| l.to_bits() == lengths[0].to_bits()) {
+        return (0..n).map(|i| (i as f64 - (n as f64 - 1.0) / 2.0) * lengths[0]).collect();
+    }
+    let total: f64 = lengths.iter().sum();
+    let mut start = -0.5 * total;
+    lengths
+        .iter()
+        .map(|l| {
+            let c = start + 0.5 * l;
+            start += l;
+            c
+        })
+        .collect()
 }

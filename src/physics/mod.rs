@@ -23,6 +23,7 @@
 //! not overlap, that every void lies inside its parent and that voids do not overlap;
 //! [`check_assumptions`] says where a design breaks that.
 
+pub mod body;
 mod dual;
 
 pub use dual::{gradient, Dual};

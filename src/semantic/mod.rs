@@ -7,6 +7,7 @@
 //! file is reported; a model is produced only when there is none.
 
 mod attach;
+mod body;
 mod expr;
 mod segment;
 mod units;
@@ -14,7 +15,7 @@ mod units;
 use std::collections::HashMap;
 
 use crate::diagnostic::{did_you_mean, Error, ErrorKind, Span};
-use crate::model::{Body, Dim, Material, Model, Parameter};
+use crate::model::{Dim, Material, Model, Parameter};
 use crate::syntax::ast;
 
 pub use units::UNITS;
@@ -223,11 +224,12 @@ impl<'a> Checker<'a> {
         let mut bodies = Vec::new();
         for item in &file.items {
             if let ast::Item::Body(block) = item {
-                if let Some(b) = self.body(block, &segments) {
+                if let Some(b) = self.body(block, &mut segments) {
                     bodies.push(b);
                 }
             }
         }
+        self.check_joint_bodies(&bodies, &segments);
         if !file.complete {
             // Syntax errors dropped text: what seems missing may be in it.
         } else if file.items.is_empty() {
@@ -479,105 +481,6 @@ impl<'a> Checker<'a> {
             density: density?.0,
             youngs_modulus: youngs?.0,
             poisson: poisson.map_or(0.49, |p| p.0),
-            span: block.span,
-        })
-    }
-
-    fn body(&mut self, block: &'a ast::Block, segments: &[crate::model::Segment]) -> Option<Body> {
-        let mut segment = None;
-        let mut count = None;
-        let mut ok = true;
-        for s in &block.settings {
-            match s.key.name.as_str() {
-                "segment" => match &s.value.kind {
-                    ast::ExprKind::Path(parts) if parts.len() == 1 => {
-                        let name = &parts[0];
-                        match segments.iter().position(|g| g.name == name.name) {
-                            Some(i) => segment = Some(i),
-                            None => {
-                                let declared = self
-                                    .file
-                                    .items
-                                    .iter()
-                                    .any(|i| matches!(i, ast::Item::Segment(g) if g.name.name == name.name));
-                                if !declared {
-                                    let names: Vec<&str> = self
-                                        .file
-                                        .items
-                                        .iter()
-                                        .filter_map(|i| match i {
-                                            ast::Item::Segment(g) => Some(g.name.name.as_str()),
-                                            _ => None,
-                                        })
-                                        .collect();
-                                    let mut e = Error::new(
-                                        ErrorKind::Name,
-                                        name.span,
-                                        format!("no segment is named `{}`", name.name),
-                                    )
-                                    .label("unknown segment");
-                                    if let Some(m) = did_you_mean(&name.name, names) {
-                                        e = e.hint(format!("did you mean `{m}`?"));
-                                    }
-                                    self.err(e);
-                                }
-                                ok = false;
-                            }
-                        }
-                    }
-                    _ => {
-                        self.err(
-                            Error::new(ErrorKind::Name, s.value.span, "expected the name of a segment")
-                                .label("not a segment name")
-                                .hint("write `segment = NAME;`"),
-                        );
-                        ok = false;
-                    }
-                },
-                "count" => match self.lower_const(&s.value, Dim::NONE, "count") {
-                    Some(n) if n.fract() == 0.0 && (1.0..=1000.0).contains(&n) => count = Some(n as u32),
-                    Some(n) => {
-                        self.err(
-                            Error::new(
-                                ErrorKind::Value,
-                                s.value.span,
-                                "a body's `count` is a whole number from 1 to 1000",
-                            )
-                            .label(format!("{n}")),
-                        );
-                        ok = false;
-                    }
-                    None => ok = false,
-                },
-                key => {
-                    let mut e = Error::new(ErrorKind::Name, s.key.span, format!("a body has no setting `{key}`"))
-                        .label("unknown setting");
-                    e = match did_you_mean(key, ["segment", "count"]) {
-                        Some(m) => e.hint(format!("did you mean `{m}`?")),
-                        None => e.hint("a body has `segment = NAME;` and `count = N;`"),
-                    };
-                    self.err(e);
-                    ok = false;
-                }
-            }
-        }
-        if ok && segment.is_none() {
-            self.err(
-                Error::new(ErrorKind::Name, block.name.span, format!("body `{}` names no segment", block.name.name))
-                    .label("`segment` missing")
-                    .hint("add `segment = NAME;`"),
-            );
-        }
-        let molds: Vec<&ast::Mold> = block.molds.iter().collect();
-        let mold = self.mold_settings(&molds, &format!("body `{}`", block.name.name));
-        if !ok {
-            return None;
-        }
-        Some(Body {
-            name: block.name.name.clone(),
-            segment: segment?,
-            count: count.unwrap_or(1),
-            mold: mold?,
             span: block.span,
         })
     }

@@ -289,7 +289,12 @@ impl<'a> Checker<'a> {
         if let Some((prisms, copies_of)) = &built {
             self.seg = Some(ctx);
             constraints = self.constraints(s, prisms, copies_of, &remap, &start);
-            targets = self.targets(s);
+            let declared: Vec<&'a ast::Target> = s
+                .statements
+                .iter()
+                .filter_map(|st| if let ast::Statement::Target(t) = st { Some(t) } else { None })
+                .collect();
+            targets = self.targets(&declared);
             ctx = self.seg.take().expect("segment context");
         }
         drop(ctx);
@@ -1291,13 +1296,11 @@ impl<'a> Checker<'a> {
         format!("{} {} {}", crate::syntax::format_expr(&c.lhs), c.relation.symbol(), crate::syntax::format_expr(&c.rhs))
     }
 
-    fn targets(&mut self, s: &'a ast::Segment) -> Vec<model::Target> {
+    /// The targets of a segment or a body.
+    pub(super) fn targets(&mut self, declared: &[&'a ast::Target]) -> Vec<model::Target> {
         let mut out: Vec<model::Target> = Vec::new();
         let mut seen: HashMap<Quantity, Span> = HashMap::new();
-        for st in &s.statements {
-            let ast::Statement::Target(t) = st else {
-                continue;
-            };
+        for &t in declared {
             let Some(q) = Quantity::from_name(&t.quantity.name) else {
                 let names: Vec<&str> = Quantity::ALL.iter().map(|q| q.name()).collect();
                 let mut e =

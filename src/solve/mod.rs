@@ -11,6 +11,7 @@
 //! gradients it converges in tens of iterations (figures in docs/performance.md).
 
 mod gauss_newton;
+pub mod joint;
 mod problem;
 mod qp;
 
@@ -221,16 +222,91 @@ pub fn solve(
 ) -> Result<Solution, SolveError> {
     let clock = Instant::now();
     let p = Problem::new(segment, targets.to_vec()).map_err(SolveError::Lower)?;
+    solve_lowered(&p, &segment.start(), clock, options, progress)
+}
+
+/// Solve a body's distinct `segments` jointly: each with its own `targets`, the body (its
+/// `copies`: distinct segment and centre x) with `body_targets`. Returns the solution over the
+/// joint vector, each segment's slice of it, and what limits the objective most at the
+/// solution (active constraints and bounds with their multipliers, largest first).
+pub fn solve_body(
+    name: &str,
+    segments: &[&Segment],
+    targets: &[Vec<Target>],
+    copies: &[(usize, f64)],
+    body_targets: &[Target],
+    options: &Options,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<(Solution, Vec<Vec<f64>>, Vec<String>), SolveError> {
+    let clock = Instant::now();
+    let (side_by_side, offsets) = joint::side_by_side(name, segments);
+    let mut all = Vec::new();
+    let mut scopes = Vec::new();
+    for (i, t) in targets.iter().enumerate() {
+        all.extend(t.iter().cloned());
+        scopes.extend(t.iter().map(|_| joint::Scope::Segment(i)));
+    }
+    all.extend(body_targets.iter().cloned());
+    scopes.extend(body_targets.iter().map(|_| joint::Scope::Body));
+    let mut p = Problem::new(&side_by_side, all).map_err(SolveError::Lower)?;
+    let joint = joint::Joint {
+        segments: segments.iter().zip(&offsets).map(|(s, &at)| ((*s).clone(), at)).collect(),
+        copies: copies.to_vec(),
+        scopes,
+    };
+    let start = joint.start();
+    p.joint = Some(joint);
+    let solution = solve_lowered(&p, &start, clock, options, progress)?;
+    let joint = p.joint.as_ref().expect("set above");
+    let slices = (0..segments.len()).map(|i| joint.slice(i, &solution.x).to_vec()).collect();
+    let mut limits: Vec<(String, f64)> = multipliers(&p, &solution.x)
+        .into_iter()
+        .filter(|(_, l)| *l > 1e-12)
+        .map(|(row, l)| {
+            let name = match row {
+                ActiveRow::Row(i) => match &p.rows[i] {
+                    Row::Model { index, .. } => format!("constraint `{}`", side_by_side.constraints[*index].name),
+                    Row::Bound { var, sign, .. } => format!(
+                        "{} at its {} bound",
+                        side_by_side.variables[*var].name,
+                        if *sign > 0.0 { "lower" } else { "upper" }
+                    ),
+                },
+                ActiveRow::Bound { var, upper } => {
+                    format!(
+                        "{} at its {} bound",
+                        side_by_side.variables[var].name,
+                        if upper { "upper" } else { "lower" }
+                    )
+                }
+            };
+            (name, l)
+        })
+        .collect();
+    limits.sort_by(|a, b| b.1.total_cmp(&a.1));
+    let limits = limits.iter().take(4).map(|(n, l)| format!("{n} (multiplier {l:.3e})")).collect();
+    Ok((solution, slices, limits))
+}
+
+/// Multistart and polish of a lowered problem from the model point `start`.
+fn solve_lowered(
+    p: &Problem,
+    start: &[f64],
+    clock: Instant,
+    options: &Options,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Solution, SolveError> {
+    let segment = p.segment;
     if p.dim() == 0 {
         return Err(SolveError::NothingFree);
     }
     let starts = options.starts.max(1);
-    let mut points = vec![p.u_of_x(&segment.start())];
+    let mut points = vec![p.u_of_x(start)];
     points.extend(latin_hypercube(starts - 1, p.dim(), options.seed));
     let mut best: Option<StartResult> = None;
     let (mut iterations, mut evaluations, mut feasible_starts) = (0, 0, 0);
     for (i, u0) in points.iter().enumerate() {
-        let (r, it, ev) = run_start_sized(&p, u0, options);
+        let (r, it, ev) = run_start_sized(p, u0, options);
         iterations += it;
         evaluations += ev;
         let feasible = r.violation <= FEASIBILITY_TOL;
@@ -254,7 +330,7 @@ pub fn solve(
     }
     let best = best.expect("at least one start");
     // Polish the winner from where it stopped.
-    let (polished, it, ev) = run_start_sized(&p, &best.u, options);
+    let (polished, it, ev) = run_start_sized(p, &best.u, options);
     iterations += it;
     evaluations += ev;
     let keep_polished = (polished.violation <= FEASIBILITY_TOL || best.violation > FEASIBILITY_TOL)

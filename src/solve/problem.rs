@@ -49,6 +49,9 @@ pub struct Problem<'a> {
     linear: Vec<Option<Linear>>,
     needs_axial: bool,
     needs_bend: [bool; 2],
+    /// A body solved jointly: `segment` is then its segments' variables and constraints side
+    /// by side, and the targets are evaluated per segment or over the body.
+    pub joint: Option<super::joint::Joint>,
 }
 
 /// Why a segment cannot be lowered.
@@ -243,6 +246,7 @@ impl<'a> Problem<'a> {
             rows,
             eliminated,
             targets,
+            joint: None,
         })
     }
 
@@ -285,33 +289,11 @@ impl<'a> Problem<'a> {
 
     /// The quantities the targets need, at `x` (generic: f64 or dual numbers).
     fn target_values<T: Scalar>(&self, x: &[T]) -> Option<Vec<T>> {
-        let prisms = self.segment.prism_values(x);
-        let mp = physics::mass_properties(&prisms, self.density);
-        let axial = if self.needs_axial {
-            let m = &self.segment.material;
-            physics::axial_stiffness_model(&prisms, self.youngs, m.poisson, self.segment.stiffness_model).ok()
-        } else {
-            None
-        };
-        let bend_y =
-            if self.needs_bend[0] { physics::bending_stiffness(&prisms, self.youngs, BendAxis::Y).ok() } else { None };
-        let bend_z =
-            if self.needs_bend[1] { physics::bending_stiffness(&prisms, self.youngs, BendAxis::Z).ok() } else { None };
-        self.targets
-            .iter()
-            .map(|t| match t.quantity {
-                Quantity::Mass => Some(mp.mass),
-                Quantity::ComX => Some(mp.com[0]),
-                Quantity::ComY => Some(mp.com[1]),
-                Quantity::ComZ => Some(mp.com[2]),
-                Quantity::Ixx => Some(mp.inertia[0][0]),
-                Quantity::Iyy => Some(mp.inertia[1][1]),
-                Quantity::Izz => Some(mp.inertia[2][2]),
-                Quantity::KAxial => axial,
-                Quantity::KBendY => bend_y,
-                Quantity::KBendZ => bend_z,
-            })
-            .collect()
+        if let Some(joint) = &self.joint {
+            return joint.target_values(&self.targets, x);
+        }
+        let values = SegmentValues::of(self.segment, x, self.needs_axial, self.needs_bend);
+        self.targets.iter().map(|t| values.get(t.quantity)).collect()
     }
 
     /// The objective `Σ w r²` at `x`, or `None` where a targeted stiffness is not a number.
@@ -414,6 +396,53 @@ impl<'a> Problem<'a> {
             })
             .fold(0.0, f64::max);
         rows.max(eq)
+    }
+}
+
+/// The closed-form quantities of one segment at a design point that targets may need.
+pub(super) struct SegmentValues<T> {
+    pub mass: physics::MassProperties<T>,
+    pub axial: Option<T>,
+    pub bend: [Option<T>; 2],
+}
+
+impl<T: Scalar> SegmentValues<T> {
+    /// Mass properties always; each stiffness only when asked for (they cost a slicing).
+    pub fn of(seg: &Segment, x: &[T], axial: bool, bend: [bool; 2]) -> SegmentValues<T> {
+        let prisms = seg.prism_values(x);
+        let m = &seg.material;
+        let mass = physics::mass_properties(&prisms, m.density);
+        let axial = if axial {
+            physics::axial_stiffness_model(&prisms, m.youngs_modulus, m.poisson, seg.stiffness_model).ok()
+        } else {
+            None
+        };
+        let bend = [BendAxis::Y, BendAxis::Z].into_iter().zip(bend).map(|(axis, on)| {
+            if on {
+                physics::bending_stiffness(&prisms, m.youngs_modulus, axis).ok()
+            } else {
+                None
+            }
+        });
+        let bend: Vec<Option<T>> = bend.collect();
+        SegmentValues { mass, axial, bend: [bend[0], bend[1]] }
+    }
+
+    /// The value of quantity `q` (`None`: a stiffness not asked for or not a number).
+    pub fn get(&self, q: Quantity) -> Option<T> {
+        let mp = &self.mass;
+        match q {
+            Quantity::Mass => Some(mp.mass),
+            Quantity::ComX => Some(mp.com[0]),
+            Quantity::ComY => Some(mp.com[1]),
+            Quantity::ComZ => Some(mp.com[2]),
+            Quantity::Ixx => Some(mp.inertia[0][0]),
+            Quantity::Iyy => Some(mp.inertia[1][1]),
+            Quantity::Izz => Some(mp.inertia[2][2]),
+            Quantity::KAxial => self.axial,
+            Quantity::KBendY => self.bend[0],
+            Quantity::KBendZ => self.bend[1],
+        }
     }
 }
 

@@ -68,6 +68,28 @@ pub struct Block {
     pub settings: Vec<Setting>,
     /// A body's `mold { }` blocks (at most one is valid; always empty for a material).
     pub molds: Vec<Mold>,
+    /// A body's `target` statements (always empty for a material).
+    pub targets: Vec<Target>,
+    /// A body's `segments = ...;` lists (at most one is valid; always empty for a material).
+    pub copies: Vec<CopyList>,
+    pub span: Span,
+}
+
+/// `segments = head, 4 * middle, tail with { Lga = 20 mm; };` in a body.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CopyList {
+    pub copies: Vec<Copy>,
+    pub span: Span,
+}
+
+/// One entry of a body's `segments` list: `[N *] SEGMENT [with { param = expr; ... }]`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Copy {
+    /// `N` of `N * SEGMENT`, as written, with its span.
+    pub count: Option<(String, Span)>,
+    pub segment: Ident,
+    /// Top-level parameters set for these copies only.
+    pub overrides: Vec<Setting>,
     pub span: Span,
 }
 

@@ -194,19 +194,26 @@ impl Printer<'_> {
 
     fn block(&mut self, keyword: &str, b: &Block, level: usize) {
         self.open(level, &format!("{keyword} {} {{", b.name.name));
-        // Settings and `mold { }` blocks, in source order.
-        let mut entries: Vec<(Span, Option<&Setting>, Option<&Mold>)> =
-            b.settings.iter().map(|s| (s.span, Some(s), None)).collect();
-        entries.extend(b.molds.iter().map(|m| (m.span, None, Some(m))));
+        // Settings, `segments = ...;`, targets and `mold { }` blocks, in source order.
+        enum Entry<'b> {
+            Setting(&'b Setting),
+            Mold(&'b Mold),
+            Target(&'b Target),
+            Copies(&'b CopyList),
+        }
+        let mut entries: Vec<(Span, Entry)> = b.settings.iter().map(|s| (s.span, Entry::Setting(s))).collect();
+        entries.extend(b.molds.iter().map(|m| (m.span, Entry::Mold(m))));
+        entries.extend(b.targets.iter().map(|t| (t.span, Entry::Target(t))));
+        entries.extend(b.copies.iter().map(|c| (c.span, Entry::Copies(c))));
         entries.sort_by_key(|e| e.0.start);
         let mut prev = None;
-        for (span, setting, mold) in entries {
+        for (span, entry) in entries {
             self.leading(span, level + 1, prev);
-            if let Some(s) = setting {
-                self.setting(s, level + 1);
-            }
-            if let Some(m) = mold {
-                self.settings_block("mold", &m.settings, m.span, level + 1);
+            match entry {
+                Entry::Setting(s) => self.setting(s, level + 1),
+                Entry::Mold(m) => self.settings_block("mold", &m.settings, m.span, level + 1),
+                Entry::Target(t) => self.target(t, level + 1),
+                Entry::Copies(c) => self.line(level + 1, &format_copies(c), c.span),
             }
             prev = Some(span.end);
         }
@@ -275,19 +282,43 @@ impl Printer<'_> {
                 &format!("constraint {} {} {};", format_expr(&c.lhs), c.relation.symbol(), format_expr(&c.rhs)),
                 c.span,
             ),
-            Statement::Target(t) => {
-                let mut text = format!("target {} = {}", t.quantity.name, format_expr(&t.value));
-                if let Some(w) = &t.weight {
-                    text.push_str(&format!(" weight {}", format_expr(w)));
-                }
-                if let Some(tol) = &t.tolerance {
-                    text.push_str(&format!(" tolerance {}", format_expr(tol)));
-                }
-                text.push(';');
-                self.line(level, &text, t.span);
-            }
+            Statement::Target(t) => self.target(t, level),
         }
     }
+
+    fn target(&mut self, t: &Target, level: usize) {
+        let mut text = format!("target {} = {}", t.quantity.name, format_expr(&t.value));
+        if let Some(w) = &t.weight {
+            text.push_str(&format!(" weight {}", format_expr(w)));
+        }
+        if let Some(tol) = &t.tolerance {
+            text.push_str(&format!(" tolerance {}", format_expr(tol)));
+        }
+        text.push(';');
+        self.line(level, &text, t.span);
+    }
+}
+
+/// `segments = head, 4 * middle with { Lga = 20 mm; }, tail;` on one line.
+fn format_copies(c: &CopyList) -> String {
+    let copies: Vec<String> = c
+        .copies
+        .iter()
+        .map(|k| {
+            let mut s = String::new();
+            if let Some((n, _)) = &k.count {
+                s.push_str(&format!("{n} * "));
+            }
+            s.push_str(&k.segment.name);
+            if !k.overrides.is_empty() {
+                let sets: Vec<String> =
+                    k.overrides.iter().map(|o| format!("{} = {};", o.key.name, format_expr(&o.value))).collect();
+                s.push_str(&format!(" with {{ {} }}", sets.join(" ")));
+            }
+            s
+        })
+        .collect();
+    format!("segments = {};", copies.join(", "))
 }
 
 fn format_value(v: &Value) -> String {

@@ -216,6 +216,9 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::kw_body => "`body`",
         Rule::ident | Rule::quantity => "a name",
         Rule::setting => "a setting (`name = value;`)",
+        Rule::copies | Rule::kw_segments => "`segments = ...;`",
+        Rule::copy | Rule::copy_count => "a segment (`middle`, `4 * middle`)",
+        Rule::copy_with | Rule::kw_with => "`with { PARAM = value; }`",
         Rule::statement
         | Rule::symmetry
         | Rule::let_stmt
@@ -374,14 +377,21 @@ impl Builder {
                 let name = self.ident(inner.next().expect("block name"));
                 let mut settings = Vec::new();
                 let mut molds = Vec::new();
+                let mut targets = Vec::new();
+                let mut copies = Vec::new();
                 for p in inner {
-                    if p.as_rule() == Rule::mold {
-                        molds.push(self.mold(p));
-                    } else {
-                        settings.push(self.setting(p));
+                    match p.as_rule() {
+                        Rule::mold => molds.push(self.mold(p)),
+                        Rule::copies => copies.push(self.copies(p)),
+                        Rule::target => {
+                            if let Statement::Target(t) = self.statement(p) {
+                                targets.push(t);
+                            }
+                        }
+                        _ => settings.push(self.setting(p)),
                     }
                 }
-                let block = Block { name, settings, molds, span };
+                let block = Block { name, settings, molds, targets, copies, span };
                 if rule == Rule::material {
                     Item::Material(block)
                 } else {
@@ -408,6 +418,28 @@ impl Builder {
         let key = self.ident(inner.next().expect("setting key"));
         let value = self.expr(inner.next().expect("setting value"));
         Setting { key, value, span }
+    }
+
+    /// A body's `segments = ...;` list.
+    fn copies(&mut self, pair: Pair<Rule>) -> CopyList {
+        let span = self.span(&pair);
+        let copies = skip_keywords(pair.into_inner())
+            .map(|c| {
+                let span = self.span(&c);
+                let mut count = None;
+                let mut segment = None;
+                let mut overrides = Vec::new();
+                for p in c.into_inner() {
+                    match p.as_rule() {
+                        Rule::copy_count => count = Some((p.as_str().to_string(), self.span(&p))),
+                        Rule::ident => segment = Some(self.ident(p)),
+                        _ => overrides = skip_keywords(p.into_inner()).map(|s| self.setting(s)).collect(),
+                    }
+                }
+                Copy { count, segment: segment.expect("copy segment"), overrides, span }
+            })
+            .collect();
+        CopyList { copies, span }
     }
 
     fn mold(&mut self, pair: Pair<Rule>) -> Mold {
@@ -695,6 +727,8 @@ fn skip_keywords(pairs: Pairs<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>>
                 | Rule::kw_tolerance
                 | Rule::kw_mold
                 | Rule::kw_anchor
+                | Rule::kw_segments
+                | Rule::kw_with
         )
     })
 }

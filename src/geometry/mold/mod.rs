@@ -58,7 +58,7 @@ use super::boolean::{self, Aabb, Part};
 use super::mesh::Mesh;
 use super::{cells, check, copy_shift, mass};
 use crate::diagnostic::{Error, ErrorKind, Span};
-use crate::model::{MoldSettings, Segment};
+use crate::model::{MoldSettings, PrismValues, Segment};
 
 /// Sides of the regular polygon that stands for a registration cone's circle.
 pub const CONE_SIDES: usize = 32;
@@ -262,27 +262,38 @@ pub fn mold(
     count: u32,
     settings: &MoldSettings,
 ) -> Result<Mold, Vec<Error>> {
-    let values = seg.prism_values(x);
     let count = count.max(1);
-    let shifts: Vec<f64> = (0..count).map(|i| copy_shift(i, count, seg.length)).collect();
-    let boxes = super::snapped_boxes(&values, &shifts);
+    let copies: Vec<(&Segment, &[f64], f64)> = (0..count).map(|i| (seg, x, copy_shift(i, count, seg.length))).collect();
+    mold_copies(name, span, &copies, settings)
+}
+
+/// The mold of a body of copies `(segment, design, centre x)` laid end to end (one copy: the
+/// segment itself), named `name`, declared at `span`.
+pub fn mold_copies(
+    name: &str,
+    span: Span,
+    copies: &[(&Segment, &[f64], f64)],
+    settings: &MoldSettings,
+) -> Result<Mold, Vec<Error>> {
+    let values: Vec<Vec<PrismValues<f64>>> = copies.iter().map(|(seg, x, _)| seg.prism_values(x)).collect();
+    let placed: Vec<(&[PrismValues<f64>], f64)> =
+        values.iter().zip(copies).map(|(v, (_, _, dx))| (v.as_slice(), *dx)).collect();
+    let boxes = super::snapped_boxes_placed(&placed);
+    let several = copies.len() > 1;
+    let owner: Vec<(usize, usize)> =
+        values.iter().enumerate().flat_map(|(c, v)| (0..v.len()).map(move |p| (c, p))).collect();
     let pieces: Vec<Piece> = boxes
         .iter()
-        .enumerate()
-        .filter(|(_, b)| b.is_solid())
-        .map(|(n, b)| {
-            let (copy, p) = (n / values.len().max(1), n % values.len().max(1));
-            let prism = &seg.prisms[p];
+        .zip(&owner)
+        .filter(|(b, _)| b.is_solid())
+        .map(|(b, &(copy, p))| {
+            let prism = &copies[copy].0.prisms[p];
             Piece {
                 b: *b,
-                positive: values[p].sign > 0.0,
+                positive: values[copy][p].sign > 0.0,
                 open_x: prism.open_x,
-                name: if count > 1 {
-                    format!("{}_{}", file_safe(&prism.name), copy + 1)
-                } else {
-                    file_safe(&prism.name)
-                },
-                label: if count > 1 { format!("{} of copy {}", prism.name, copy + 1) } else { prism.name.clone() },
+                name: if several { format!("{}_{}", file_safe(&prism.name), copy + 1) } else { file_safe(&prism.name) },
+                label: if several { format!("{} of copy {}", prism.name, copy + 1) } else { prism.name.clone() },
                 span: prism.span,
             }
         })
