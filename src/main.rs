@@ -119,6 +119,8 @@ enum Command {
         #[arg(short = 'D', value_name = "NAME=VALUE")]
         define: Vec<String>,
     },
+    /// List the built-in materials (`material = NAME;` with no definition) and their sources.
+    Materials,
     /// Print a spec in canonical form (comments kept).
     Fmt {
         spec: PathBuf,
@@ -263,6 +265,10 @@ fn main() -> ExitCode {
             compile(&spec, &out, &solve, solve.options(), &outputs, false, Fea::Off)
         }
         Command::Eval { spec, define } => eval(&spec, &define),
+        Command::Materials => {
+            print!("{}", softbot::semantic::materials::table());
+            ExitCode::SUCCESS
+        }
     }
 }
 

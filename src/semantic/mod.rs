@@ -8,6 +8,7 @@
 
 mod attach;
 mod expr;
+pub mod materials;
 mod segment;
 mod units;
 
@@ -500,6 +501,26 @@ impl<'a> Checker<'a> {
         }
         if !ok {
             return None;
+        }
+        if let Some(lib) = materials::find(&block.name.name) {
+            let (rho, e) = (density.map_or(0.0, |d| d.0), youngs.map_or(0.0, |y| y.0));
+            let differs = |a: f64, b: f64| (a - b).abs() > 1e-9 * b.abs();
+            if differs(rho, lib.density) || differs(e, lib.youngs_modulus) {
+                self.err(
+                    Error::new(
+                        ErrorKind::Name,
+                        block.name.span,
+                        format!("this material shadows the built-in `{}`", block.name.name),
+                    )
+                    .label("defined here with other values")
+                    .hint(format!(
+                        "the built-in one has density {} kg/m^3 and E ≈ {} MPa; this spec's own values are used (rename it to keep both)",
+                        lib.density,
+                        lib.youngs_modulus * 1e-6
+                    ))
+                    .warning(),
+                );
+            }
         }
         Some(Material {
             name: block.name.name.clone(),

@@ -567,6 +567,11 @@ impl<'a> Checker<'a> {
                 let declared =
                     self.file.items.iter().any(|i| matches!(i, ast::Item::Material(b) if b.name.name == name.name));
                 if !declared {
+                    if let Some(lib) = super::materials::find(&name.name) {
+                        let m = lib.material(name.span);
+                        self.materials.push(m.clone());
+                        return Some(m);
+                    }
                     let names: Vec<&str> = self
                         .file
                         .items
@@ -576,13 +581,15 @@ impl<'a> Checker<'a> {
                             _ => None,
                         })
                         .collect();
+                    let library = super::materials::library();
                     let mut e = Error::new(ErrorKind::Name, name.span, format!("no material is named `{}`", name.name))
                         .label("unknown material");
-                    e = match did_you_mean(&name.name, names.iter().copied()) {
+                    let all = names.iter().copied().chain(library.iter().map(|m| m.name));
+                    e = match did_you_mean(&name.name, all) {
                         Some(m) => e.hint(format!("did you mean `{m}`?")),
-                        None if names.is_empty() => {
-                            e.hint("declare it: `material NAME { density = ...; youngs_modulus = ...; }`")
-                        }
+                        None if names.is_empty() => e.hint(
+                            "declare it (`material NAME { density = ...; youngs_modulus = ...; }`) or name a built-in one (`softbot materials` lists them)",
+                        ),
                         None => e.hint(format!("the materials are: {}", names.join(", "))),
                     };
                     self.err(e);
