@@ -136,6 +136,7 @@ pub fn compile(
 ) -> Compiled {
     let mut segments = Vec::new();
     let mut seconds = Vec::new();
+    let mut xs: Vec<Vec<f64>> = Vec::new();
     for seg in &model.segments {
         let targets = targets_for(seg, &options.targets);
         let result = if targets.is_empty() {
@@ -149,13 +150,16 @@ pub fn compile(
             Err(SolveError::Lower(e)) => {
                 segments.push(report::segment_unsolvable(seg, &targets, &e));
                 seconds.push(None);
+                xs.push(seg.start());
                 continue;
             }
         };
         seconds.push(solution.as_ref().map(|s| s.seconds));
         segments.push(report::segment(seg, &targets, &x, solution.as_ref(), options.timings));
+        xs.push(x);
     }
-    let body = bodies(model, &segments);
+    // Bodies join their copies at the solved segment lengths (a free length is solved too).
+    let body = bodies(&model.at_solution(&xs), &segments);
     Compiled { report: Report { spec: spec_name.to_string(), segments, body, molds: Vec::new() }, seconds }
 }
 

@@ -408,6 +408,8 @@ fn compile(
             return fea_failed(&e);
         }
     }
+    // Later stages read a free segment length at its solved value.
+    let model = model.at_solution(&softbot::emit::outputs::designs(&model, &compiled));
     print!("{}", softbot::emit::table::table(&compiled.report, &compiled.seconds));
     if !matches!(fea, Fea::Off) {
         print!("\n{}", softbot::fea::report::table(&compiled.report.segments));

@@ -25,6 +25,21 @@ pub struct Model {
     pub bodies: Vec<Body>,
 }
 
+impl Model {
+    /// This model with each free segment length set to its value at the solved design `xs[i]`
+    /// of segment i, so every later stage (bodies, meshes, molds, scripts) reads the solved
+    /// length from [`Segment::length`]. Fixed lengths are untouched.
+    pub fn at_solution(&self, xs: &[Vec<f64>]) -> Model {
+        let mut m = self.clone();
+        for (seg, x) in m.segments.iter_mut().zip(xs) {
+            if seg.length_expr.is_some() {
+                seg.length = seg.length_at(x);
+            }
+        }
+        m
+    }
+}
+
 /// A cast material.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Material {
@@ -92,8 +107,14 @@ impl StiffnessModel {
 pub struct Segment {
     pub name: String,
     pub material: Material,
-    /// m, along x
+    /// m, along x; for a free length (`length = free ...;`) its start value, until
+    /// [`Model::at_solution`] sets the solved one.
     pub length: f64,
+    /// A free length: the expression of `length` over the free variables (a variable, for
+    /// `length = free ...;`). `None` for a fixed length (and then not serialized, so fixed
+    /// specs' outputs are unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_expr: Option<Expr>,
     pub symmetry: Symmetry,
     /// How the closed form computes `k_axial`.
     pub stiffness_model: StiffnessModel,
@@ -262,6 +283,10 @@ impl Prism {
 }
 
 impl Segment {
+    /// The segment's length at design `x` (its fixed length unless the length is free).
+    pub fn length_at(&self, x: &[f64]) -> f64 {
+        self.length_expr.as_ref().map_or(self.length, |e| e.eval(x))
+    }
     /// The start point of the free variables.
     pub fn start(&self) -> Vec<f64> {
         self.variables.iter().map(|v| v.start).collect()

@@ -56,6 +56,8 @@ enum Key {
 pub(super) struct SegCtx<'a> {
     pub(super) name: String,
     length: Option<&'a ast::Expr>,
+    /// `length = free ...;`: the length is a design variable.
+    length_free: Option<&'a ast::Free>,
     length_state: State<Typed>,
     lets: Vec<LetSlot<'a>>,
     let_index: HashMap<&'a str, usize>,
@@ -87,6 +89,8 @@ impl<'a> Checker<'a> {
         let errors_before = self.error_count();
         let mut material = None;
         let mut length = None;
+        let mut length_free: Option<&'a ast::Free> = None;
+        let mut length_span = None;
         let mut stiffness = None;
         let mut symmetry = Symmetry::default();
         let mut lets = Vec::new();
@@ -114,7 +118,10 @@ impl<'a> Checker<'a> {
                     }
                     match key {
                         "material" => material = Some(set),
-                        "length" => length = Some(&set.value),
+                        "length" => {
+                            length = Some(&set.value);
+                            length_span = Some(set.value.span);
+                        }
                         "stiffness_model" => stiffness = Some(set),
                         _ => {
                             let mut e =
@@ -145,6 +152,28 @@ impl<'a> Checker<'a> {
                                 self.err(e);
                             }
                         }
+                    }
+                }
+                ast::Statement::FreeSetting(l) => {
+                    let key = l.name.name.as_str();
+                    if let Some(first) = settings_seen.insert(key, l.name.span) {
+                        self.err(
+                            Error::new(ErrorKind::Name, l.name.span, format!("`{key}` is set twice in this segment"))
+                                .label("set again here")
+                                .related(first, "first set here"),
+                        );
+                        continue;
+                    }
+                    match (key, &l.value) {
+                        ("length", ast::Value::Free(f)) => {
+                            length_free = Some(f);
+                            length_span = Some(f.span);
+                        }
+                        _ => self.err(
+                            Error::new(ErrorKind::Value, l.span, format!("a segment's `{key}` cannot be free"))
+                                .label("free here")
+                                .hint("of a segment's settings only `length` can be a design variable"),
+                        ),
                     }
                 }
                 ast::Statement::Mold(m) => molds.push(m),
@@ -184,7 +213,7 @@ impl<'a> Checker<'a> {
                     .hint("add `material = NAME;` naming a `material` of the spec"),
             );
         }
-        if length.is_none() {
+        if length.is_none() && length_free.is_none() {
             self.err(
                 Error::new(ErrorKind::Name, s.name.span, format!("segment `{}` has no length", s.name.name))
                     .label("`length` missing")
@@ -202,6 +231,7 @@ impl<'a> Checker<'a> {
         self.seg = Some(SegCtx {
             name: s.name.name.clone(),
             length,
+            length_free,
             length_state: State::Todo,
             lets,
             let_index,
@@ -212,7 +242,7 @@ impl<'a> Checker<'a> {
         });
 
         // Pass 2: resolve every definition in declaration order.
-        let seg_length = length.and_then(|e| self.resolve(Key::Length, e.span));
+        let seg_length = length_span.and_then(|span| self.resolve(Key::Length, span));
         let n_lets = self.seg().lets.len();
         for i in 0..n_lets {
             let span = self.seg().lets[i].ast.name.span;
@@ -228,7 +258,14 @@ impl<'a> Checker<'a> {
         // Mold settings and anchors: fixed values, evaluated with the segment's names in scope.
         let mold = self.mold_settings(&molds, &format!("segment `{}`", s.name.name));
         let anchors = self.anchors(&anchor_decls, symmetry, &names, &walls);
+        let mut length_expr = None;
         let length_value = match seg_length {
+            Some(t) if length_free.is_some() => {
+                let start: Vec<f64> = self.seg().vars.iter().map(|v| v.start).collect();
+                let v = t.expr.eval(&start);
+                length_expr = Some(t.expr);
+                Some(v)
+            }
             Some(t) => match t.expr.as_const() {
                 Some(v) if v > 0.0 => Some(v),
                 Some(v) => {
@@ -260,6 +297,9 @@ impl<'a> Checker<'a> {
             remap[old] = new;
         }
         let variables: Vec<Variable> = order.iter().map(|&i| ctx.vars[i].clone()).collect();
+        if let Some(e) = &mut length_expr {
+            e.remap(&remap);
+        }
         let start: Vec<f64> = variables.iter().map(|v| v.start).collect();
 
         // Build the declared prisms, then their mirror copies.
@@ -301,6 +341,7 @@ impl<'a> Checker<'a> {
             name: s.name.name.clone(),
             material: material?,
             length: length_value?,
+            length_expr,
             symmetry,
             stiffness_model: stiffness_model?,
             variables,
@@ -612,7 +653,11 @@ impl<'a> Checker<'a> {
         let (state, name, def_span) = {
             let seg = self.seg();
             match key {
-                Key::Length => (&seg.length_state, "length".to_string(), seg.length.map_or(use_span, |e| e.span)),
+                Key::Length => (
+                    &seg.length_state,
+                    "length".to_string(),
+                    seg.length.map(|e| e.span).or(seg.length_free.map(|f| f.span)).unwrap_or(use_span),
+                ),
                 Key::Let(i) => (&seg.lets[i].state, seg.lets[i].ast.name.name.clone(), seg.lets[i].ast.name.span),
                 Key::Field(p, f) => (
                     &seg.prisms[p].fields[f].state,
@@ -640,10 +685,11 @@ impl<'a> Checker<'a> {
         self.set_state(key, State::Busy);
         self.stack.push((name.clone(), def_span));
         let result = match key {
-            Key::Length => {
-                let e = self.seg().length.expect("length is set");
-                self.lower(e).filter(|t| self.expect_dim(t, Dim::LENGTH, e.span, "length"))
-            }
+            Key::Length => match (self.seg().length, self.seg().length_free) {
+                (_, Some(free)) => self.free_variable("length", free, Some(Dim::LENGTH), true),
+                (Some(e), None) => self.lower(e).filter(|t| self.expect_dim(t, Dim::LENGTH, e.span, "length")),
+                (None, None) => None,
+            },
             Key::Let(i) => {
                 let l = self.seg().lets[i].ast;
                 match &l.value {
@@ -807,7 +853,7 @@ impl<'a> Checker<'a> {
         let first = &parts[0];
         let name = first.name.as_str();
         if parts.len() == 1 {
-            if name == "length" && self.seg().length.is_some() {
+            if name == "length" && (self.seg().length.is_some() || self.seg().length_free.is_some()) {
                 return self.resolve(Key::Length, first.span);
             }
             if let Some(&i) = self.seg().let_index.get(name) {
