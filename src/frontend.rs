@@ -3,6 +3,7 @@
 //! here (see [`imports`]); every file read is kept in the run's [`SourceMap`].
 
 mod imports;
+pub mod sweep;
 
 use crate::diagnostic::{Diagnostics, Error, ErrorKind, SourceMap, Span};
 use crate::model::Model;

@@ -311,6 +311,18 @@ fn compile(
     timings: bool,
     fea: Fea,
 ) -> ExitCode {
+    match frontend::sweep::grid(&args.define) {
+        Ok(Some(_)) if !matches!(fea, Fea::Off) || outputs.molds => {
+            eprintln!("error: a sweep (-D NAME=LO..HI:N) runs with `compile` (no --fea, --mold) and `eval` only");
+            return ExitCode::from(2);
+        }
+        Ok(Some(grid)) => return sweep(path, &grid, Some((args, &solve))),
+        Ok(None) => {}
+        Err(d) => {
+            eprint!("{}", d.render(color()));
+            return ExitCode::from(1);
+        }
+    }
     let (model, sources) = match load(path, &args.define) {
         Ok(m) => m,
         Err(code) => return code,
@@ -487,7 +499,70 @@ fn fea_off_target(model: &softbot::model::Model, report: &softbot::emit::report:
     out
 }
 
+/// `-D NAME=LO..HI:N`: check (and with `solve`, solve) every point of the grid in turn and print
+/// one row per point; no files are written (compile one point with plain `-D`s for its files).
+/// Exit 1 when a point's spec is invalid, 3 when a point misses a target, else 0.
+fn sweep(path: &Path, grid: &frontend::sweep::Grid, solve: Option<(&SolveArgs, &softbot::solve::Options)>) -> ExitCode {
+    let text = match read(path) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
+    let mut targets = Vec::new();
+    if let Some((args, _)) = solve {
+        for t in &args.targets {
+            match softbot::compile::parse_target(t) {
+                Ok(o) => targets.push(o),
+                Err(e) => {
+                    let d = softbot::diagnostic::Diagnostics::new(format!("--target {t}"), t.clone(), vec![e]);
+                    eprint!("{}", d.render(color()));
+                    return ExitCode::from(1);
+                }
+            }
+        }
+    }
+    let name = path.display().to_string();
+    let mut rows = Vec::new();
+    for (_, defines) in &grid.points {
+        let checked = frontend::check(&name, &text, defines);
+        eprint!("{}", checked.render(color()));
+        let row = match checked.model {
+            Some(model) if !checked.has_errors() => Some(match solve {
+                Some((_, options)) => {
+                    let options = softbot::compile::CompileOptions {
+                        solve: options.clone(),
+                        targets: targets.clone(),
+                        timings: false,
+                    };
+                    softbot::compile::compile(&model, &name, &options, &mut |_, _, _| {}).report
+                }
+                None => softbot::compile::evaluate(&model, &name),
+            }),
+            _ => None,
+        };
+        rows.push(row);
+    }
+    print!("{}", frontend::sweep::table(grid, &rows));
+    if rows.iter().any(Option::is_none) {
+        ExitCode::from(1)
+    } else if solve.is_some()
+        && !rows.iter().flatten().all(|r| r.segments.iter().all(|s| s.met) && r.body.iter().all(|b| b.joints_ok))
+    {
+        eprintln!("softbot: some points of the sweep miss a target (the rows marked `no`)");
+        ExitCode::from(3)
+    } else {
+        ExitCode::SUCCESS
+    }
+}
+
 fn eval(path: &Path, define: &[String]) -> ExitCode {
+    match frontend::sweep::grid(define) {
+        Ok(Some(grid)) => return sweep(path, &grid, None),
+        Ok(None) => {}
+        Err(d) => {
+            eprint!("{}", d.render(color()));
+            return ExitCode::from(1);
+        }
+    }
     let (model, _) = match load(path, define) {
         Ok(m) => m,
         Err(code) => return code,

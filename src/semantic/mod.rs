@@ -502,7 +502,9 @@ impl<'a> Checker<'a> {
         if !ok {
             return None;
         }
-        if let Some(lib) = materials::find(&block.name.name) {
+        // (With `-D` overrides the values are this run's choice: no warning, so a sweep over E
+        // of a spec with its own DragonSkin10 stays quiet.)
+        if let Some(lib) = materials::find(&block.name.name).filter(|_| self.overrides.is_empty()) {
             let (rho, e) = (density.map_or(0.0, |d| d.0), youngs.map_or(0.0, |y| y.0));
             let differs = |a: f64, b: f64| (a - b).abs() > 1e-9 * b.abs();
             if differs(rho, lib.density) || differs(e, lib.youngs_modulus) {
