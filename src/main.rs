@@ -528,11 +528,8 @@ fn sweep(path: &Path, grid: &frontend::sweep::Grid, solve: Option<(&SolveArgs, &
         let row = match checked.model {
             Some(model) if !checked.has_errors() => Some(match solve {
                 Some((_, options)) => {
-                    let options = softbot::compile::CompileOptions {
-                        solve: options.clone(),
-                        targets: targets.clone(),
-                        timings: false,
-                    };
+                    let options =
+                        softbot::compile::CompileOptions { solve: *options, targets: targets.clone(), timings: false };
                     softbot::compile::compile(&model, &name, &options, &mut |_, _, _| {}).report
                 }
                 None => softbot::compile::evaluate(&model, &name),

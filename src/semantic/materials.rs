@@ -151,7 +151,7 @@ pub fn table() -> String {
     let mut out = String::from(
         "Built-in materials (`material = NAME;` with no definition). E is an estimate: no data sheet gives it.\n\n",
     );
-    let _ = writeln!(out, "{:<16} {:>12} {:>10} {:>8}  {}", "name", "density", "E (est.)", "Shore", "E basis");
+    let _ = writeln!(out, "{:<16} {:>14} {:>10} {:>8}  E basis", "name", "density", "E (est.)", "Shore");
     for m in library() {
         let _ = writeln!(
             out,
