@@ -16,9 +16,10 @@ fn series_model(spec: &str, defines: &[&str]) -> Model {
 
 fn model(spec: &str, defines: &[&str]) -> Model {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs").join(spec);
-    let text = std::fs::read_to_string(path).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
     let defines: Vec<String> = defines.iter().map(|s| s.to_string()).collect();
-    let checked = frontend::check(spec, &text, &defines);
+    // The spec's path, so its imports resolve (the caterpillar imports flexible_hitch).
+    let checked = frontend::check(&path.display().to_string(), &text, &defines);
     match checked.model {
         Some(m) => m,
         None => panic!("{}", checked.render(false)),
