@@ -144,7 +144,13 @@ fn verify_writes_an_fea_entry_and_the_files() {
     let d = dir.display().to_string();
     let out = softbot(&["verify", "specs/flexible_hitch.softbot", "--starts", "4", "--fea-max-level", "1", "-o", &d]);
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    assert_eq!(out.status.code(), Some(0), "{stdout}\n{stderr}");
+    // The closed form meets k_axial to 0.1 %; the FEA sees the part a few per cent stiffer, so
+    // verify exits 5 and says by how much (README: exit codes).
+    assert_eq!(out.status.code(), Some(5), "{stdout}\n{stderr}");
+    assert!(
+        stderr.contains("segment hitch_segment: k_axial by FEA is") && stderr.contains("(tolerance 0.1 %)"),
+        "{stderr}"
+    );
     assert!(stdout.contains("FEA of hitch_segment") && stdout.contains("closed form series+junction"), "{stdout}");
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
