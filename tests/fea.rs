@@ -235,6 +235,8 @@ fn ctrl_c_stops_the_tools_and_leaves_no_files() {
     let out = child.wait_with_output().unwrap();
     assert_eq!(out.status.code(), Some(130), "{}", String::from_utf8_lossy(&out.stderr));
     assert!(String::from_utf8_lossy(&out.stderr).contains("interrupted"));
+    // It points at no text: no made-up location like `softbot:1:1`.
+    assert!(!String::from_utf8_lossy(&out.stderr).contains(":1:1]"), "{}", String::from_utf8_lossy(&out.stderr));
     // No partial files, and no process left working in them.
     let left: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).map(|e| e.file_name()).collect();
     assert!(left.is_empty(), "left behind: {left:?}");

@@ -243,6 +243,14 @@ fn a_long_label_shows_only_its_first_line() {
     assert!(rendered.lines().count() < 10, "{rendered}");
 }
 
+#[test]
+fn errors_about_no_text_render_without_a_location() {
+    let e = Error::new(ErrorKind::Interrupted, Span::new(0, 0), "interrupted").hint("run it again");
+    let rendered = Diagnostics::unplaced(vec![e]).render(false);
+    assert!(rendered.contains("interrupted") && rendered.contains("run it again"), "{rendered}");
+    assert!(!rendered.contains(":1:1") && !rendered.contains("╭─["), "{rendered}");
+}
+
 fn softbot(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_softbot")).args(args).current_dir(root()).output().unwrap()
 }
