@@ -669,6 +669,12 @@ fn read(path: &Path) -> Result<String, ExitCode> {
 }
 
 fn check(path: &Path, define: &[String], json: bool) -> ExitCode {
+    if define.iter().any(|d| frontend::sweep::is_sweep(d)) {
+        eprintln!(
+            "error: a sweep (-D NAME=LO..HI:N) runs with `compile` and `eval`; `check` takes plain -D NAME=VALUE"
+        );
+        return ExitCode::from(2);
+    }
     let text = match read(path) {
         Ok(t) => t,
         Err(code) => return code,

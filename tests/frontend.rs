@@ -120,6 +120,30 @@ fn an_import_reached_twice_brings_its_items_once() {
 }
 
 #[test]
+fn a_second_use_of_a_file_cannot_set_its_parameters_again() {
+    let dir = scratch("second_use");
+    let text = std::fs::read_to_string(root().join("specs/flexible_hitch.softbot")).unwrap();
+    let two = format!(
+        "{text}\n{}",
+        text[text.find("segment hitch_segment").unwrap()..].replace("segment hitch_segment", "segment other")
+    );
+    std::fs::write(dir.join("two.softbot"), two).unwrap();
+    let spec = dir.join("main.softbot");
+    std::fs::write(
+        &spec,
+        "use hitch_segment from \"two.softbot\";\nuse other from \"two.softbot\" with {\n    E = 0.3 MPa;\n};\n",
+    )
+    .unwrap();
+    let text = check_file(&spec, &[]).render(false);
+    assert!(text.contains("parameter `E` of `two.softbot` is already imported"), "{text}");
+    // Without the second value, both segments share the file's parameters once.
+    std::fs::write(&spec, "use hitch_segment from \"two.softbot\";\nuse other from \"two.softbot\";\n").unwrap();
+    let m = model(&spec);
+    assert_eq!(m.segments.len(), 2);
+    assert_eq!(m.parameters.iter().filter(|p| p.name == "E").count(), 1);
+}
+
+#[test]
 fn an_import_cycle_between_two_files_is_a_diagnostic() {
     let dir = scratch("cycle");
     std::fs::write(dir.join("a.softbot"), "import \"b.softbot\";\n").unwrap();

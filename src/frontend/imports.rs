@@ -231,8 +231,12 @@ impl<'s> Resolver<'s> {
             self.errors.push(e);
             return;
         };
+        let mut overridden = Vec::new();
         if let Some(with) = u.with {
             for st in with.statements {
+                if let ast::Statement::Setting(set) = &st {
+                    overridden.push((set.key.name.clone(), set.key.span));
+                }
                 self.refine(&mut segment, &mut params, st, &u.path.text);
             }
         }
@@ -243,6 +247,19 @@ impl<'s> Resolver<'s> {
             let key = (canonical.clone(), p.span.start);
             if self.emitted.insert(key) {
                 out.push(ast::Item::Param(p));
+            } else if let Some((_, span)) = overridden.iter().find(|(n, _)| *n == p.name.name) {
+                // The file's parameters came in with an earlier import: one value each.
+                self.errors.push(
+                    Error::new(
+                        ErrorKind::Import,
+                        *span,
+                        format!("parameter `{}` of `{}` is already imported", p.name.name, u.path.text),
+                    )
+                    .label("set again here")
+                    .hint(
+                        "a spec has one value of each parameter: set it in the first import of that file, or with -D",
+                    ),
+                );
             }
         }
         // Segment spans are their original ones, so a segment used twice is reported as defined
