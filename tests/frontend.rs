@@ -144,6 +144,19 @@ fn a_second_use_of_a_file_cannot_set_its_parameters_again() {
 }
 
 #[test]
+fn importing_a_device_a_folder_or_a_binary_file_is_a_diagnostic() {
+    let dir = scratch("not_a_spec");
+    std::fs::write(dir.join("blob.softbot"), [0u8, 159, 146, 150, 1, 2]).unwrap();
+    for (path, want) in [("/dev/zero", "is not a file"), (".", "is not a file"), ("blob.softbot", "is not a text spec")]
+    {
+        let spec = dir.join("main.softbot");
+        std::fs::write(&spec, format!("import \"{path}\";\n")).unwrap();
+        let text = check_file(&spec, &[]).render(false);
+        assert!(text.contains("softbot::import") && text.contains(want), "{path}: {text}");
+    }
+}
+
+#[test]
 fn an_import_cycle_between_two_files_is_a_diagnostic() {
     let dir = scratch("cycle");
     std::fs::write(dir.join("a.softbot"), "import \"b.softbot\";\n").unwrap();

@@ -164,6 +164,35 @@ impl<'s> Resolver<'s> {
         if let Some(done) = self.loaded.get(&canonical) {
             return done.clone().map(|l| (canonical, l));
         }
+        // A regular file of at most the size a spec may have (not a device, not a folder).
+        match std::fs::metadata(&canonical) {
+            Ok(m) if !m.is_file() => {
+                self.errors.push(
+                    Error::new(ErrorKind::Import, path.span, format!("`{shown}` is not a file"))
+                        .label("not a file")
+                        .hint("import a .softbot file"),
+                );
+                self.loaded.insert(canonical, None);
+                return None;
+            }
+            Ok(m) if m.len() > syntax::MAX_SOURCE_BYTES as u64 => {
+                self.errors.push(
+                    Error::new(
+                        ErrorKind::Limit,
+                        path.span,
+                        format!(
+                            "`{shown}` is {} bytes; softbot reads specs of at most {}",
+                            m.len(),
+                            syntax::MAX_SOURCE_BYTES
+                        ),
+                    )
+                    .label("file too large"),
+                );
+                self.loaded.insert(canonical, None);
+                return None;
+            }
+            _ => {}
+        }
         let bytes = match std::fs::read(&canonical) {
             Ok(b) => b,
             Err(e) => {
