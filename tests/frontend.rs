@@ -230,6 +230,8 @@ fn a_free_length_is_solved_and_bodies_join_at_the_solved_length() {
     let seg = &m.segments[0];
     assert!(seg.length_expr.is_some());
     assert_eq!(seg.length, 38.6e-3, "before solving: the start value");
+    let summary = softbot::emit::summary::summary(&m, "free");
+    assert!(summary.contains("length free (start 38.6 mm)"), "{summary}");
     let v = seg.variables.iter().find(|v| v.name == "length").unwrap();
     assert_eq!((v.min, v.max), (30e-3, 50e-3));
     let compiled = compile::compile(&m, "free", &CompileOptions::default(), &mut |_, _, _| {});

@@ -61,7 +61,10 @@ pub fn summary(model: &Model, spec_name: &str) -> String {
             "\nsegment {}: material {}, length {}, symmetry {}",
             seg.name,
             seg.material.name,
-            si(seg.length, Dim::LENGTH),
+            match seg.length_expr {
+                Some(_) => format!("free (start {})", si(seg.length, Dim::LENGTH)),
+                None => si(seg.length, Dim::LENGTH),
+            },
             sym
         );
         let copies = seg.prisms.iter().filter(|p| p.mirror_of.is_some()).count();
