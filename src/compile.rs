@@ -137,17 +137,19 @@ pub fn compile(
     progress: &mut dyn FnMut(&str, usize, usize),
 ) -> Compiled {
     let n = model.segments.len();
-    let mut solved: Vec<Option<(report::SegmentReport, Option<f64>)>> = vec![None; n];
+    let mut solved: Vec<Option<(report::SegmentReport, Option<f64>, Vec<f64>)>> = vec![None; n];
     let mut joint_notes = vec![Vec::new(); model.bodies.len()];
     for (b, body) in model.bodies.iter().enumerate().filter(|(_, b)| !b.targets.is_empty()) {
         joint_notes[b] = solve_jointly(model, body, options, progress, &mut solved);
     }
     let mut segments = Vec::new();
     let mut seconds = Vec::new();
+    let mut xs: Vec<Vec<f64>> = Vec::new();
     for (seg, done) in model.segments.iter().zip(solved) {
-        if let Some((report, s)) = done {
+        if let Some((report, s, x)) = done {
             segments.push(report);
             seconds.push(s);
+            xs.push(x);
             continue;
         }
         let targets = targets_for(seg, &options.targets);
@@ -162,13 +164,16 @@ pub fn compile(
             Err(SolveError::Lower(e)) => {
                 segments.push(report::segment_unsolvable(seg, &targets, &e));
                 seconds.push(None);
+                xs.push(seg.start());
                 continue;
             }
         };
         seconds.push(solution.as_ref().map(|s| s.seconds));
         segments.push(report::segment(seg, &targets, &x, solution.as_ref(), options.timings));
+        xs.push(x);
     }
-    let mut body = bodies(model, &segments);
+    // Bodies join their copies at the solved segment lengths (a free length is solved too).
+    let mut body = bodies(&model.at_solution(&xs), &segments);
     for (b, notes) in body.iter_mut().zip(joint_notes) {
         // What limits the body's targets matters only when they are not met.
         b.notes.extend(
@@ -185,7 +190,7 @@ fn solve_jointly(
     body: &Body,
     options: &CompileOptions,
     progress: &mut dyn FnMut(&str, usize, usize),
-    solved: &mut [Option<(report::SegmentReport, Option<f64>)>],
+    solved: &mut [Option<(report::SegmentReport, Option<f64>, Vec<f64>)>],
 ) -> Vec<String> {
     let distinct = body.distinct_segments();
     let segs: Vec<&Segment> = distinct.iter().map(|&i| &model.segments[i]).collect();
@@ -205,15 +210,17 @@ fn solve_jointly(
         solved[i] = Some(match &result {
             Ok((solution, xs, _)) => {
                 let own = Solution { x: xs[k].clone(), ..solution.clone() };
-                (report::segment(seg, t, &xs[k], Some(&own), options.timings), Some(solution.seconds))
+                (report::segment(seg, t, &xs[k], Some(&own), options.timings), Some(solution.seconds), xs[k].clone())
             }
-            Err(SolveError::NothingFree) => (report::segment(seg, t, &seg.start(), None, options.timings), None),
+            Err(SolveError::NothingFree) => {
+                (report::segment(seg, t, &seg.start(), None, options.timings), None, seg.start())
+            }
             Err(SolveError::Lower(_)) => match solve::Problem::new(seg, t.clone()) {
-                Err(own) => (report::segment_unsolvable(seg, t, &own), None),
+                Err(own) => (report::segment_unsolvable(seg, t, &own), None, seg.start()),
                 Ok(_) => {
                     let mut r = report::segment(seg, t, &seg.start(), None, options.timings);
                     r.met = false;
-                    (r, None)
+                    (r, None, seg.start())
                 }
             },
         });

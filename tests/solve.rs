@@ -18,6 +18,7 @@ fn model(spec: &str, defines: &[&str]) -> Model {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs").join(spec);
     let text = std::fs::read_to_string(&path).unwrap();
     let defines: Vec<String> = defines.iter().map(|s| s.to_string()).collect();
+    // The spec's path, so its imports resolve (the caterpillar imports flexible_hitch).
     let checked = frontend::check(&path.display().to_string(), &text, &defines);
     match checked.model {
         Some(m) => m,

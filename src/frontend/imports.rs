@@ -164,6 +164,35 @@ impl<'s> Resolver<'s> {
         if let Some(done) = self.loaded.get(&canonical) {
             return done.clone().map(|l| (canonical, l));
         }
+        // A regular file of at most the size a spec may have (not a device, not a folder).
+        match std::fs::metadata(&canonical) {
+            Ok(m) if !m.is_file() => {
+                self.errors.push(
+                    Error::new(ErrorKind::Import, path.span, format!("`{shown}` is not a file"))
+                        .label("not a file")
+                        .hint("import a .softbot file"),
+                );
+                self.loaded.insert(canonical, None);
+                return None;
+            }
+            Ok(m) if m.len() > syntax::MAX_SOURCE_BYTES as u64 => {
+                self.errors.push(
+                    Error::new(
+                        ErrorKind::Limit,
+                        path.span,
+                        format!(
+                            "`{shown}` is {} bytes; softbot reads specs of at most {}",
+                            m.len(),
+                            syntax::MAX_SOURCE_BYTES
+                        ),
+                    )
+                    .label("file too large"),
+                );
+                self.loaded.insert(canonical, None);
+                return None;
+            }
+            _ => {}
+        }
         let bytes = match std::fs::read(&canonical) {
             Ok(b) => b,
             Err(e) => {
@@ -231,8 +260,12 @@ impl<'s> Resolver<'s> {
             self.errors.push(e);
             return;
         };
+        let mut overridden = Vec::new();
         if let Some(with) = u.with {
             for st in with.statements {
+                if let ast::Statement::Setting(set) = &st {
+                    overridden.push((set.key.name.clone(), set.key.span));
+                }
                 self.refine(&mut segment, &mut params, st, &u.path.text);
             }
         }
@@ -243,6 +276,19 @@ impl<'s> Resolver<'s> {
             let key = (canonical.clone(), p.span.start);
             if self.emitted.insert(key) {
                 out.push(ast::Item::Param(p));
+            } else if let Some((_, span)) = overridden.iter().find(|(n, _)| *n == p.name.name) {
+                // The file's parameters came in with an earlier import: one value each.
+                self.errors.push(
+                    Error::new(
+                        ErrorKind::Import,
+                        *span,
+                        format!("parameter `{}` of `{}` is already imported", p.name.name, u.path.text),
+                    )
+                    .label("set again here")
+                    .hint(
+                        "a spec has one value of each parameter: set it in the first import of that file, or with -D",
+                    ),
+                );
             }
         }
         // Segment spans are their original ones, so a segment used twice is reported as defined

@@ -330,6 +330,19 @@ impl<'a> Checker<'a> {
         let mut owner: Vec<Option<&Body>> = vec![None; segments.len()];
         for b in bodies.iter().filter(|b| !b.targets.is_empty()) {
             for s in b.distinct_segments() {
+                if segments[s].length_expr.is_some() {
+                    self.err(
+                        Error::new(
+                            ErrorKind::Name,
+                            b.targets[0].span,
+                            format!("segment `{}` has a free length, and body `{}` has body targets", segments[s].name, b.name),
+                        )
+                        .label("body targets")
+                        .related(segments[s].span, "its length is free")
+                        .hint("the joint solve lays the copies out by fixed lengths: fix the segment's length, or move the targets into the segment"),
+                    );
+                    return;
+                }
                 if let Some(first) = owner[s] {
                     self.err(
                         Error::new(

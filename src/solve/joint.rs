@@ -110,6 +110,7 @@ pub fn side_by_side(name: &str, segments: &[&Segment]) -> (Segment, Vec<usize>) 
         name: name.to_string(),
         material: first.material.clone(),
         length: segments.iter().map(|s| s.length).sum(),
+        length_expr: None,
         symmetry: Default::default(),
         stiffness_model: first.stiffness_model,
         variables,
