@@ -198,8 +198,11 @@ impl<'a> Checker<'a> {
             let index = if copy.overrides.is_empty() {
                 base
             } else {
-                let name = format!("{}_{}_{}", copy.segment.name, block.name.name, out.len() + 1);
-                match self.variant(&copy.segment, &copy.overrides, &name, segments) {
+                let (name, at) = match &copy.name {
+                    Some(n) => (n.name.clone(), n.span),
+                    None => (format!("{}_{}_{}", copy.segment.name, block.name.name, out.len() + 1), copy.segment.span),
+                };
+                match self.variant(&copy.segment, &copy.overrides, &name, at, segments) {
                     Some(seg) => {
                         segments.push(seg);
                         segments.len() - 1
@@ -229,6 +232,7 @@ impl<'a> Checker<'a> {
         base: &ast::Ident,
         overrides: &'a [ast::Setting],
         name: &str,
+        at: crate::diagnostic::Span,
         segments: &[Segment],
     ) -> Option<Segment> {
         let ast_segment = self.file.items.iter().find_map(|i| match i {
@@ -239,10 +243,10 @@ impl<'a> Checker<'a> {
             self.top_names.get(name).copied().or_else(|| segments.iter().find(|s| s.name == name).map(|s| s.span))
         {
             self.err(
-                Error::new(ErrorKind::Name, base.span, format!("this copy would be named `{name}`, which is taken"))
+                Error::new(ErrorKind::Name, at, format!("this copy would be named `{name}`, which is taken"))
                     .label("a copy with overrides")
                     .related(first, "defined here")
-                    .hint("rename that item: a copy with `with { }` is its own segment, named SEGMENT_BODY_POSITION"),
+                    .hint("name it with `as NAME`: a copy with `with { }` is a segment of its own"),
             );
             return None;
         }

@@ -90,6 +90,8 @@ pub struct Copy {
     pub segment: Ident,
     /// Top-level parameters set for these copies only.
     pub overrides: Vec<Setting>,
+    /// `as NAME`: the name of the segment the overrides make.
+    pub name: Option<Ident>,
     pub span: Span,
 }
 

@@ -315,6 +315,9 @@ fn format_copies(c: &CopyList) -> String {
                     k.overrides.iter().map(|o| format!("{} = {};", o.key.name, format_expr(&o.value))).collect();
                 s.push_str(&format!(" with {{ {} }}", sets.join(" ")));
             }
+            if let Some(n) = &k.name {
+                s.push_str(&format!(" as {}", n.name));
+            }
             s
         })
         .collect();

@@ -219,6 +219,7 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::copies | Rule::kw_segments => "`segments = ...;`",
         Rule::copy | Rule::copy_count => "a segment (`middle`, `4 * middle`)",
         Rule::copy_with | Rule::kw_with => "`with { PARAM = value; }`",
+        Rule::copy_as | Rule::kw_as => "`as NAME`",
         Rule::statement
         | Rule::symmetry
         | Rule::let_stmt
@@ -429,14 +430,16 @@ impl Builder {
                 let mut count = None;
                 let mut segment = None;
                 let mut overrides = Vec::new();
+                let mut name = None;
                 for p in c.into_inner() {
                     match p.as_rule() {
                         Rule::copy_count => count = Some((p.as_str().to_string(), self.span(&p))),
                         Rule::ident => segment = Some(self.ident(p)),
+                        Rule::copy_as => name = skip_keywords(p.into_inner()).next().map(|n| self.ident(n)),
                         _ => overrides = skip_keywords(p.into_inner()).map(|s| self.setting(s)).collect(),
                     }
                 }
-                Copy { count, segment: segment.expect("copy segment"), overrides, span }
+                Copy { count, segment: segment.expect("copy segment"), overrides, name, span }
             })
             .collect();
         CopyList { copies, span }
@@ -729,6 +732,7 @@ fn skip_keywords(pairs: Pairs<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>>
                 | Rule::kw_anchor
                 | Rule::kw_segments
                 | Rule::kw_with
+                | Rule::kw_as
         )
     })
 }
