@@ -356,6 +356,18 @@ pub fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::
                 k_bend_y: Err(undefined),
                 k_bend_z: Err(undefined),
             };
+            if let (true, Some(whole), Some(series)) =
+                (b.targets.iter().any(|t| t.quantity == Quantity::KAxial), k, k_series)
+            {
+                if (whole - series).abs() > 0.02 * series {
+                    notes.push(format!(
+                        "the body's k_axial target is met by its copies in series ({series:.3} N/m); the joined body's \
+                         slices give {whole:.3} N/m ({:+.1} %): the joints between unlike ends add junction compliance \
+                         the segments' own k leave out (docs/physics.md)",
+                        100.0 * (whole - series) / series
+                    ));
+                }
+            }
             let (targets, targets_met) = if b.targets.is_empty() {
                 (None, None)
             } else {

@@ -9,7 +9,8 @@ which segment how many times. For every segment and body it checks:
 
 * trimesh loads NAME.stl (mm) and NAME.glb (m) as watertight, consistently wound meshes whose
   volume and centre of mass are softbot's (the closed forms in report.json: volume =
-  mass / density; a body is `count` copies centred on the segment's own centre);
+  mass / density; a body is `count` copies centred on the segment's own centre, a mixed body
+  the sum of its copies' at the offsets report.json lists);
 * admesh finds nothing to fix in NAME.stl (no degenerate facet, no edge to connect, no
   normal or facet to fix) and measures the same volume;
 * OpenSCAD renders NAME.scad headless to a solid whose volume matches to 1e-4;
@@ -57,7 +58,16 @@ def expected_solids(report_json, model_json):
         volume = q["mass"] / s["material"]["density"] * 1e9
         com = np.array(q["com"]) * 1e3
         out[s["name"]] = (volume, com)
+    offsets = {b["name"]: b["segment_offsets"] for b in report_json["body"]}
     for b in model_json["bodies"]:
+        if b.get("copies"):
+            # A mixed body: each copy's closed-form volume at its centre along x (report.json).
+            names = [model_json["segments"][c]["name"] for c in b["copies"]]
+            volumes = [out[n][0] for n in names]
+            coms = [out[n][1] + np.array([dx * 1e3, 0.0, 0.0]) for n, dx in zip(names, offsets[b["name"]])]
+            total = sum(volumes)
+            out[b["name"]] = (total, sum(v * c for v, c in zip(volumes, coms)) / total)
+            continue
         seg = model_json["segments"][b["segment"]]["name"]
         volume, com = out[segs[seg]["name"]]
         # Copies are placed symmetrically about x = 0, so the centre stays the segment's.
