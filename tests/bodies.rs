@@ -17,7 +17,8 @@ fn spec(path: &str) -> Model {
 
 fn mixed() -> (Model, Compiled) {
     let model = spec("specs/caterpillar_mixed.softbot");
-    let compiled = compile::compile(&model, "specs/caterpillar_mixed.softbot", &CompileOptions::default(), &mut |_, _, _| {});
+    let compiled =
+        compile::compile(&model, "specs/caterpillar_mixed.softbot", &CompileOptions::default(), &mut |_, _, _| {});
     (model, compiled)
 }
 
@@ -73,13 +74,20 @@ fn body_mass_com_and_inertia_are_the_direct_sum_over_every_prism_of_every_copy()
     assert!(rel(body.mass, mass) < 1e-12, "mass {} vs {mass}", body.mass);
     for k in 0..3 {
         assert!((body.com[k] - com[k]).abs() < 1e-12, "com {k}: {} vs {}", body.com[k], com[k]);
-        assert!(rel(body.inertia_tensor[k][k], moment(k)) < 1e-9, "I{k}{k}: {} vs {}", body.inertia_tensor[k][k], moment(k));
+        assert!(
+            rel(body.inertia_tensor[k][k], moment(k)) < 1e-9,
+            "I{k}{k}: {} vs {}",
+            body.inertia_tensor[k][k],
+            moment(k)
+        );
     }
     // The mass is the sum of the copies' masses.
     let by_copies: f64 = body
         .copies
         .iter()
-        .map(|c| compiled.report.segments.iter().find(|s| s.name == c.segment).unwrap().quantities.as_ref().unwrap().mass)
+        .map(|c| {
+            compiled.report.segments.iter().find(|s| s.name == c.segment).unwrap().quantities.as_ref().unwrap().mass
+        })
         .sum();
     assert!(rel(body.mass, by_copies) < 1e-12);
     // The body's k is the copies' in series.
@@ -87,7 +95,17 @@ fn body_mass_com_and_inertia_are_the_direct_sum_over_every_prism_of_every_copy()
         .copies
         .iter()
         .map(|c| {
-            compiled.report.segments.iter().find(|s| s.name == c.segment).unwrap().quantities.as_ref().unwrap().k_axial.unwrap()
+            compiled
+                .report
+                .segments
+                .iter()
+                .find(|s| s.name == c.segment)
+                .unwrap()
+                .quantities
+                .as_ref()
+                .unwrap()
+                .k_axial
+                .unwrap()
         })
         .collect();
     let series = 1.0 / ks.iter().map(|k| 1.0 / k).sum::<f64>();
@@ -148,7 +166,10 @@ fn the_mixed_body_meshes_as_one_checked_solid_and_molds() {
     let designs = outputs::designs(&model, &compiled);
     let geometry = geometry::build(&model, &designs).unwrap_or_else(|e| panic!("{e:?}"));
     let solid = &geometry.bodies[0];
-    assert_eq!(solid.copies, ["head_1", "hitch_segment_2", "hitch_segment_3", "hitch_segment_4", "hitch_segment_5", "tail_6"]);
+    assert_eq!(
+        solid.copies,
+        ["head_1", "hitch_segment_2", "hitch_segment_3", "hitch_segment_4", "hitch_segment_5", "tail_6"]
+    );
     let body = &compiled.report.body[0];
     let rho = model.segments[0].material.density;
     // The mesh's volume and centre of mass are the closed forms'.
@@ -163,7 +184,8 @@ fn the_mixed_body_meshes_as_one_checked_solid_and_molds() {
         let seg = model.segments.iter().find(|s| s.name == body.copies[copy as usize].segment).unwrap();
         assert!((x - body.copies[copy as usize].offset).abs() <= seg.length / 2.0 + 1e-9, "triangle {t} at x = {x}");
     }
-    let molds = outputs::molds(&model, &designs, &["caterpillar_mixed".to_string()]).unwrap_or_else(|e| panic!("{e:?}"));
+    let molds =
+        outputs::molds(&model, &designs, &["caterpillar_mixed".to_string()]).unwrap_or_else(|e| panic!("{e:?}"));
     assert_eq!(molds.len(), 1);
     // One sprue over each of the six copies.
     let report = softbot::emit::mold::report(&molds[0].0, molds[0].1, molds[0].2);
@@ -187,10 +209,15 @@ fn the_mixed_body_meshes_as_one_checked_solid_and_molds() {
 
 #[test]
 fn a_mixed_body_of_one_segment_is_the_same_body_as_segment_and_count() {
-    let text = std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs/caterpillar.softbot")).unwrap();
+    let text =
+        std::fs::read_to_string(std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs/caterpillar.softbot"))
+            .unwrap();
     let listed = text.replace("    segment = hitch_segment;\n    count = 4;\n", "    segments = 4 * hitch_segment;\n");
     assert_ne!(listed, text);
     let a = frontend::check("a", &text, &[]).model.unwrap();
     let b = frontend::check("b", &listed, &[]).model.unwrap();
-    assert_eq!((a.bodies[0].segment, a.bodies[0].count, &a.bodies[0].copies), (b.bodies[0].segment, b.bodies[0].count, &b.bodies[0].copies));
+    assert_eq!(
+        (a.bodies[0].segment, a.bodies[0].count, &a.bodies[0].copies),
+        (b.bodies[0].segment, b.bodies[0].count, &b.bodies[0].copies)
+    );
 }

@@ -43,17 +43,24 @@ fn specs_cover_the_papers_three_models_and_the_body() {
         let model = frontend::check("spec", &text, &[]).model.unwrap();
         for s in &model.segments {
             layouts.insert(s.name.clone());
-            // The paper's targets, in SI.
-            let mass = s.targets.iter().find(|t| t.quantity == softbot::model::Quantity::Mass).unwrap();
-            assert!((mass.value - 0.0206).abs() < 1e-15);
+            // The paper's segments have its targets, in SI (the mixed body's head and tail
+            // are not the paper's and have no mass target of their own).
+            if let Some(mass) = s.targets.iter().find(|t| t.quantity == softbot::model::Quantity::Mass) {
+                assert!((mass.value - 0.0206).abs() < 1e-15);
+            } else {
+                assert!(["head", "tail"].contains(&s.name.as_str()), "{} has no mass target", s.name);
+            }
         }
         for b in &model.bodies {
-            assert_eq!(b.count, 4, "the paper's caterpillar has four segments");
+            // The paper's caterpillar has four segments; the mixed body puts them between a
+            // head and a tail.
+            let hitches = b.copy_segments().iter().filter(|&&s| model.segments[s].name == "hitch_segment").count();
+            assert_eq!(hitches, 4, "body {}", b.name);
             bodies += 1;
         }
     }
-    for want in ["simple_pyramidal", "detailed_pyramidal", "hitch_segment"] {
+    for want in ["simple_pyramidal", "detailed_pyramidal", "hitch_segment", "head", "tail"] {
         assert!(layouts.contains(want), "no spec has segment {want}");
     }
-    assert_eq!(bodies, 1);
+    assert_eq!(bodies, 2);
 }

@@ -235,6 +235,10 @@ impl<'a> Checker<'a> {
         at: crate::diagnostic::Span,
         segments: &[Segment],
     ) -> Option<Segment> {
+        if self.error_count() > 0 {
+            // Analysing the segment again would repeat what is already reported.
+            return None;
+        }
         let ast_segment = self.file.items.iter().find_map(|i| match i {
             ast::Item::Segment(s) if s.name.name == base.name => Some(s),
             _ => None,

@@ -318,7 +318,7 @@ impl<'a> Checker<'a> {
         })
     }
 
-    fn error_count(&self) -> usize {
+    pub(super) fn error_count(&self) -> usize {
         self.errors.iter().filter(|e| e.is_error()).count() + self.override_errors.len()
     }
 

@@ -284,7 +284,13 @@ fn syntax_error(source: &str, offset: usize, e: &pest::error::Error<Rule>) -> Er
     let at = offset + local;
     let mut expected: BTreeSet<String> = BTreeSet::new();
     if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
-        expected.extend(positives.iter().filter_map(|r| rule_words(*r)).map(str::to_string));
+        // In a body (where `segments` can start a statement), a target is a body's target,
+        // not one of a segment's statements.
+        let in_body = positives.contains(&Rule::kw_segments);
+        expected.extend(positives.iter().filter_map(|r| match r {
+            Rule::target | Rule::kw_target if in_body => Some("`target`".to_string()),
+            r => rule_words(*r).map(str::to_string),
+        }));
     }
     if let Some(attempts) = e.parse_attempts() {
         for token in attempts.expected_tokens() {

@@ -33,6 +33,10 @@ import numpy as np
 import trimesh
 
 REL_MESH = 1e-6  # STL and GLB store f32 coordinates
+# admesh sums the volume in single precision (admesh's util.c get_volume: a `float`
+# accumulator of facet area x height from the f32 normals): 1.7e-6 off on the 820 facets of
+# specs/caterpillar_mixed.softbot's body, where trimesh, in double, is 1.2e-7 off.
+REL_ADMESH = 1e-5
 REL_OPENSCAD = 1e-4
 REL_STEP = 1e-6
 
@@ -117,7 +121,7 @@ def admesh(label, stl, volume):
     bad = {k: fields.get(k) for k in clean if fields.get(k, -1) != 0}
     report(not bad, f"{label}: admesh fixes nothing ({', '.join(f'{k} {int(fields.get(k, -1))}' for k in clean)})")
     v = fields.get("Volume")
-    ok = v is not None and rel(v, volume) <= REL_MESH
+    ok = v is not None and rel(v, volume) <= REL_ADMESH
     report(ok, f"{label}: admesh volume {v} mm^3 vs softbot {volume:.6f}, {int(fields.get('Number of parts', -1))} shell(s)")
 
 
