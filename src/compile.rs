@@ -203,9 +203,9 @@ fn solve_jointly(
     for (k, (&i, seg)) in distinct.iter().zip(&segs).enumerate() {
         let t = &targets[k];
         solved[i] = Some(match &result {
-            Ok((solution, xs, _)) => {
-                let own = Solution { x: xs[k].clone(), ..solution.clone() };
-                (report::segment(seg, t, &xs[k], Some(&own), options.timings), Some(solution.seconds))
+            Ok(solve::BodySolution { solution, designs, .. }) => {
+                let own = Solution { x: designs[k].clone(), ..solution.clone() };
+                (report::segment(seg, t, &designs[k], Some(&own), options.timings), Some(solution.seconds))
             }
             Err(SolveError::NothingFree) => (report::segment(seg, t, &seg.start(), None, options.timings), None),
             Err(SolveError::Lower(_)) => match solve::Problem::new(seg, t.clone()) {
@@ -219,7 +219,7 @@ fn solve_jointly(
         });
     }
     match &result {
-        Ok((_, _, limits)) if !limits.is_empty() => {
+        Ok(solve::BodySolution { limits, .. }) if !limits.is_empty() => {
             notes.push(format!("body targets limited most by {}", limits.join(", ")))
         }
         Err(SolveError::Lower(solve::LowerError::TooManyVariables(n))) => notes.push(format!(

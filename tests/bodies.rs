@@ -72,10 +72,10 @@ fn body_mass_com_and_inertia_are_the_direct_sum_over_every_prism_of_every_copy()
     };
     let rel = |a: f64, b: f64| (a - b).abs() / b.abs();
     assert!(rel(body.mass, mass) < 1e-12, "mass {} vs {mass}", body.mass);
-    for k in 0..3 {
-        assert!((body.com[k] - com[k]).abs() < 1e-12, "com {k}: {} vs {}", body.com[k], com[k]);
+    for (k, c) in com.iter().enumerate() {
+        assert!((body.com[k] - c).abs() < 1e-12, "com {k}: {} vs {c}", body.com[k]);
         assert!(
-            rel(body.inertia_tensor[k][k], moment(k)) < 1e-9,
+            rel(body.inertia_tensor[k][k], moment(k)) < 1e-12,
             "I{k}{k}: {} vs {}",
             body.inertia_tensor[k][k],
             moment(k)

@@ -225,10 +225,21 @@ pub fn solve(
     solve_lowered(&p, &segment.start(), clock, options, progress)
 }
 
+/// The outcome of solving a body jointly.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodySolution {
+    /// Over the joint vector: every distinct segment's variables side by side.
+    pub solution: Solution,
+    /// Each distinct segment's design, its slice of the joint vector.
+    pub designs: Vec<Vec<f64>>,
+    /// What limits the objective most at the solution: active constraints and bounds with
+    /// their multipliers, largest first.
+    pub limits: Vec<String>,
+}
+
 /// Solve a body's distinct `segments` jointly: each with its own `targets`, the body (its
 /// `copies`: distinct segment and centre x) with `body_targets`. Returns the solution over the
-/// joint vector, each segment's slice of it, and what limits the objective most at the
-/// solution (active constraints and bounds with their multipliers, largest first).
+/// joint vector, each segment's slice of it, and what limits it.
 pub fn solve_body(
     name: &str,
     segments: &[&Segment],
@@ -237,7 +248,7 @@ pub fn solve_body(
     body_targets: &[Target],
     options: &Options,
     progress: &mut dyn FnMut(usize, usize),
-) -> Result<(Solution, Vec<Vec<f64>>, Vec<String>), SolveError> {
+) -> Result<BodySolution, SolveError> {
     let clock = Instant::now();
     let (side_by_side, offsets) = joint::side_by_side(name, segments);
     let mut all = Vec::new();
@@ -285,7 +296,7 @@ pub fn solve_body(
         .collect();
     limits.sort_by(|a, b| b.1.total_cmp(&a.1));
     let limits = limits.iter().take(4).map(|(n, l)| format!("{n} (multiplier {l:.3e})")).collect();
-    Ok((solution, slices, limits))
+    Ok(BodySolution { solution, designs: slices, limits })
 }
 
 /// Multistart and polish of a lowered problem from the model point `start`.
