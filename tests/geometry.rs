@@ -63,14 +63,24 @@ fn size_of(mesh: &geometry::Mesh) -> f64 {
 fn closed_forms(model: &Model, designs: &[Vec<f64>]) -> (Vec<MassProperties<f64>>, Vec<MassProperties<f64>>) {
     let segments = model.segments.iter().zip(designs).map(|(s, x)| physics::mass_properties(&s.prism_values(x), 1.0));
     let bodies = model.bodies.iter().map(|b| {
-        let seg = &model.segments[b.segment];
-        let values = seg.prism_values(&designs[b.segment]);
-        let all: Vec<PrismValues<f64>> = (0..b.count)
-            .flat_map(|i| {
-                let shift = geometry::copy_shift(i, b.count, seg.length);
-                values.iter().map(move |v| PrismValues { xc: v.xc + shift, ..*v })
+        // Every copy's prisms at its centre along x: `count` copies of one segment at
+        // (i − (count − 1)/2) · length, or a mixed body's copies end to end by their lengths.
+        let all: Vec<PrismValues<f64>> = b
+            .copy_segments()
+            .into_iter()
+            .zip(b.offsets(&model.segments))
+            .flat_map(|(s, shift)| {
+                model.segments[s]
+                    .prism_values(&designs[s])
+                    .into_iter()
+                    .map(move |v| PrismValues { xc: v.xc + shift, ..v })
             })
             .collect();
+        if b.copies.is_empty() {
+            for (i, shift) in b.offsets(&model.segments).into_iter().enumerate() {
+                assert_eq!(shift, geometry::copy_shift(i as u32, b.count, model.segments[b.segment].length));
+            }
+        }
         physics::mass_properties(&all, 1.0)
     });
     (segments.collect(), bodies.collect())
@@ -90,25 +100,28 @@ fn check_geometry(name: &str, model: &Model, designs: &[Vec<f64>]) {
         check::check(&solid.voids).unwrap_or_else(|d| panic!("{what} voids: {d}"));
     }
     for (body, solid) in model.bodies.iter().zip(&g.bodies) {
-        let seg = &g.segments[body.segment];
-        let n = f64::from(body.count);
-        assert!((solid.measured.mass - n * seg.measured.mass).abs() <= 1e-9 * solid.measured.mass);
+        let order = body.copy_segments();
+        let offsets = body.offsets(&model.segments);
+        let copies_mass: f64 = order.iter().map(|&s| g.segments[s].measured.mass).sum();
+        assert!((solid.measured.mass - copies_mass).abs() <= 1e-9 * solid.measured.mass);
         let (lo, hi) = solid.mesh.bounds().unwrap();
-        let (slo, shi) = seg.mesh.bounds().unwrap();
-        let half = 0.5 * model.segments[body.segment].length;
+        let (first, last) = (order[0], order[order.len() - 1]);
+        let (slo, _) = g.segments[first].mesh.bounds().unwrap();
+        let (_, shi) = g.segments[last].mesh.bounds().unwrap();
         assert!(
-            (lo[0] - (slo[0] - (n - 1.0) * half)).abs() < 1e-12 && (hi[0] - (shi[0] + (n - 1.0) * half)).abs() < 1e-12
+            (lo[0] - (slo[0] + offsets[0])).abs() < 1e-12
+                && (hi[0] - (shi[0] + offsets[order.len() - 1])).abs() < 1e-12
         );
         assert_eq!(solid.copies.len(), body.count as usize);
         // Every copy has its triangles, and they lie within its slot along x.
-        for c in 0..body.count {
-            let start = -0.5 * n * model.segments[body.segment].length + f64::from(c) * 2.0 * half;
+        for (c, (&s, &centre)) in order.iter().zip(&offsets).enumerate() {
+            let half = 0.5 * model.segments[s].length;
             let mut any = false;
             for (t, &copy) in solid.copy_of_triangle.iter().enumerate() {
-                if copy == c {
+                if copy as usize == c {
                     any = true;
                     for p in solid.mesh.corners(t) {
-                        assert!(p[0] >= start - 1e-12 && p[0] <= start + 2.0 * half + 1e-12);
+                        assert!(p[0] >= centre - half - 1e-12 && p[0] <= centre + half + 1e-12);
                     }
                 }
             }

@@ -39,13 +39,14 @@ fn end_section(values: &[PrismValues<f64>], at: f64, front: bool, tol: f64) -> (
 
 /// The area (m²) that the front end of `a` (x = +length_a/2) shares with the back end of `b`
 /// (x = −length_b/2), exact for axis-aligned boxes: the sum over the cells of all the
-/// rectangles' edges of the cells in both sections.
+/// rectangles' edges (material and voids) of the cells in both sections.
 pub fn shared_end_area(a: &Segment, a_values: &[PrismValues<f64>], b: &Segment, b_values: &[PrismValues<f64>]) -> f64 {
     let tol = 1e-9 * a.length.max(b.length);
     let (fa, va) = end_section(a_values, 0.5 * a.length, true, tol);
     let (fb, vb) = end_section(b_values, -0.5 * b.length, false, tol);
     let edges = |k: usize| {
-        let mut e: Vec<f64> = fa.iter().chain(&fb).flat_map(|r| [r[2 * k], r[2 * k + 1]]).collect();
+        let mut e: Vec<f64> =
+            fa.iter().chain(&fb).chain(&va).chain(&vb).flat_map(|r| [r[2 * k], r[2 * k + 1]]).collect();
         e.sort_by(f64::total_cmp);
         e.dedup();
         e
@@ -163,4 +164,43 @@ fn located(
         );
     }
     e
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::PrismValues;
+
+    fn segment(length: f64) -> Segment {
+        let text = format!(
+            "material M {{ density = 1000 kg/m^3; youngs_modulus = 1 MPa; }}\n\
+             segment s {{ material = M; length = {} mm; prism p + {{ h = 1 mm; w = 1 mm; l = {} mm; yc = 1 mm; }} }}",
+            length * 1e3,
+            length * 1e3
+        );
+        crate::frontend::check("t", &text, &[]).model.expect("valid").segments.remove(0)
+    }
+
+    fn prism(sign: f64, h: f64, w: f64, l: f64, xc: f64, yc: f64) -> PrismValues<f64> {
+        PrismValues { sign, foot: false, h, w, l, xc, yc, zc: 0.0 }
+    }
+
+    #[test]
+    fn the_shared_end_area_is_the_overlap_of_the_faces_less_the_bores_through_them() {
+        let (a, b) = (segment(0.04), segment(0.03));
+        // A tube 16 x 16 mm with a 6 x 6 mm bore, against a 10 x 20 mm block raised by 5 mm.
+        let tube = [prism(1.0, 0.016, 0.016, 0.04, 0.0, 0.010), prism(-1.0, 0.006, 0.006, 0.04, 0.0, 0.010)];
+        let block = [prism(1.0, 0.010, 0.020, 0.03, 0.0, 0.015)];
+        // Overlap in y: 10 .. 18 mm of the tube's 2 .. 18; in z the tube's 16 mm; less the bore's
+        // part above y = 10 mm: 3 x 6 mm.
+        let want = 0.008 * 0.016 - 0.003 * 0.006;
+        let got = shared_end_area(&a, &tube, &b, &block);
+        assert!((got - want).abs() < 1e-15, "{got} vs {want}");
+        // A block that is too high shares nothing.
+        let high = [prism(1.0, 0.010, 0.020, 0.03, 0.0, 0.030)];
+        assert_eq!(shared_end_area(&a, &tube, &b, &high), 0.0);
+        // A face that is all bore shares nothing either.
+        let thin = [prism(1.0, 0.004, 0.004, 0.03, 0.0, 0.010)];
+        assert_eq!(shared_end_area(&a, &tube, &b, &thin), 0.0);
+    }
 }
