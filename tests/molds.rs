@@ -32,17 +32,28 @@ fn molds(model: &Model) -> Vec<Mold> {
             panic!("{}: {}", seg.name, e.iter().map(|e| e.message.clone()).collect::<Vec<_>>().join("; "))
         }));
     }
+    let starts: Vec<Vec<f64>> = model.segments.iter().map(|s| s.start()).collect();
     for body in &model.bodies {
-        let seg = &model.segments[body.segment];
-        out.push(mold::mold(&body.name, body.span, seg, &seg.start(), body.count, &body.mold).unwrap_or_else(|e| {
+        let copies: Vec<(&softbot::model::Segment, &[f64], f64)> = body
+            .copy_segments()
+            .into_iter()
+            .zip(body.offsets(&model.segments))
+            .map(|(s, dx)| (&model.segments[s], starts[s].as_slice(), dx))
+            .collect();
+        out.push(mold::mold_copies(&body.name, body.span, &copies, &body.mold).unwrap_or_else(|e| {
             panic!("{}: {}", body.name, e.iter().map(|e| e.message.clone()).collect::<Vec<_>>().join("; "))
         }));
     }
     out
 }
 
-const SPECS: [&str; 4] =
-    ["flexible_hitch.softbot", "simple_pyramidal.softbot", "detailed_pyramidal.softbot", "caterpillar.softbot"];
+const SPECS: [&str; 5] = [
+    "flexible_hitch.softbot",
+    "simple_pyramidal.softbot",
+    "detailed_pyramidal.softbot",
+    "caterpillar.softbot",
+    "caterpillar_mixed.softbot",
+];
 
 #[test]
 fn every_mold_part_is_a_closed_outward_manifold() {
@@ -122,8 +133,14 @@ fn the_cavity_holds_the_cast_part_sprues_and_vents() {
             .iter()
             .map(|s| (physics::mass_properties(&s.prism_values(&s.start()), 1.0).mass, 1))
             .chain(model.bodies.iter().map(|b| {
-                let s = &model.segments[b.segment];
-                (physics::mass_properties(&s.prism_values(&s.start()), 1.0).mass * f64::from(b.count), b.count)
+                let copies = b.copy_segments();
+                let volume = copies
+                    .iter()
+                    .map(|&s| {
+                        physics::mass_properties(&model.segments[s].prism_values(&model.segments[s].start()), 1.0).mass
+                    })
+                    .sum();
+                (volume, b.count)
             }))
             .collect();
         for (m, (design, _)) in all.iter().zip(&designs) {
