@@ -208,9 +208,13 @@ fn solve_jointly(
     for (k, (&i, seg)) in distinct.iter().zip(&segs).enumerate() {
         let t = &targets[k];
         solved[i] = Some(match &result {
-            Ok((solution, xs, _)) => {
-                let own = Solution { x: xs[k].clone(), ..solution.clone() };
-                (report::segment(seg, t, &xs[k], Some(&own), options.timings), Some(solution.seconds), xs[k].clone())
+            Ok(solve::BodySolution { solution, designs, .. }) => {
+                let own = Solution { x: designs[k].clone(), ..solution.clone() };
+                (
+                    report::segment(seg, t, &designs[k], Some(&own), options.timings),
+                    Some(solution.seconds),
+                    designs[k].clone(),
+                )
             }
             Err(SolveError::NothingFree) => {
                 (report::segment(seg, t, &seg.start(), None, options.timings), None, seg.start())
@@ -226,7 +230,7 @@ fn solve_jointly(
         });
     }
     match &result {
-        Ok((_, _, limits)) if !limits.is_empty() => {
+        Ok(solve::BodySolution { limits, .. }) if !limits.is_empty() => {
             notes.push(format!("body targets limited most by {}", limits.join(", ")))
         }
         Err(SolveError::Lower(solve::LowerError::TooManyVariables(n))) => notes.push(format!(
@@ -369,6 +373,18 @@ pub fn bodies(model: &Model, segments: &[report::SegmentReport]) -> Vec<report::
                 k_bend_y: Err(undefined),
                 k_bend_z: Err(undefined),
             };
+            if let (true, Some(whole), Some(series)) =
+                (b.targets.iter().any(|t| t.quantity == Quantity::KAxial), k, k_series)
+            {
+                if (whole - series).abs() > 0.02 * series {
+                    notes.push(format!(
+                        "the body's k_axial target is met by its copies in series ({series:.3} N/m); the joined body's \
+                         slices give {whole:.3} N/m ({:+.1} %): the joints between unlike ends add junction compliance \
+                         the segments' own k leave out (docs/physics.md)",
+                        100.0 * (whole - series) / series
+                    ));
+                }
+            }
             let (targets, targets_met) = if b.targets.is_empty() {
                 (None, None)
             } else {

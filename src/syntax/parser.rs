@@ -312,6 +312,7 @@ fn rule_words(rule: Rule) -> Option<&'static str> {
         Rule::copies | Rule::kw_segments => "`segments = ...;`",
         Rule::copy | Rule::copy_count => "a segment (`middle`, `4 * middle`)",
         Rule::copy_with => "`with { PARAM = value; }`",
+        Rule::copy_as | Rule::kw_as => "`as NAME`",
         Rule::statement
         | Rule::symmetry
         | Rule::let_stmt
@@ -376,7 +377,13 @@ fn syntax_error(source: &str, offset: usize, e: &pest::error::Error<Rule>) -> Er
     let at = offset + local;
     let mut expected: BTreeSet<String> = BTreeSet::new();
     if let pest::error::ErrorVariant::ParsingError { positives, .. } = &e.variant {
-        expected.extend(positives.iter().filter_map(|r| rule_words(*r)).map(str::to_string));
+        // In a body (where `segments` can start a statement), a target is a body's target,
+        // not one of a segment's statements.
+        let in_body = positives.contains(&Rule::kw_segments);
+        expected.extend(positives.iter().filter_map(|r| match r {
+            Rule::target | Rule::kw_target if in_body => Some("`target`".to_string()),
+            r => rule_words(*r).map(str::to_string),
+        }));
     }
     if let Some(attempts) = e.parse_attempts() {
         for token in attempts.expected_tokens() {
@@ -550,14 +557,16 @@ impl Builder {
                 let mut count = None;
                 let mut segment = None;
                 let mut overrides = Vec::new();
+                let mut name = None;
                 for p in c.into_inner() {
                     match p.as_rule() {
                         Rule::copy_count => count = Some((p.as_str().to_string(), self.span(&p))),
                         Rule::ident => segment = Some(self.ident(p)),
+                        Rule::copy_as => name = skip_keywords(p.into_inner()).next().map(|n| self.ident(n)),
                         _ => overrides = skip_keywords(p.into_inner()).map(|s| self.setting(s)).collect(),
                     }
                 }
-                Copy { count, segment: segment.expect("copy segment"), overrides, span }
+                Copy { count, segment: segment.expect("copy segment"), overrides, name, span }
             })
             .collect();
         CopyList { copies, span }
@@ -860,6 +869,7 @@ fn skip_keywords(pairs: Pairs<'_, Rule>) -> impl Iterator<Item = Pair<'_, Rule>>
                 | Rule::kw_with
                 | Rule::kw_defaults
                 | Rule::kw_segments
+                | Rule::kw_as
         )
     })
 }
