@@ -128,6 +128,9 @@ impl Compiled {
     }
 }
 
+/// A segment solved with its body: its report, the solve's seconds and its design.
+type Solved = (report::SegmentReport, Option<f64>, Vec<f64>);
+
 /// Solve every segment of `model` and build the report. `progress(segment, done, total)`.
 /// The segments of a body with body targets are solved jointly, once, with the body.
 pub fn compile(
@@ -137,7 +140,7 @@ pub fn compile(
     progress: &mut dyn FnMut(&str, usize, usize),
 ) -> Compiled {
     let n = model.segments.len();
-    let mut solved: Vec<Option<(report::SegmentReport, Option<f64>, Vec<f64>)>> = vec![None; n];
+    let mut solved: Vec<Option<Solved>> = vec![None; n];
     let mut joint_notes = vec![Vec::new(); model.bodies.len()];
     for (b, body) in model.bodies.iter().enumerate().filter(|(_, b)| !b.targets.is_empty()) {
         joint_notes[b] = solve_jointly(model, body, options, progress, &mut solved);
@@ -190,7 +193,7 @@ fn solve_jointly(
     body: &Body,
     options: &CompileOptions,
     progress: &mut dyn FnMut(&str, usize, usize),
-    solved: &mut [Option<(report::SegmentReport, Option<f64>, Vec<f64>)>],
+    solved: &mut [Option<Solved>],
 ) -> Vec<String> {
     let distinct = body.distinct_segments();
     let segs: Vec<&Segment> = distinct.iter().map(|&i| &model.segments[i]).collect();
