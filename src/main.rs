@@ -48,9 +48,12 @@ enum Command {
         out: PathBuf,
         #[command(flatten)]
         solve: SolveArgs,
-        /// Outputs to write, comma-separated: stl, glb, scad, py, json (default: all).
+        /// Outputs to write, comma-separated: stl, glb, scad, py, json, mjcf (MuJoCo; default:
+        /// all but mjcf).
         #[arg(long, value_delimiter = ',', default_value = "stl,glb,scad,py,json")]
         format: Vec<String>,
+        #[command(flatten)]
+        simulation: SimulationArgs,
         /// Write ASCII STL instead of binary.
         #[arg(long)]
         stl_ascii: bool,
@@ -195,6 +198,40 @@ impl FeaArgs {
     }
 }
 
+/// The MuJoCo model's settings (`--format mjcf`; docs/simulation.md), values with units.
+#[derive(Args)]
+struct SimulationArgs {
+    /// MJCF: friction coefficient of the feet on the floor (default 0.8).
+    #[arg(long, value_name = "MU")]
+    friction: Option<String>,
+    /// MJCF: pull of one SMA spring when on, e.g. 0.1N (default).
+    #[arg(long, value_name = "FORCE")]
+    sma_force: Option<String>,
+    /// MJCF: time constant of an SMA spring's heating and cooling, e.g. 0.05s (default).
+    #[arg(long, value_name = "TIME")]
+    sma_tau: Option<String>,
+    /// MJCF: damping ratio of every joint (default 0.5).
+    #[arg(long, value_name = "ZETA")]
+    damping_ratio: Option<String>,
+}
+
+impl SimulationArgs {
+    fn settings(&self) -> Result<softbot::emit::mjcf::Simulation, String> {
+        let mut s = softbot::emit::mjcf::Simulation::default();
+        for (flag, value) in [
+            ("friction", &self.friction),
+            ("sma-force", &self.sma_force),
+            ("sma-tau", &self.sma_tau),
+            ("damping-ratio", &self.damping_ratio),
+        ] {
+            if let Some(v) = value {
+                s.set(flag, v)?;
+            }
+        }
+        Ok(s)
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
@@ -214,7 +251,15 @@ fn main() -> ExitCode {
             fea,
             fea_loop,
             fea_args,
+            simulation,
         } => {
+            let simulation = match simulation.settings() {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
             let method = match method {
                 MethodArg::GaussNewton => softbot::solve::Method::GaussNewton,
                 MethodArg::Slsqp => softbot::solve::Method::Slsqp,
@@ -223,7 +268,7 @@ fn main() -> ExitCode {
             let formats = match format.iter().map(|f| softbot::emit::outputs::Format::from_name(f).ok_or(f)).collect() {
                 Ok(formats) => formats,
                 Err(f) => {
-                    eprintln!("error: unknown output format `{f}` (available: stl, glb, scad, py, json)");
+                    eprintln!("error: unknown output format `{f}` (available: stl, glb, scad, py, json, mjcf)");
                     return ExitCode::from(2);
                 }
             };
@@ -234,6 +279,7 @@ fn main() -> ExitCode {
                 anchor_holes,
                 molds: mold,
                 mold_only: Vec::new(),
+                simulation,
             };
             let mode = if fea_loop {
                 Fea::Loop(fea_args)

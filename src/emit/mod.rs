@@ -2,6 +2,7 @@
 
 pub mod cadquery;
 pub mod glb;
+pub mod mjcf;
 pub mod mold;
 pub mod outputs;
 pub mod report;

@@ -20,10 +20,14 @@ pub enum Format {
     Scad,
     Py,
     Json,
+    /// MuJoCo's MJCF, with the half meshes it shows (see [`super::mjcf`]); not in the default set.
+    Mjcf,
 }
 
 impl Format {
-    pub const ALL: [Format; 5] = [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json];
+    pub const ALL: [Format; 6] = [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json, Format::Mjcf];
+    /// What `compile` writes when `--format` is not given.
+    pub const DEFAULT: [Format; 5] = [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -32,6 +36,7 @@ impl Format {
             Format::Scad => "scad",
             Format::Py => "py",
             Format::Json => "json",
+            Format::Mjcf => "mjcf",
         }
     }
 
@@ -46,7 +51,7 @@ impl Format {
 }
 
 /// What to write.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct OutputOptions {
     pub formats: Vec<Format>,
     /// ASCII STL instead of binary.
@@ -59,17 +64,20 @@ pub struct OutputOptions {
     pub anchor_holes: bool,
     /// Mold only these segments and bodies (all when empty).
     pub mold_only: Vec<String>,
+    /// Friction, SMA force and damping written into the MJCF files.
+    pub simulation: super::mjcf::Simulation,
 }
 
 impl Default for OutputOptions {
     fn default() -> OutputOptions {
         OutputOptions {
-            formats: Format::ALL.to_vec(),
+            formats: Format::DEFAULT.to_vec(),
             stl_ascii: false,
             debug_voids: false,
             anchor_holes: false,
             molds: false,
             mold_only: Vec::new(),
+            simulation: super::mjcf::Simulation::default(),
         }
     }
 }
@@ -106,7 +114,8 @@ pub struct Output {
     pub bytes: Vec<u8>,
 }
 
-/// Every requested output but report.json, in memory: per segment then per body, in spec
+/// Every requested output but report.json and the MJCF files (which need the report, see
+/// [`super::mjcf::files`]), in memory: per segment then per body, in spec
 /// order, the formats in [`Format::ALL`] order.
 pub fn render(
     model: &Model,
@@ -230,13 +239,19 @@ pub fn write(
             geometry::build_with(model, &designs, geometry::BuildOptions { anchor_holes: options.anchor_holes })
                 .and_then(|geometry| {
                     let molds = if options.molds { molds(model, &designs, &options.mold_only)? } else { Vec::new() };
-                    Ok((geometry, molds))
+                    let mjcf = if options.formats.contains(&Format::Mjcf) {
+                        super::mjcf::files(model, &designs, &compiled.report, spec, &options.simulation)?
+                    } else {
+                        Vec::new()
+                    };
+                    Ok((geometry, molds, mjcf))
                 });
         match built {
-            Ok((geometry, molds)) => {
+            Ok((geometry, molds, mjcf)) => {
                 files.extend(
                     render(model, &designs, &geometry, spec, options).into_iter().map(|o| (out.join(o.file), o.bytes)),
                 );
+                files.extend(mjcf.into_iter().map(|(f, b)| (out.join(f), b)));
                 if !molds.is_empty() {
                     let mut report = compiled.report.clone();
                     for (m, density, holes) in &molds {

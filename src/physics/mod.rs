@@ -24,6 +24,7 @@
 //! [`check_assumptions`] says where a design breaks that.
 
 mod dual;
+pub mod split;
 
 pub use dual::{gradient, Dual};
 
