@@ -352,3 +352,50 @@ fn mold_only_molds_the_named_parts_and_rejects_unknown_names() {
     assert!(err.contains("hitch_segment, caterpillar"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn compile_format_mjcf_writes_the_mujoco_models_byte_for_byte_again() {
+    let dir = out_dir("mjcf");
+    let d = dir.to_str().unwrap();
+    let out = softbot(&["compile", "specs/caterpillar.softbot", "-o", d, "--format", "json,mjcf"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    let first = files_in(&dir);
+    let names: Vec<&str> = first.keys().map(String::as_str).collect();
+    assert_eq!(
+        names,
+        ["caterpillar.xml", "hitch_segment.aft.stl", "hitch_segment.fore.stl", "hitch_segment.xml", "report.json"]
+    );
+    let xml = text(&first["caterpillar.xml"]);
+    assert_eq!(xml.matches("<body name=").count(), 8, "two halves per segment");
+    assert_eq!(xml.matches("<spatial name=").count(), 12);
+    assert!(xml.contains("from the closed form (report.json's quantities.k_axial)"), "says where k comes from");
+    let out = softbot(&["compile", "specs/caterpillar.softbot", "-o", d, "--format", "json,mjcf"]);
+    assert_eq!(out.status.code(), Some(0));
+    assert_eq!(files_in(&dir), first, "a second run must give byte-identical files");
+    // The settings land in the file; the default set has no MJCF.
+    let out = softbot(&["compile", "specs/caterpillar.softbot", "-o", d, "--format", "mjcf", "--sma-force", "0.25N"]);
+    assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
+    assert!(text(&std::fs::read(dir.join("caterpillar.xml")).unwrap()).contains(r#"gainprm="-0.25""#));
+    let plain = out_dir("mjcf-default");
+    let out = softbot(&["compile", "specs/flexible_hitch.softbot", "-o", plain.to_str().unwrap()]);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(!files_in(&plain).keys().any(|f| f.ends_with(".xml")));
+}
+
+#[test]
+fn bad_simulation_settings_exit_with_2_and_say_what_to_write() {
+    let dir = out_dir("mjcf-bad");
+    let d = dir.to_str().unwrap();
+    for (flag, value, says) in [
+        ("--sma-force", "0.1", "write e.g. `--sma-force 0.1N`"),
+        ("--sma-tau", "0s", "must be positive"),
+        ("--friction", "-1", "must be ≥ 0"),
+        ("--damping-ratio", "2N", "expected"),
+    ] {
+        let arg = format!("{flag}={value}");
+        let out = softbot(&["compile", "specs/flexible_hitch.softbot", "-o", d, "--format", "mjcf", &arg]);
+        assert_eq!(out.status.code(), Some(2), "{flag} {value}");
+        let e = text(&out.stderr);
+        assert!(e.contains(says), "{flag} {value}: {e}");
+    }
+}

@@ -186,7 +186,15 @@ pub fn minors(seg: &Segment, x: &[f64], offsets: &[f64], copy_name: impl Fn(usiz
                 Side::Aft => (dx - half, dx),
                 Side::Fore => (dx, dx + half),
             };
-            out.push(Minor { name: format!("{}/{}", copy_name(i), side.name()), side, offset: dx, prisms, names, mass, x });
+            out.push(Minor {
+                name: format!("{}/{}", copy_name(i), side.name()),
+                side,
+                offset: dx,
+                prisms,
+                names,
+                mass,
+                x,
+            });
         }
     }
     out
@@ -291,7 +299,12 @@ pub fn half_meshes(seg: &Segment, x: &[f64]) -> [Mesh; 2] {
             c.is_solid().then_some(c)
         };
         let pick = |positive: bool| -> Vec<Aabb> {
-            values.iter().zip(&boxes).filter(|(v, _)| (v.sign > 0.0) == positive).filter_map(|(_, b)| clipped(b)).collect()
+            values
+                .iter()
+                .zip(&boxes)
+                .filter(|(v, _)| (v.sign > 0.0) == positive)
+                .filter_map(|(_, b)| clipped(b))
+                .collect()
         };
         let mut mesh = boolean::solid(&[Part { positive: pick(true), voids: pick(false) }]);
         let origin = [if side == Side::Aft { -half } else { 0.0 }, axis[0], axis[1]];
@@ -355,7 +368,11 @@ pub fn mjcf(chain: &Chain, report: &SegmentReport, spec: &str, sim: &Simulation)
         let mu = reduced(a.mass.mass, b.mass.mass);
         let iz = reduced(about(a, at, 2), about(b, at, 2));
         let iy = reduced(about(a, at, 1), about(b, at, 1));
-        let dofs = [("slide", "1 0 0", joint.k_axial, mu), ("bend_z", "0 1 0", joint.k_bend_z, iz), ("bend_y", "0 0 1", joint.k_bend_y, iy)];
+        let dofs = [
+            ("slide", "1 0 0", joint.k_axial, mu),
+            ("bend_z", "0 1 0", joint.k_bend_z, iz),
+            ("bend_y", "0 0 1", joint.k_bend_y, iy),
+        ];
         let mut s = String::new();
         for (what, ax, k, inertia) in dofs {
             omega_max = omega_max.max((k / inertia).sqrt());
@@ -426,7 +443,10 @@ pub fn mjcf(chain: &Chain, report: &SegmentReport, spec: &str, sim: &Simulation)
             xml(&mesh_file(seg, side))
         );
     }
-    let _ = writeln!(w, r#"  <texture name="grid" type="2d" builtin="checker" rgb1="0.85 0.85 0.85" rgb2="0.7 0.7 0.7" width="512" height="512"/>"#);
+    let _ = writeln!(
+        w,
+        r#"  <texture name="grid" type="2d" builtin="checker" rgb1="0.85 0.85 0.85" rgb2="0.7 0.7 0.7" width="512" height="512"/>"#
+    );
     let _ = writeln!(w, r#"  <material name="grid" texture="grid" texrepeat="50 50"/>"#);
     let _ = writeln!(w, r#"  <material name="silicone" rgba="0.35 0.6 0.85 1"/>"#);
     let _ = writeln!(w, "</asset>");
@@ -586,5 +606,50 @@ pub fn files(
         Ok(out)
     } else {
         Err(errors)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_chain_has_the_bodys_end_to_end_compliance() {
+        let quarters = [[3.0, 1.0, 1.5, 2.5], [0.2, 0.1, 0.1, 0.2], [1.0, 2.0, 2.0, 1.0]];
+        let ks = [152.0, 6.5e-5, 6.4e-5];
+        for n in 1..=5 {
+            let joints = joint_compliances(n, quarters, ks);
+            assert_eq!(joints.len(), 2 * n - 1);
+            for load in 0..3 {
+                let sum: f64 = joints.iter().map(|c| c[load]).sum();
+                let want = n as f64 / ks[load];
+                assert!((sum - want).abs() <= 1e-12 * want, "n = {n}, load {load}: {sum} vs {want}");
+                // Joints of a kind are equal.
+                for (j, c) in joints.iter().enumerate() {
+                    assert!((c[load] - joints[j % 2][load]).abs() <= 1e-12 * want);
+                }
+            }
+        }
+        // Middle joints take the middle quarters only.
+        let joints = joint_compliances(3, quarters, ks);
+        assert!((joints[0][0] - 2.5 / 8.0 / 152.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_frame_mapping_is_a_proper_rotation() {
+        // y up in softbot is z up in MuJoCo; z sideways is −y.
+        assert_eq!(to_mujoco([1.0, 2.0, 3.0]), [1.0, -3.0, 2.0]);
+        let i = [[1.0, 0.1, 0.2], [0.1, 2.0, 0.3], [0.2, 0.3, 3.0]];
+        let m = inertia_to_mujoco(&i);
+        // R I Rᵀ with R = [[1,0,0],[0,0,−1],[0,1,0]].
+        assert_eq!(m, [[1.0, -0.2, 0.1], [-0.2, 3.0, -0.3], [0.1, -0.3, 2.0]]);
+    }
+
+    #[test]
+    fn numbers_read_back_exactly() {
+        for v in [0.0, -0.0, 1.0 / 3.0, 1e-22, -2.4e-7, 152.0, 12345.678, 6.523734342216325e-5] {
+            assert_eq!(num(v).parse::<f64>().unwrap(), v);
+        }
+        assert_eq!(num(-0.0), "0");
     }
 }

@@ -41,11 +41,18 @@ pub fn clip(prisms: &[PrismValues<f64>], cut: f64, side: Side) -> Vec<PrismValue
         .iter()
         .filter_map(|p| {
             let (lo, hi) = (p.xc - 0.5 * p.l, p.xc + 0.5 * p.l);
+            let whole = match side {
+                Side::Aft => hi <= cut,
+                Side::Fore => lo >= cut,
+            };
+            if whole {
+                return Some(*p);
+            }
             let (lo, hi) = match side {
                 Side::Aft => (lo, hi.min(cut)),
                 Side::Fore => (lo.max(cut), hi),
             };
-            (hi > lo).then(|| PrismValues { l: hi - lo, xc: 0.5 * (lo + hi), ..*p })
+            (hi > lo).then_some(PrismValues { l: hi - lo, xc: 0.5 * (lo + hi), ..*p })
         })
         .collect()
 }
@@ -183,7 +190,8 @@ mod tests {
                 Load::Bend(a) => bending_stiffness(&body, e, a),
             }
             .unwrap();
-            let parts: Vec<f64> = planes.windows(2).map(|w| compliance(&prisms, w[0], w[1], e, load).unwrap()).collect();
+            let parts: Vec<f64> =
+                planes.windows(2).map(|w| compliance(&prisms, w[0], w[1], e, load).unwrap()).collect();
             assert!(parts.iter().all(|&c| c > 0.0));
             let sum: f64 = parts.iter().sum();
             assert!((sum * whole - 1.0).abs() <= 1e-12, "{load:?}: {sum} vs {}", 1.0 / whole);
