@@ -59,6 +59,24 @@ def fixed(path, gravity=(0, 0, 0), contacts=False):
     m = mujoco.MjModel.from_xml_path(tmp)
     os.remove(tmp)
     m.opt.gravity[:] = gravity
+    # Static loads only: damp every joint about critically for the whole chain beyond it
+    # (its mass, or its moment of inertia about the joint), so the chain comes to rest sooner.
+    # Damping does not move the equilibrium.
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    for j in range(m.njnt):
+        b, dof = m.jnt_bodyid[j], m.jnt_dofadr[j]
+        if m.jnt_type[j] == mujoco.mjtJoint.mjJNT_SLIDE:
+            inertia = m.body_subtreemass[b]
+        else:
+            axis = d.xaxis[j]
+            inertia = 0.0
+            for c in range(b, m.nbody):
+                r = d.xipos[c] - d.xanchor[j]
+                r_perp = r - np.dot(r, axis) * axis
+                rot = d.ximat[c].reshape(3, 3)
+                inertia += m.body_mass[c] * np.dot(r_perp, r_perp) + axis @ rot @ np.diag(m.body_inertia[c]) @ rot.T @ axis
+        m.dof_damping[dof] = 2.0 * np.sqrt(m.jnt_stiffness[j] * inertia)
     if not contacts:
         m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
     return m
@@ -124,13 +142,8 @@ def stiffness_checks(name, path, count, k_axial, k_bend_y, k_bend_z):
         wrench[3 + axis] = moment
         settle(m, d, last, wrench)
         rot = d.xmat[last].reshape(3, 3)
-        other = (axis + 1) % 3 if axis != 1 else 0
-        # The angle about `axis`, from the rotated frame.
-        if axis == 1:
-            angle = np.arctan2(rot[0, 2], rot[0, 0])
-        else:
-            angle = np.arctan2(rot[1, 0], rot[0, 0])
-        del other
+        # The angle about `axis` (MuJoCo y or z), from the rotated frame's x axis.
+        angle = np.arctan2(rot[0, 2], rot[0, 0]) if axis == 1 else np.arctan2(rot[1, 0], rot[0, 0])
         kb = moment / angle
         want = k_seg / count
         check(rel(kb, want) <= 0.01, f"{name}: moment gives {label} = {kb:.6g} N m/rad, segment's / {count} = {want:.6g} ({rel(kb, want):.2e})")
