@@ -40,7 +40,7 @@ R = np.array([[1.0, 0, 0], [0, 0, -1.0], [0, 1.0, 0]])
 def compile_spec(binary, spec, out):
     r = subprocess.run([binary, "compile", os.path.join(ROOT, "specs", spec), "-o", out, "--format", "json,mjcf"],
                        capture_output=True, text=True)
-    if r.returncode != 0:
+    if r.returncode not in (0, 3):  # 3: targets not met; the design is still written
         sys.exit(f"softbot compile {spec} failed ({r.returncode}):\n{r.stderr}")
     with open(os.path.join(out, "report.json")) as f:
         return json.load(f)
@@ -190,6 +190,12 @@ def main():
     q = seg["quantities"]
     mass_properties_check("caterpillar.xml", os.path.join(out, "caterpillar.xml"), body["mass"], body["com"], body["inertia_tensor"])
     mass_properties_check("hitch_segment.xml", os.path.join(out, "hitch_segment.xml"), q["mass"], q["com"], q["inertia_tensor"])
+    # Every spec's every segment: loads without warnings, mass properties of report.json.
+    for spec in sorted(f for f in os.listdir(os.path.join(ROOT, "specs")) if f.endswith(".softbot")):
+        d = tempfile.mkdtemp(prefix="softbot-mjcf-")
+        for s in compile_spec(binary, spec, d)["segments"]:
+            sq = s["quantities"]
+            mass_properties_check(f"{spec}: {s['name']}.xml", os.path.join(d, s["name"] + ".xml"), sq["mass"], sq["com"], sq["inertia_tensor"])
     stiffness_checks("caterpillar.xml", os.path.join(out, "caterpillar.xml"), body["count"], body["k_axial"], q["k_bend_y"], q["k_bend_z"])
     stiffness_checks("hitch_segment.xml", os.path.join(out, "hitch_segment.xml"), 1, q["k_axial"], q["k_bend_y"], q["k_bend_z"])
     sag_check("caterpillar.xml", os.path.join(out, "caterpillar.xml"))
