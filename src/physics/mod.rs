@@ -25,6 +25,7 @@
 
 pub mod body;
 mod dual;
+pub mod split;
 
 pub use dual::{gradient, Dual};
 
