@@ -58,7 +58,7 @@ use super::boolean::{self, Aabb, Part};
 use super::mesh::Mesh;
 use super::{cells, check, copy_shift, mass};
 use crate::diagnostic::{Error, ErrorKind, Span};
-use crate::model::{MoldSettings, Segment};
+use crate::model::{MoldSettings, PrismValues, Segment};
 
 /// Sides of the regular polygon that stands for a registration cone's circle.
 pub const CONE_SIDES: usize = 32;
@@ -262,27 +262,38 @@ pub fn mold(
     count: u32,
     settings: &MoldSettings,
 ) -> Result<Mold, Vec<Error>> {
-    let values = seg.prism_values(x);
     let count = count.max(1);
-    let shifts: Vec<f64> = (0..count).map(|i| copy_shift(i, count, seg.length)).collect();
-    let boxes = super::snapped_boxes(&values, &shifts);
+    let copies: Vec<(&Segment, &[f64], f64)> = (0..count).map(|i| (seg, x, copy_shift(i, count, seg.length))).collect();
+    mold_copies(name, span, &copies, settings)
+}
+
+/// The mold of a body of copies `(segment, design, centre x)` laid end to end (one copy: the
+/// segment itself), named `name`, declared at `span`.
+pub fn mold_copies(
+    name: &str,
+    span: Span,
+    copies: &[(&Segment, &[f64], f64)],
+    settings: &MoldSettings,
+) -> Result<Mold, Vec<Error>> {
+    let values: Vec<Vec<PrismValues<f64>>> = copies.iter().map(|(seg, x, _)| seg.prism_values(x)).collect();
+    let placed: Vec<(&[PrismValues<f64>], f64)> =
+        values.iter().zip(copies).map(|(v, (_, _, dx))| (v.as_slice(), *dx)).collect();
+    let boxes = super::snapped_boxes_placed(&placed);
+    let several = copies.len() > 1;
+    let owner: Vec<(usize, usize)> =
+        values.iter().enumerate().flat_map(|(c, v)| (0..v.len()).map(move |p| (c, p))).collect();
     let pieces: Vec<Piece> = boxes
         .iter()
-        .enumerate()
-        .filter(|(_, b)| b.is_solid())
-        .map(|(n, b)| {
-            let (copy, p) = (n / values.len().max(1), n % values.len().max(1));
-            let prism = &seg.prisms[p];
+        .zip(&owner)
+        .filter(|(b, _)| b.is_solid())
+        .map(|(b, &(copy, p))| {
+            let prism = &copies[copy].0.prisms[p];
             Piece {
                 b: *b,
-                positive: values[p].sign > 0.0,
+                positive: values[copy][p].sign > 0.0,
                 open_x: prism.open_x,
-                name: if count > 1 {
-                    format!("{}_{}", file_safe(&prism.name), copy + 1)
-                } else {
-                    file_safe(&prism.name)
-                },
-                label: if count > 1 { format!("{} of copy {}", prism.name, copy + 1) } else { prism.name.clone() },
+                name: if several { format!("{}_{}", file_safe(&prism.name), copy + 1) } else { file_safe(&prism.name) },
+                label: if several { format!("{} of copy {}", prism.name, copy + 1) } else { prism.name.clone() },
                 span: prism.span,
             }
         })
@@ -312,13 +323,25 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         cells::measures(&[Part { positive: envelope.clone(), voids: voids.iter().map(|v| v.b).collect() }]).volume;
 
     // Cores of the open voids.
-    let (open_cores, errors) = open_cores(name, span, pieces, &voids, &envelope, &bounds, socket);
+    let (mut open_cores, errors) = open_cores(name, span, pieces, &voids, &envelope, &bounds, socket);
     if !errors.is_empty() {
         return Err(errors);
     }
     // Lost cores of the closed voids, with their prints.
     let all_voids: Vec<Aabb> = voids.iter().map(|v| v.b).collect();
-    let (lost, holes) = lost_cores(name, span, &voids, &all_voids, &envelope, s, socket)?;
+    let (mut lost, mut holes) = lost_cores(name, span, &voids, &all_voids, &envelope, s, socket)?;
+    // Every box the mold derives is snapped onto the part's faces (and onto each other), so
+    // that no two faces end up a rounding apart (a sliver cell, degenerate triangles).
+    let design: Vec<Aabb> = envelope.iter().chain(&all_voids).copied().collect();
+    boolean::snap_onto(
+        &design,
+        &mut open_cores
+            .iter_mut()
+            .flat_map(|c| c.boxes.iter_mut())
+            .chain(lost.iter_mut().flat_map(|(_, c)| c.iter_mut()))
+            .chain(holes.iter_mut().map(|h| &mut h.hole))
+            .collect::<Vec<_>>(),
+    );
 
     // The parting plane.
     let core_boxes: Vec<Aabb> = open_cores
@@ -340,7 +363,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
 
     // Sprue and vents.
     let tops = top_regions(&envelope, &all_voids, &core_boxes);
-    let Some((sprue_channels, vent_channels)) = channels(&tops, s) else {
+    let Some((mut sprue_channels, mut vent_channels)) = channels(&tops, s) else {
         return Err(vec![mold_error(
             at(s.spans.sprue, s, span),
             format!("`{name}` has no top surface to pour into"),
@@ -349,8 +372,17 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         )]);
     };
 
-    let sprues: Vec<Aabb> = sprue_channels.iter().map(|c| c.column(block.hi[1])).collect();
-    let vents: Vec<Aabb> = vent_channels.iter().map(|v| v.column(block.hi[1])).collect();
+    let mut sprues: Vec<Aabb> = sprue_channels.iter().map(|c| c.column(block.hi[1])).collect();
+    let mut vents: Vec<Aabb> = vent_channels.iter().map(|v| v.column(block.hi[1])).collect();
+    let fixed: Vec<Aabb> = design.iter().chain(&core_boxes).copied().collect();
+    boolean::snap_onto(
+        &fixed,
+        &mut sprues.iter_mut().chain(vents.iter_mut()).chain([&mut lower_box, &mut upper_box]).collect::<Vec<_>>(),
+    );
+    for (c, b) in sprue_channels.iter_mut().chain(vent_channels.iter_mut()).zip(sprues.iter().chain(&vents)) {
+        c.snap_to(b);
+    }
+    let (parting, block) = (lower_box.hi[1], Aabb { lo: lower_box.lo, hi: upper_box.hi });
 
     // Registration keys at the four corners of the wall band.
     let keys = keys(&bounds, parting, s);
