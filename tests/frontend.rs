@@ -274,6 +274,23 @@ fn no_value_may_be_named_like_a_unit_and_units_after_numbers_are_units() {
 }
 
 #[test]
+fn the_formatter_keeps_the_new_syntax_and_is_idempotent() {
+    let text = "// top\nimport   \"a.softbot\" ;\ndefaults { tolerance = 0.5%; weight=2; }\nuse s from \"b//c.softbot\" with {\n  E = 0.3MPa; // why\n  length = free 30mm..50mm start 40mm;\n  constraint t>=2mm;\n};\nuse t from \"c.softbot\";\n";
+    let (file, errors) = softbot::syntax::parse(text);
+    assert!(errors.is_empty(), "{errors:?}");
+    let once = softbot::syntax::format(&file, text);
+    assert_eq!(
+        once,
+        "// top\nimport \"a.softbot\";\ndefaults {\n    tolerance = 0.5%;\n    weight = 2;\n}\nuse s from \"b//c.softbot\" with {\n    E = 0.3 MPa; // why\n    length = free 30 mm .. 50 mm start 40 mm;\n    constraint t >= 2 mm;\n};\nuse t from \"c.softbot\";\n"
+    );
+    let (again, errors) = softbot::syntax::parse(&once);
+    assert!(errors.is_empty());
+    assert_eq!(softbot::syntax::format(&again, &once), once);
+    // `//` inside a quoted path is not a comment.
+    assert_eq!(again.comments.len(), 2);
+}
+
+#[test]
 fn a_long_label_shows_only_its_first_line() {
     let text: String = (1..=40).map(|i| format!("line {i}\n")).collect();
     let e = Error::new(ErrorKind::Geometry, Span::new(0, text.len() - 1), "a block-wide problem").label("this block");
