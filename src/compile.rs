@@ -128,6 +128,9 @@ impl Compiled {
     }
 }
 
+/// A segment solved with its body: its report, solve seconds and design.
+type Solved = (report::SegmentReport, Option<f64>, Vec<f64>);
+
 /// Solve every segment of `model` and build the report. `progress(segment, done, total)`.
 /// The segments of a body with body targets are solved jointly, once, with the body.
 pub fn compile(
@@ -137,7 +140,7 @@ pub fn compile(
     progress: &mut dyn FnMut(&str, usize, usize),
 ) -> Compiled {
     let n = model.segments.len();
-    let mut solved: Vec<Option<(report::SegmentReport, Option<f64>)>> = vec![None; n];
+    let mut solved: Vec<Option<Solved>> = vec![None; n];
     let mut joint_notes = vec![Vec::new(); model.bodies.len()];
     for (b, body) in model.bodies.iter().enumerate().filter(|(_, b)| !b.targets.is_empty()) {
         joint_notes[b] = solve_jointly(model, body, options, progress, &mut solved);
@@ -146,10 +149,10 @@ pub fn compile(
     let mut seconds = Vec::new();
     let mut xs: Vec<Vec<f64>> = Vec::new();
     for (seg, done) in model.segments.iter().zip(solved) {
-        if let Some((report, s)) = done {
-            xs.push(report.variables.iter().map(|v| v.value).collect());
+        if let Some((report, s, x)) = done {
             segments.push(report);
             seconds.push(s);
+            xs.push(x);
             continue;
         }
         let targets = targets_for(seg, &options.targets);
@@ -190,7 +193,7 @@ fn solve_jointly(
     body: &Body,
     options: &CompileOptions,
     progress: &mut dyn FnMut(&str, usize, usize),
-    solved: &mut [Option<(report::SegmentReport, Option<f64>)>],
+    solved: &mut [Option<Solved>],
 ) -> Vec<String> {
     let distinct = body.distinct_segments();
     let segs: Vec<&Segment> = distinct.iter().map(|&i| &model.segments[i]).collect();
@@ -210,15 +213,17 @@ fn solve_jointly(
         solved[i] = Some(match &result {
             Ok((solution, xs, _)) => {
                 let own = Solution { x: xs[k].clone(), ..solution.clone() };
-                (report::segment(seg, t, &xs[k], Some(&own), options.timings), Some(solution.seconds))
+                (report::segment(seg, t, &xs[k], Some(&own), options.timings), Some(solution.seconds), xs[k].clone())
             }
-            Err(SolveError::NothingFree) => (report::segment(seg, t, &seg.start(), None, options.timings), None),
+            Err(SolveError::NothingFree) => {
+                (report::segment(seg, t, &seg.start(), None, options.timings), None, seg.start())
+            }
             Err(SolveError::Lower(_)) => match solve::Problem::new(seg, t.clone()) {
-                Err(own) => (report::segment_unsolvable(seg, t, &own), None),
+                Err(own) => (report::segment_unsolvable(seg, t, &own), None, seg.start()),
                 Ok(_) => {
                     let mut r = report::segment(seg, t, &seg.start(), None, options.timings);
                     r.met = false;
-                    (r, None)
+                    (r, None, seg.start())
                 }
             },
         });

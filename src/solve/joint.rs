@@ -110,8 +110,6 @@ pub fn side_by_side(name: &str, segments: &[&Segment]) -> (Segment, Vec<usize>) 
         name: name.to_string(),
         material: first.material.clone(),
         length: segments.iter().map(|s| s.length).sum(),
-        // (Copies are offset by the segments' start lengths here: a free length is not yet a
-        // variable of the joint problem.)
         length_expr: None,
         symmetry: Default::default(),
         stiffness_model: first.stiffness_model,
