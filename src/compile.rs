@@ -156,7 +156,7 @@ pub fn compile(
         segments.push(report::segment(seg, &targets, &x, solution.as_ref(), options.timings));
     }
     let body = bodies(model, &segments);
-    Compiled { report: Report { spec: spec_name.to_string(), segments, body, molds: Vec::new() }, seconds }
+    Compiled { report: Report { spec: spec_name.to_string(), segments, body, molds: Vec::new(), run: None }, seconds }
 }
 
 /// The prisms of a body at the solved designs: `count` copies of its segment's prisms, copy
@@ -288,5 +288,5 @@ pub fn evaluate(model: &Model, spec_name: &str) -> Report {
     let segments: Vec<report::SegmentReport> =
         model.segments.iter().map(|seg| report::segment(seg, &seg.targets, &seg.start(), None, false)).collect();
     let body = bodies(model, &segments);
-    Report { spec: spec_name.to_string(), segments, body, molds: Vec::new() }
+    Report { spec: spec_name.to_string(), segments, body, molds: Vec::new(), run: None }
 }

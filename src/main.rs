@@ -48,8 +48,8 @@ enum Command {
         out: PathBuf,
         #[command(flatten)]
         solve: SolveArgs,
-        /// Outputs to write, comma-separated: stl, glb, scad, py, json (default: all).
-        #[arg(long, value_delimiter = ',', default_value = "stl,glb,scad,py,json")]
+        /// Outputs to write, comma-separated: stl, glb, scad, py, json, html (default: all).
+        #[arg(long, value_delimiter = ',', default_value = "stl,glb,scad,py,json,html")]
         format: Vec<String>,
         /// Write ASCII STL instead of binary.
         #[arg(long)]
@@ -118,6 +118,15 @@ enum Command {
         #[arg(short = 'D', value_name = "NAME=VALUE")]
         define: Vec<String>,
     },
+    /// Draw report.html from a report.json (of `compile`, `verify` or `mold`): drawings,
+    /// tables and plots in one self-contained file.
+    Report {
+        /// The report.json to draw.
+        report: PathBuf,
+        /// The page to write (default: report.html beside the report).
+        #[arg(short = 'o', long = "out", value_name = "HTML")]
+        out: Option<PathBuf>,
+    },
     /// Print a spec in canonical form (comments kept).
     Fmt {
         spec: PathBuf,
@@ -151,6 +160,26 @@ impl SolveArgs {
     fn options(&self) -> softbot::solve::Options {
         softbot::solve::Options { starts: self.starts as usize, seed: self.seed, ..Default::default() }
     }
+
+    /// The flags as report.json's `run` records them.
+    fn flags(&self) -> Vec<String> {
+        let mut flags = Vec::new();
+        for d in &self.define {
+            flags.extend(["-D".to_string(), d.clone()]);
+        }
+        for t in &self.targets {
+            flags.extend(["--target".to_string(), t.clone()]);
+        }
+        flags.extend(["--seed".to_string(), self.seed.to_string(), "--starts".to_string(), self.starts.to_string()]);
+        flags
+    }
+}
+
+/// What report.json's `run` says besides the spec and the solve flags: the command and the
+/// flags particular to it.
+struct Run {
+    command: &'static str,
+    flags: Vec<String>,
 }
 
 /// Settings of the FEA (`verify`, `compile --fea`, `--fea-loop`).
@@ -180,6 +209,24 @@ struct FeaArgs {
 }
 
 impl FeaArgs {
+    /// The flags as report.json's `run` records them (all, defaults included).
+    fn flags(&self) -> Vec<String> {
+        let mut flags =
+            vec![format!("--fea-min-level={}", self.fea_min_level), format!("--fea-max-level={}", self.fea_max_level)];
+        if self.fea_bending {
+            flags.push("--fea-bending".to_string());
+        }
+        if self.fea_whole {
+            flags.push("--fea-whole".to_string());
+        }
+        if let Some(n) = self.fea_max_nodes {
+            flags.push(format!("--fea-max-nodes={n}"));
+        }
+        flags.push(format!("--fea-loop-tolerance={}", self.fea_loop_tolerance));
+        flags.push(format!("--fea-loop-iterations={}", self.fea_loop_iterations));
+        flags
+    }
+
     fn options(&self) -> softbot::fea::Options {
         let mut o = softbot::fea::Options {
             min_level: self.fea_min_level,
@@ -223,7 +270,7 @@ fn main() -> ExitCode {
             let formats = match format.iter().map(|f| softbot::emit::outputs::Format::from_name(f).ok_or(f)).collect() {
                 Ok(formats) => formats,
                 Err(f) => {
-                    eprintln!("error: unknown output format `{f}` (available: stl, glb, scad, py, json)");
+                    eprintln!("error: unknown output format `{f}` (available: stl, glb, scad, py, json, html)");
                     return ExitCode::from(2);
                 }
             };
@@ -235,6 +282,22 @@ fn main() -> ExitCode {
                 molds: mold,
                 mold_only: Vec::new(),
             };
+            let run = Run {
+                command: "compile",
+                flags: [
+                    (method == softbot::solve::Method::Slsqp)
+                        .then(|| vec!["--method".to_string(), "slsqp".to_string()]),
+                    mold.then(|| vec!["--mold".to_string()]),
+                    anchor_holes.then(|| vec!["--anchor-holes".to_string()]),
+                    fea.then(|| vec!["--fea".to_string()]),
+                    fea_loop.then(|| vec!["--fea-loop".to_string()]),
+                ]
+                .into_iter()
+                .flatten()
+                .flatten()
+                .chain(if fea || fea_loop { fea_args.flags() } else { Vec::new() })
+                .collect(),
+            };
             let mode = if fea_loop {
                 Fea::Loop(fea_args)
             } else if fea {
@@ -242,14 +305,15 @@ fn main() -> ExitCode {
             } else {
                 Fea::Off
             };
-            compile(&spec, &out, &solve_args, solve, &outputs, timings, mode)
+            compile(&spec, &out, &solve_args, solve, &outputs, timings, mode, run)
         }
         Command::Verify { spec, out, solve, timings, fea_args } => {
             let outputs = softbot::emit::outputs::OutputOptions {
                 formats: vec![softbot::emit::outputs::Format::Json],
                 ..Default::default()
             };
-            compile(&spec, &out, &solve, solve.options(), &outputs, timings, Fea::Verify(fea_args))
+            let run = Run { command: "verify", flags: fea_args.flags() };
+            compile(&spec, &out, &solve, solve.options(), &outputs, timings, Fea::Verify(fea_args), run)
         }
         Command::Mold { spec, out, solve, stl_ascii, only } => {
             let outputs = softbot::emit::outputs::OutputOptions {
@@ -259,10 +323,45 @@ fn main() -> ExitCode {
                 mold_only: only,
                 ..Default::default()
             };
-            compile(&spec, &out, &solve, solve.options(), &outputs, false, Fea::Off)
+            let flags = if outputs.mold_only.is_empty() {
+                Vec::new()
+            } else {
+                vec!["--only".to_string(), outputs.mold_only.join(",")]
+            };
+            compile(&spec, &out, &solve, solve.options(), &outputs, false, Fea::Off, Run { command: "mold", flags })
         }
         Command::Eval { spec, define } => eval(&spec, &define),
+        Command::Report { report, out } => report_html(&report, out.as_deref()),
     }
+}
+
+/// `softbot report REPORT.json [-o PAGE.html]`.
+fn report_html(path: &Path, out: Option<&Path>) -> ExitCode {
+    let text = match std::fs::read(path).map(String::from_utf8) {
+        Ok(Ok(t)) => t,
+        Ok(Err(_)) => {
+            eprintln!("error: {} is not UTF-8 text, so not a report.json", path.display());
+            return ExitCode::from(1);
+        }
+        Err(e) => {
+            eprintln!("error: cannot read {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    };
+    let page = match softbot::emit::html::page_from_file(&path.display().to_string(), &text) {
+        Ok(p) => p,
+        Err(d) => {
+            eprint!("{}", d.render(color()));
+            return ExitCode::from(1);
+        }
+    };
+    let out = out.map_or_else(|| path.with_file_name("report.html"), Path::to_path_buf);
+    if let Err(e) = softbot::emit::write_atomic(&out, page.as_bytes()) {
+        eprintln!("error: cannot write {}: {e}", out.display());
+        return ExitCode::from(2);
+    }
+    println!("wrote {}", out.display());
+    ExitCode::SUCCESS
 }
 
 /// Read, decode and check a spec; on failure print the diagnostics and return the exit code.
@@ -303,6 +402,7 @@ fn compile(
     outputs: &softbot::emit::outputs::OutputOptions,
     timings: bool,
     fea: Fea,
+    run: Run,
 ) -> ExitCode {
     let (model, text) = match load(path, &args.define) {
         Ok(m) => m,
@@ -401,6 +501,17 @@ fn compile(
             return fea_failed(&e);
         }
     }
+    let spec_bytes = std::fs::read(path).unwrap_or_else(|_| text.clone().into_bytes());
+    let spec_file = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+    compiled.report.run = Some(softbot::emit::report::RunReport {
+        command: run.command.to_string(),
+        spec_file: spec_file.clone(),
+        spec_sha256: softbot::emit::report::sha256_hex(&spec_bytes),
+        softbot_version: env!("CARGO_PKG_VERSION").to_string(),
+        flags: args.flags().into_iter().chain(run.flags).collect(),
+        seed: args.seed,
+        starts: args.starts as usize,
+    });
     print!("{}", softbot::emit::table::table(&compiled.report, &compiled.seconds));
     if !matches!(fea, Fea::Off) {
         print!("\n{}", softbot::fea::report::table(&compiled.report.segments));
@@ -409,7 +520,6 @@ fn compile(
         eprintln!("error: cannot create {}: {e}", out.display());
         return ExitCode::from(2);
     }
-    let spec_file = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
     match softbot::emit::outputs::write(&model, &compiled, &spec_file, out, outputs) {
         Ok(written) => {
             if !written.molds.is_empty() {

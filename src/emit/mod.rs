@@ -2,6 +2,7 @@
 
 pub mod cadquery;
 pub mod glb;
+pub mod html;
 pub mod mold;
 pub mod outputs;
 pub mod report;

@@ -65,6 +65,8 @@ pub struct MoldPartReport {
     pub scad: String,
     /// m³ (of printing material)
     pub volume: f64,
+    /// m, the part's bounding box in the part frame: lowest then highest (x, y, z).
+    pub bounds: [[f64; 3]; 2],
     /// From the part's frame (m) to the print bed (m): a proper rotation and a shift,
     /// row-major 4×4.
     pub to_print_bed: [[f64; 4]; 4],
@@ -155,6 +157,7 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
                 glb: file(mold, p, "glb"),
                 scad: file(mold, p, "scad"),
                 volume: p.volume,
+                bounds: p.mesh.bounds().map_or([[0.0; 3]; 2], |(lo, hi)| [lo, hi]),
                 // + 0.0 turns the rotation's -0.0 entries into 0.
                 to_print_bed: p.placement.matrix().map(|row| row.map(|v| v + 0.0)),
             })

@@ -20,10 +20,12 @@ pub enum Format {
     Scad,
     Py,
     Json,
+    /// report.html, drawn from report.json (see [`super::html`]).
+    Html,
 }
 
 impl Format {
-    pub const ALL: [Format; 5] = [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json];
+    pub const ALL: [Format; 6] = [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json, Format::Html];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -32,6 +34,7 @@ impl Format {
             Format::Scad => "scad",
             Format::Py => "py",
             Format::Json => "json",
+            Format::Html => "html",
         }
     }
 
@@ -39,9 +42,9 @@ impl Format {
         Format::ALL.into_iter().find(|f| f.name() == name.trim())
     }
 
-    /// Whether the format needs the meshes (everything but report.json).
+    /// Whether the format needs the meshes (everything but report.json and report.html).
     pub fn needs_geometry(self) -> bool {
-        self != Format::Json
+        !matches!(self, Format::Json | Format::Html)
     }
 }
 
@@ -221,8 +224,17 @@ pub fn write(
             (serde_json::to_string_pretty(report).expect("the report serializes") + "\n").into_bytes(),
         )
     };
+    // report.html is drawn from report.json's text, as `softbot report` draws it.
+    let html = |report: &crate::emit::report::Report| {
+        let text = serde_json::to_string_pretty(report).expect("the report serializes");
+        let page = super::html::page_from_json(&text).expect("a report's own JSON reads back");
+        (out.join("report.html"), page.into_bytes())
+    };
     if options.formats.contains(&Format::Json) {
         files.push(json(&compiled.report));
+    }
+    if options.formats.contains(&Format::Html) {
+        files.push(html(&compiled.report));
     }
     if options.formats.iter().any(|f| f.needs_geometry()) || options.molds {
         let designs = designs(model, compiled);
@@ -248,6 +260,9 @@ pub fn write(
                     }
                     if let Some(slot) = files.iter_mut().find(|(p, _)| p.ends_with("report.json")) {
                         *slot = json(&report);
+                    }
+                    if let Some(slot) = files.iter_mut().find(|(p, _)| p.ends_with("report.html")) {
+                        *slot = html(&report);
                     }
                 }
             }

@@ -18,6 +18,28 @@ pub struct Report {
     /// The casting molds, when asked for (`softbot mold`, `compile --mold`).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub molds: Vec<super::mold::MoldReport>,
+    /// How the report was made (the command line's `compile`, `verify`, `mold`); absent from
+    /// library calls that do not say.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub run: Option<RunReport>,
+}
+
+/// How a report was made: enough to make it again. No timestamps, so a re-run is identical.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunReport {
+    /// `compile`, `verify` or `mold`.
+    pub command: String,
+    /// The spec's file name.
+    pub spec_file: String,
+    /// SHA-256 of the spec file's bytes, lowercase hex (what `sha256sum` prints).
+    pub spec_sha256: String,
+    pub softbot_version: String,
+    /// The flags that shape the design and the report, in a fixed order (not the output
+    /// folder, nor the output formats).
+    pub flags: Vec<String>,
+    /// The multistart's seed and number of starts.
+    pub seed: u64,
+    pub starts: usize,
 }
 
 /// A body: `count` solved segments joined end to end along x, centred on x = 0.
@@ -176,6 +198,8 @@ pub struct PrismReport {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct VariableReport {
     pub name: String,
+    /// The SI unit of `value`, `min` and `max` (`m`, `kg`, `1`, ...).
+    pub unit: String,
     pub value: f64,
     pub min: f64,
     pub max: f64,
@@ -192,6 +216,8 @@ pub struct ConstraintReport {
     pub kind: &'static str,
     /// `>=` or `==`
     pub relation: &'static str,
+    /// The SI unit of `value`, `bound` and `violation`.
+    pub unit: String,
     /// The left-hand side at the design (a wall's thickness), SI.
     pub value: f64,
     /// The right-hand side at the design (a wall's minimum), SI.
@@ -245,6 +271,12 @@ pub struct SegmentReport {
     /// The change the anchor holes make (absent when no anchor has a hole).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hole_effect: Option<HoleEffectReport>,
+}
+
+/// SHA-256 of `bytes` in lowercase hex, as `sha256sum` prints it.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    use sha2::Digest;
+    sha2::Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
 }
 
 fn kind_name(k: &ConstraintKind) -> &'static str {
@@ -376,6 +408,7 @@ pub fn segment(
                 name: c.name.clone(),
                 kind: kind_name(&c.kind),
                 relation: if c.relation == Relation::Eq { "==" } else { ">=" },
+                unit: c.dim.to_string(),
                 value,
                 bound,
                 active,
@@ -408,7 +441,15 @@ pub fn segment(
                     _ => None,
                 })
                 .reduce(f64::max);
-            VariableReport { name: v.name.clone(), value, min: v.min, max: v.max, at_bound, multiplier }
+            VariableReport {
+                name: v.name.clone(),
+                unit: v.dim.to_string(),
+                value,
+                min: v.min,
+                max: v.max,
+                at_bound,
+                multiplier,
+            }
         })
         .collect();
 

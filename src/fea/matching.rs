@@ -253,5 +253,11 @@ pub fn compile_loop(
     }
     staging.commit().map_err(|e| vec![e])?;
     let body = crate::compile::bodies(model, &segments);
-    Ok((Compiled { report: Report { spec: spec_name.to_string(), segments, body, molds: Vec::new() }, seconds }, all))
+    Ok((
+        Compiled {
+            report: Report { spec: spec_name.to_string(), segments, body, molds: Vec::new(), run: None },
+            seconds,
+        },
+        all,
+    ))
 }
