@@ -91,6 +91,7 @@ fn compile_writes_every_format_named_after_the_segments_and_bodies_and_reruns_by
         "hitch_segment.py",
         "hitch_segment.scad",
         "hitch_segment.stl",
+        "report.html",
         "report.json",
     ];
     assert_eq!(files(&a), expected);

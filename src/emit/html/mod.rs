@@ -83,5 +83,5 @@ line.series{stroke:var(--void);stroke-dasharray:6 3}line.junction{stroke:var(--o
 .cast{fill:var(--mat);fill-opacity:.7;stroke:var(--fg);stroke-width:.6}.sprue{fill:var(--sprue);fill-opacity:.6}.vent{fill:var(--vent);fill-opacity:.6}.key{fill:none;stroke:var(--muted)}.printhole{fill:var(--hole)}
 .parting{stroke:var(--bad);stroke-width:1;stroke-dasharray:8 3 2 3}
 nav ul{columns:2;padding-left:1.2em}ul.notes li,ul.constraints li{margin:.2em 0}
-@media print{:root{--bg:#fff;--fg:#000;--muted:#333;--rule:#999}main{max-width:none;padding:0}a{color:inherit;text-decoration:none}nav{display:none}section{break-before:auto}h2{break-after:avoid}table{break-inside:avoid}}
+@media print{:root{--bg:#fff;--fg:#000;--muted:#333;--rule:#999;--mat:#d5dde7;--mat2:#b5c2d1;--mat3:#9fb0c4;--foot:#e6dcc4;--void:#6a1bb2;--accent:#0b63c5;--ok:#137333;--bad:#b3261e;--warn:#b3261e;--com:#c2185b;--anchor:#c05a00;--sprue:#1e6fd9;--vent:#1d8f4e;--hole:#c05a00;--band:rgba(11,99,197,.12)}main{max-width:none;padding:0}a{color:inherit;text-decoration:none}nav{display:none}section{break-before:auto}h2{break-after:avoid}table{break-inside:avoid}}
 "#;

@@ -61,9 +61,9 @@ pub fn assembly(id: &str, mold: &Mold, prisms: &[Prism]) -> String {
     let s = scale(size, 700.0);
     let margin = 50.0;
     let front = Panel { across: 0, down: 1, up: true, lo, hi, origin: (margin, margin), scale: s };
-    let top = Panel { across: 0, down: 2, up: false, lo, hi, origin: (margin, 2.0 * margin + size[1] * s), scale: s };
+    let top = Panel { across: 0, down: 2, up: false, lo, hi, origin: (margin, 2.5 * margin + size[1] * s), scale: s };
     let width = 2.0 * margin + size[0] * s + 300.0;
-    let height = 3.0 * margin + (size[1] + size[2]) * s;
+    let height = 3.5 * margin + (size[1] + size[2]) * s;
     let mut f = Figure::new(id, &format!("The mold of {}: front (x-y) and top (x-z), to scale, in mm", mold.name), width, height)
         .describe("The mold block with the parting plane, the cast part inside (voids dashed, filled by cores), the sprues and vents rising to the top, the registration keys' pockets and the cores' print holes.");
     f.attribute("data-px-per-mm", &num(s / 1e3));

@@ -44,12 +44,20 @@ fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
     v.map_or_else(|| "—".to_string(), f)
 }
 
+/// mm with two decimals (never `-0.00`).
 fn mm(v: f64) -> String {
-    format!("{:.2}", v * 1e3)
+    let s = format!("{:.2}", v * 1e3);
+    if s == "-0.00" {
+        "0.00".to_string()
+    } else {
+        s
+    }
 }
 
 fn percent(v: f64) -> String {
-    if v.abs() < 1e-4 {
+    if v == 0.0 {
+        "0 %".to_string()
+    } else if v.abs() < 1e-4 {
         format!("{:.1e} %", v * 100.0)
     } else {
         format!("{:.3} %", v * 100.0)

@@ -173,10 +173,10 @@ impl Rect {
     }
 }
 
-/// A view of the model drawn to scale: the model axis `across` runs to the right, the model
-/// axis `down`… runs up the page when `up` (y in the front and side views) or down it (z in
-/// the top view, as in third-angle projection). `origin` is where the model point `lo`
-/// lands; `scale` is px per m.
+/// A view of the model drawn to scale: the model axis `across` runs to the right; the model
+/// axis `down` runs up the page when `up` (y in the front and side views), else down it (z in
+/// the top view, as in third-angle projection). `origin` is the page position of the view's
+/// top-left corner, the box `lo`..`hi` fills the view; `scale` is px per m.
 #[derive(Debug, Clone, Copy)]
 pub struct Panel {
     pub across: usize,

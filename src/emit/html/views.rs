@@ -50,10 +50,13 @@ fn mm(v: f64) -> String {
     format!("{:.2} mm", v * 1e3)
 }
 
-/// A prism's label when the drawing names it: feet and hitches (not their mirror copies).
+/// A prism's label when the drawing names it: feet and hitches, not their mirror copies; in
+/// a body (prisms named `SEGMENT_i/PRISM`) only the first copy's, by the prism's own name.
 fn label(p: &Prism) -> Option<String> {
-    let named = p.foot || p.name.contains("hitch");
-    (named && p.mirror_of.is_none() && p.sign > 0).then(|| p.name.clone())
+    let (copy, name) = p.name.rsplit_once('/').unwrap_or(("", &p.name));
+    let first_copy = copy.is_empty() || copy.ends_with("_1");
+    let named = p.foot || name.contains("hitch");
+    (named && first_copy && p.mirror_of.is_none() && p.sign > 0).then(|| name.to_string())
 }
 
 /// The three orthographic views of `d`, to one scale, with the overall dimensions, the
