@@ -209,8 +209,9 @@ struct FeaArgs {
 }
 
 impl FeaArgs {
-    /// The flags as report.json's `run` records them (all, defaults included).
-    fn flags(&self) -> Vec<String> {
+    /// The flags as report.json's `run` records them (all, defaults included; the loop's
+    /// only with `fea_loop`).
+    fn flags(&self, fea_loop: bool) -> Vec<String> {
         let mut flags =
             vec![format!("--fea-min-level={}", self.fea_min_level), format!("--fea-max-level={}", self.fea_max_level)];
         if self.fea_bending {
@@ -222,8 +223,10 @@ impl FeaArgs {
         if let Some(n) = self.fea_max_nodes {
             flags.push(format!("--fea-max-nodes={n}"));
         }
-        flags.push(format!("--fea-loop-tolerance={}", self.fea_loop_tolerance));
-        flags.push(format!("--fea-loop-iterations={}", self.fea_loop_iterations));
+        if fea_loop {
+            flags.push(format!("--fea-loop-tolerance={}", self.fea_loop_tolerance));
+            flags.push(format!("--fea-loop-iterations={}", self.fea_loop_iterations));
+        }
         flags
     }
 
@@ -295,7 +298,7 @@ fn main() -> ExitCode {
                 .into_iter()
                 .flatten()
                 .flatten()
-                .chain(if fea || fea_loop { fea_args.flags() } else { Vec::new() })
+                .chain(if fea || fea_loop { fea_args.flags(fea_loop) } else { Vec::new() })
                 .collect(),
             };
             let mode = if fea_loop {
@@ -312,7 +315,7 @@ fn main() -> ExitCode {
                 formats: vec![softbot::emit::outputs::Format::Json],
                 ..Default::default()
             };
-            let run = Run { command: "verify", flags: fea_args.flags() };
+            let run = Run { command: "verify", flags: fea_args.flags(false) };
             compile(&spec, &out, &solve, solve.options(), &outputs, timings, Fea::Verify(fea_args), run)
         }
         Command::Mold { spec, out, solve, stl_ascii, only } => {

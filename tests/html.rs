@@ -73,7 +73,12 @@ fn axes(view: &str) -> (usize, usize, bool) {
 /// every prism is one rectangle per view whose size is its extent times the scale, all placed
 /// with one offset per view (so positions are to scale too), voids dashed, the centre of mass
 /// and the anchors at their positions. Returns the scale (px per m).
-fn check_views(svg_text: &str, prisms: &[(String, i64, [f64; 3], [f64; 3])], com: [f64; 3], anchors: &[(String, [f64; 3])]) -> f64 {
+fn check_views(
+    svg_text: &str,
+    prisms: &[(String, i64, [f64; 3], [f64; 3])],
+    com: [f64; 3],
+    anchors: &[(String, [f64; 3])],
+) -> f64 {
     let doc = roxmltree::Document::parse(svg_text).unwrap();
     let root = doc.root_element();
     assert!(root.children().any(|c| c.has_tag_name("title") && !c.text().unwrap_or("").is_empty()));
@@ -178,7 +183,11 @@ fn every_segment_is_drawn_to_scale_in_three_views_with_its_centre_of_mass_and_an
             let iso = roxmltree::Document::parse(svg(&html, &format!("{id}-iso"))).unwrap();
             let painted: Vec<&str> = iso.descendants().filter_map(|n| n.attribute("data-prism")).collect();
             for p in seg["prisms"].as_array().unwrap().iter().filter(|p| p["sign"] == 1) {
-                assert!(painted.contains(&p["name"].as_str().unwrap()), "{} missing from the isometric view", p["name"]);
+                assert!(
+                    painted.contains(&p["name"].as_str().unwrap()),
+                    "{} missing from the isometric view",
+                    p["name"]
+                );
             }
             check_variables(&html, &id, seg);
             check_targets(&html, seg);
@@ -197,7 +206,11 @@ fn check_variables(html: &str, id: &str, seg: &Value) {
             .find(|n| n.attribute("data-variable") == Some(name))
             .unwrap_or_else(|| panic!("no mark for {name}"));
         let t = (f(&v["value"]) - f(&v["min"])) / (f(&v["max"]) - f(&v["min"]));
-        assert!((attr(&mark, "data-fraction") - t).abs() <= 1e-3, "{name}: mark at {:?}, value at {t}", mark.attribute("data-fraction"));
+        assert!(
+            (attr(&mark, "data-fraction") - t).abs() <= 1e-3,
+            "{name}: mark at {:?}, value at {t}",
+            mark.attribute("data-fraction")
+        );
         assert_eq!(mark.attribute("class").unwrap().contains("at-bound"), !v["at_bound"].is_null(), "{name}");
     }
 }
@@ -264,10 +277,8 @@ fn the_caterpillar_page_draws_the_body_and_the_molds_to_scale_and_stays_under_a_
         for p in m["parts"].as_array().unwrap() {
             let part = p["name"].as_str().unwrap();
             let b = p["bounds"].as_array().unwrap();
-            let (lo, hi): (Vec<f64>, Vec<f64>) = (
-                b[0].as_array().unwrap().iter().map(f).collect(),
-                b[1].as_array().unwrap().iter().map(f).collect(),
-            );
+            let (lo, hi): (Vec<f64>, Vec<f64>) =
+                (b[0].as_array().unwrap().iter().map(f).collect(), b[1].as_array().unwrap().iter().map(f).collect());
             for (view, down) in [("front", 1), ("top", 2)] {
                 let r = doc
                     .descendants()
@@ -305,7 +316,12 @@ fn the_page_is_byte_identical_on_a_rerun_and_softbot_report_redraws_it_from_repo
     assert!(std::fs::read_to_string(&redrawn).unwrap() == first, "softbot report draws a different page");
     // Self-contained: no script, no link to anything outside the page (the only URL is the
     // SVG namespace).
-    assert!(!first.contains("<script") && !first.contains(" src=") && !first.contains("<link") && !first.contains("url(http"));
+    assert!(
+        !first.contains("<script")
+            && !first.contains(" src=")
+            && !first.contains("<link")
+            && !first.contains("url(http")
+    );
     assert_eq!(first.matches("://").count(), first.matches("http://www.w3.org/2000/svg").count());
     for dir in [a, b] {
         let _ = std::fs::remove_dir_all(dir);
@@ -326,13 +342,15 @@ fn the_fea_section_plots_each_mesh_level_against_both_closed_forms() {
     assert_eq!(points.len(), levels.len());
     assert!(levels.len() >= 2);
     // x is linear in log10(nodes), y linear in k (falling up the page): one slope each.
-    let xs: Vec<(f64, f64)> =
-        points.iter().zip(levels).map(|(p, l)| (f(&l["nodes"]).log10(), attr(p, "cx"))).collect();
+    let xs: Vec<(f64, f64)> = points.iter().zip(levels).map(|(p, l)| (f(&l["nodes"]).log10(), attr(p, "cx"))).collect();
     let ys: Vec<(f64, f64)> = points.iter().zip(levels).map(|(p, l)| (f(&l["k_axial"]), attr(p, "cy"))).collect();
     for pairs in [&xs, &ys] {
         let slope = |i: usize, j: usize| (pairs[j].1 - pairs[i].1) / (pairs[j].0 - pairs[i].0);
         for j in 2..pairs.len() {
-            assert!((slope(0, j) - slope(0, 1)).abs() <= 1e-3 * slope(0, 1).abs().max(1.0), "points off the axes' scale");
+            assert!(
+                (slope(0, j) - slope(0, 1)).abs() <= 1e-3 * slope(0, 1).abs().max(1.0),
+                "points off the axes' scale"
+            );
         }
     }
     assert!(ys.windows(2).all(|w| (w[1].0 - w[0].0) * (w[1].1 - w[0].1) <= 0.0), "higher k must be higher up");

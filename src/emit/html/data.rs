@@ -89,7 +89,7 @@ pub struct Prism {
 
 impl Prism {
     /// The box's lowest and highest corner (x, y, z), m: l along x, h along y, w along z.
-    pub fn corners(&self) -> ([f64; 3], [f64; 3]) {
+    pub fn corners(&self) -> super::svg::Corners {
         let (c, s) = ([self.xc, self.yc, self.zc], [self.l, self.h, self.w]);
         ([0, 1, 2].map(|k| c[k] - s[k] / 2.0), [0, 1, 2].map(|k| c[k] + s[k] / 2.0))
     }

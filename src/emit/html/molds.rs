@@ -6,11 +6,11 @@
 use std::fmt::Write as _;
 
 use super::data::{Mold, Prism};
-use super::svg::{esc, extent, num, Figure, Panel, Rect};
+use super::svg::{esc, extent, num, Corners, Figure, Panel, Rect};
 
 /// The mold block: the union of the halves' bounds, or else the part grown by the wall.
-pub fn block(mold: &Mold, prisms: &[Prism]) -> ([f64; 3], [f64; 3]) {
-    let halves: Vec<([f64; 3], [f64; 3])> = mold
+pub fn block(mold: &Mold, prisms: &[Prism]) -> Corners {
+    let halves: Vec<Corners> = mold
         .parts
         .iter()
         .filter(|p| p.role == "lower" || p.role == "upper")
@@ -109,7 +109,7 @@ pub fn assembly(id: &str, mold: &Mold, prisms: &[Prism]) -> String {
 /// Every printed part on its own, in a grid, to one scale: its bounding box from the report
 /// and what of the design and the mold's features lies inside it.
 pub fn parts(id: &str, mold: &Mold, prisms: &[Prism]) -> Option<String> {
-    let boxes: Vec<(&super::data::MoldPart, ([f64; 3], [f64; 3]))> =
+    let boxes: Vec<(&super::data::MoldPart, Corners)> =
         mold.parts.iter().filter_map(|p| p.bounds.map(|b| (p, (b[0], b[1])))).collect();
     if boxes.is_empty() {
         return None;

@@ -110,9 +110,9 @@ fn targets(out: &mut String, s: &Segment) {
             yes(t.met)
         );
     }
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "</tbody><tfoot><tr><th scope=\"row\" colspan=\"4\">mean relative error (the paper's metric)</th><td colspan=\"3\">{}</td></tr></tfoot></table>\n",
+        "</tbody><tfoot><tr><th scope=\"row\" colspan=\"4\">mean relative error (the paper's metric)</th><td colspan=\"3\">{}</td></tr></tfoot></table>",
         opt(s.mean_rel_error, percent)
     );
 }
@@ -263,15 +263,15 @@ fn fea(out: &mut String, id: &str, name: &str, f: &Fea) {
                 percent(s.rel_error)
             );
         }
-        let _ = write!(out, "</tbody></table><p>{}</p>\n", esc(&lp.account));
+        let _ = writeln!(out, "</tbody></table><p>{}</p>", esc(&lp.account));
     }
 }
 
 fn segment(out: &mut String, s: &Segment) {
     let id = slug("segment", &s.name);
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<section id=\"{id}\"><h2>Segment {}</h2><p class=\"status\">{} Material {} (density {} kg/m³, Young's modulus {} MPa, Poisson's ratio {}).</p>\n",
+        "<section id=\"{id}\"><h2>Segment {}</h2><p class=\"status\">{} Material {} (density {} kg/m³, Young's modulus {} MPa, Poisson's ratio {}).</p>",
         esc(&s.name),
         if s.met {
             "<span class=\"ok\">Every target met within its tolerance and every constraint holds.</span>".to_string()
@@ -306,9 +306,9 @@ fn segment(out: &mut String, s: &Segment) {
     constraints(out, s);
     prism_table(out, &s.prisms);
     if let Some(q) = &s.quantities {
-        let _ = write!(
+        let _ = writeln!(
             out,
-            "<table><caption>The closed forms at the design</caption><tbody><tr><th scope=\"row\">mass</th><td>{} g</td></tr><tr><th scope=\"row\">centre of mass (x, y, z)</th><td>({}, {}, {}) mm</td></tr><tr><th scope=\"row\">principal inertias</th><td>{}, {}, {} kg·m²</td></tr><tr><th scope=\"row\">axial stiffness</th><td>{}</td></tr><tr><th scope=\"row\">bending stiffness about y, z</th><td>{}, {}</td></tr></tbody></table>\n",
+            "<table><caption>The closed forms at the design</caption><tbody><tr><th scope=\"row\">mass</th><td>{} g</td></tr><tr><th scope=\"row\">centre of mass (x, y, z)</th><td>({}, {}, {}) mm</td></tr><tr><th scope=\"row\">principal inertias</th><td>{}, {}, {} kg·m²</td></tr><tr><th scope=\"row\">axial stiffness</th><td>{}</td></tr><tr><th scope=\"row\">bending stiffness about y, z</th><td>{}, {}</td></tr></tbody></table>",
             sig(q.mass * 1e3),
             mm(q.com[0]),
             mm(q.com[1]),
@@ -336,9 +336,9 @@ fn segment(out: &mut String, s: &Segment) {
         out.push_str("</tbody></table>\n");
     }
     if let Some(sv) = &s.solver {
-        let _ = write!(
+        let _ = writeln!(
             out,
-            "<p class=\"solver\">Solver: {}; {} starts ({} feasible), {} iterations, {} evaluations; status {}, objective {:.3e}.</p>\n",
+            "<p class=\"solver\">Solver: {}; {} starts ({} feasible), {} iterations, {} evaluations; status {}, objective {:.3e}.</p>",
             esc(&sv.method),
             sv.starts,
             sv.feasible_starts,
@@ -371,9 +371,9 @@ pub fn body_prisms(b: &Body, seg: &Segment) -> Vec<Prism> {
 
 fn body(out: &mut String, b: &Body, segments: &[Segment]) {
     let id = slug("body", &b.name);
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<section id=\"{id}\"><h2>Body {}</h2><p class=\"status\">{} copies of <a href=\"#{}\">{}</a> joined end to end along x, {} mm long; the segments {}.</p>\n",
+        "<section id=\"{id}\"><h2>Body {}</h2><p class=\"status\">{} copies of <a href=\"#{}\">{}</a> joined end to end along x, {} mm long; the segments {}.</p>",
         esc(&b.name),
         b.count,
         slug("segment", &b.segment),
@@ -394,9 +394,9 @@ fn body(out: &mut String, b: &Body, segments: &[Segment]) {
         out.push_str(&views::orthographic(&design));
         out.push_str(&views::isometric(&design));
     }
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<table><caption>The body's closed forms</caption><tbody><tr><th scope=\"row\">mass</th><td>{} g</td></tr><tr><th scope=\"row\">centre of mass (x, y, z)</th><td>({}, {}, {}) mm</td></tr><tr><th scope=\"row\">principal inertias</th><td>{}, {}, {} kg·m²</td></tr><tr><th scope=\"row\">axial stiffness</th><td>{}</td></tr><tr><th scope=\"row\">segments' stiffness in series</th><td>{}</td></tr></tbody></table>\n",
+        "<table><caption>The body's closed forms</caption><tbody><tr><th scope=\"row\">mass</th><td>{} g</td></tr><tr><th scope=\"row\">centre of mass (x, y, z)</th><td>({}, {}, {}) mm</td></tr><tr><th scope=\"row\">principal inertias</th><td>{}, {}, {} kg·m²</td></tr><tr><th scope=\"row\">axial stiffness</th><td>{}</td></tr><tr><th scope=\"row\">segments' stiffness in series</th><td>{}</td></tr></tbody></table>",
         sig(b.mass * 1e3),
         mm(b.com[0]),
         mm(b.com[1]),
@@ -408,9 +408,9 @@ fn body(out: &mut String, b: &Body, segments: &[Segment]) {
         opt(b.k_axial_series_of_segments, |k| format!("{} N/m", sig(k)))
     );
     if !b.springs.is_empty() {
-        let _ = write!(
+        let _ = writeln!(
             out,
-            "<p>{} SMA springs join neighbouring copies' anchors; rest lengths {} mm.</p>\n",
+            "<p>{} SMA springs join neighbouring copies' anchors; rest lengths {} mm.</p>",
             b.springs.len(),
             {
                 let mut lengths: Vec<String> = b.springs.iter().map(|s| mm(s.rest_length)).collect();
@@ -447,9 +447,9 @@ fn mold(out: &mut String, m: &Mold, report: &Report) {
             .and_then(|b| report.segments.iter().find(|s| s.name == b.segment).map(|s| body_prisms(b, s)))
             .unwrap_or_default(),
     };
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<section id=\"{id}\"><h2>Mold of {}</h2><p>Block {} × {} × {} mm; parting plane {} mm above the bottom of the feet ({}); wall {} mm, clearance {} mm.</p>\n",
+        "<section id=\"{id}\"><h2>Mold of {}</h2><p>Block {} × {} × {} mm; parting plane {} mm above the bottom of the feet ({}); wall {} mm, clearance {} mm.</p>",
         esc(&m.name),
         mm(m.block_size[0]),
         mm(m.block_size[1]),
@@ -476,9 +476,9 @@ fn mold(out: &mut String, m: &Mold, report: &Report) {
     }
     out.push_str("</tbody></table>\n");
     let si = &m.silicone;
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<table class=\"silicone\"><caption>Silicone to mix</caption><tbody><tr><th scope=\"row\">to mix</th><td><strong>{:.2} ml = {:.2} g</strong> (density {} kg/m³)</td></tr><tr><th scope=\"row\">the part as cast</th><td>{:.2} ml (the design {:.2} ml, less the print holes)</td></tr><tr><th scope=\"row\">sprues and vents</th><td>{:.2} ml ({} sprues, {} vents)</td></tr><tr><th scope=\"row\">print holes to seal</th><td>{}</td></tr></tbody></table>\n",
+        "<table class=\"silicone\"><caption>Silicone to mix</caption><tbody><tr><th scope=\"row\">to mix</th><td><strong>{:.2} ml = {:.2} g</strong> (density {} kg/m³)</td></tr><tr><th scope=\"row\">the part as cast</th><td>{:.2} ml (the design {:.2} ml, less the print holes)</td></tr><tr><th scope=\"row\">sprues and vents</th><td>{:.2} ml ({} sprues, {} vents)</td></tr><tr><th scope=\"row\">print holes to seal</th><td>{}</td></tr></tbody></table>",
         si.total_ml,
         si.total_g,
         sig(si.density),
@@ -525,9 +525,9 @@ fn run(out: &mut String, r: &Report) {
 /// The whole page of `r`.
 pub fn page(r: &Report) -> String {
     let mut out = String::new();
-    let _ = write!(
+    let _ = writeln!(
         out,
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><meta name=\"color-scheme\" content=\"light dark\"><title>softbot report: {}</title><style>{CSS}</style></head><body><main>\n<h1>softbot report: <code>{}</code></h1>\n",
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><meta name=\"viewport\" content=\"width=device-width, initial-scale=1\"><meta name=\"color-scheme\" content=\"light dark\"><title>softbot report: {}</title><style>{CSS}</style></head><body><main>\n<h1>softbot report: <code>{}</code></h1>",
         esc(&r.spec),
         esc(&r.spec)
     );

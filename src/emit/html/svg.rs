@@ -142,9 +142,9 @@ impl Figure {
     /// The figure's HTML, with its caption.
     pub fn finish(self, caption: &str) -> String {
         let mut out = String::new();
-        let _ = write!(
+        let _ = writeln!(
             out,
-            "<figure id=\"{id}\"><svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {w} {h}\" width=\"{w}\" height=\"{h}\" role=\"img\" aria-labelledby=\"{id}-t {id}-d\"{attrs}><title id=\"{id}-t\">{title}</title><desc id=\"{id}-d\">{desc}</desc>{body}</svg><figcaption>{caption}</figcaption></figure>\n",
+            "<figure id=\"{id}\"><svg xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 {w} {h}\" width=\"{w}\" height=\"{h}\" role=\"img\" aria-labelledby=\"{id}-t {id}-d\"{attrs}><title id=\"{id}-t\">{title}</title><desc id=\"{id}-d\">{desc}</desc>{body}</svg><figcaption>{caption}</figcaption></figure>",
             id = esc(&self.id),
             w = num(self.width),
             h = num(self.height),
@@ -215,9 +215,11 @@ impl Panel {
     }
 }
 
-/// The lowest and highest corner of boxes (lowest, highest corner), or a unit box at the
-/// origin when there are none.
-pub fn extent(boxes: impl IntoIterator<Item = ([f64; 3], [f64; 3])>) -> ([f64; 3], [f64; 3]) {
+/// A box's lowest and highest corner (x, y, z), m.
+pub type Corners = ([f64; 3], [f64; 3]);
+
+/// The lowest and highest corner of boxes, or a 1 mm box at the origin when there are none.
+pub fn extent(boxes: impl IntoIterator<Item = Corners>) -> Corners {
     let mut lo = [f64::INFINITY; 3];
     let mut hi = [f64::NEG_INFINITY; 3];
     for (a, b) in boxes {

@@ -10,7 +10,7 @@
 use std::fmt::Write as _;
 
 use super::data::{Anchor, Prism, Spring};
-use super::svg::{esc, extent, num, Figure, Panel};
+use super::svg::{esc, extent, num, Corners, Figure, Panel};
 
 /// What one drawing shows.
 pub struct Design<'a> {
@@ -195,7 +195,7 @@ fn iso(p: [f64; 3]) -> (f64, f64, f64) {
 
 /// Whether box `a` can hide part of box `b` seen from (+x, +y, +z): `a` lies on the viewer's
 /// side of `b` along some axis.
-fn in_front(a: &([f64; 3], [f64; 3]), b: &([f64; 3], [f64; 3])) -> bool {
+fn in_front(a: &Corners, b: &Corners) -> bool {
     (0..3).any(|k| a.0[k] >= b.1[k] - 1e-12)
 }
 
@@ -203,8 +203,7 @@ fn in_front(a: &([f64; 3], [f64; 3]), b: &([f64; 3], [f64; 3])) -> bool {
 /// not overlap, as softbot's prisms of one sign, have a back-to-front order), the voids'
 /// visible edges dashed over them.
 pub fn isometric(d: &Design) -> String {
-    let boxes: Vec<(&Prism, ([f64; 3], [f64; 3]))> =
-        d.prisms.iter().filter(|p| p.sign > 0).map(|p| (p, p.corners())).collect();
+    let boxes: Vec<(&Prism, Corners)> = d.prisms.iter().filter(|p| p.sign > 0).map(|p| (p, p.corners())).collect();
     // Back to front: repeatedly take a box no remaining box lies behind.
     let mut left: Vec<usize> = (0..boxes.len()).collect();
     let mut order = Vec::with_capacity(boxes.len());
