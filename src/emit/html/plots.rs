@@ -70,7 +70,9 @@ pub fn sig(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
     }
-    let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    // The exponent after rounding to four digits (0.99999 is 1.000, not 0.9999...).
+    let exponent: i32 = format!("{v:.3e}").rsplit('e').next().and_then(|e| e.parse().ok()).unwrap_or(0);
+    let digits = (3 - exponent).clamp(0, 6) as usize;
     if v.abs() >= 1e-3 && v.abs() < 1e6 {
         format!("{v:.digits$}")
     } else {
@@ -96,8 +98,8 @@ impl Axes {
         )
     }
 
-    /// The frame, `ticks` labelled ticks on each axis, and the axis titles.
-    fn draw(&self, f: &mut Figure, x_title: &str, y_title: &str, x_label: &dyn Fn(f64) -> String) {
+    /// The frame, labelled ticks at `x_ticks` (value, label) and five on y, and the axis titles.
+    fn draw(&self, f: &mut Figure, x_ticks: &[(f64, String)], x_title: &str, y_title: &str) {
         f.push(&format!(
             "<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" class=\"frame\"/>",
             num(self.x0),
@@ -105,11 +107,13 @@ impl Axes {
             num(self.w),
             num(self.h)
         ));
+        for (xv, label) in x_ticks {
+            let (x, _) = self.at(*xv, self.lo.1);
+            f.line((x, self.y0 + self.h), (x, self.y0 + self.h + 4.0), "tick");
+            f.text(x, self.y0 + self.h + 16.0, "middle", "axis", label);
+        }
         for i in 0..=4 {
             let t = i as f64 / 4.0;
-            let (x, _) = self.at(self.lo.0 + t * (self.hi.0 - self.lo.0), self.lo.1);
-            f.line((x, self.y0 + self.h), (x, self.y0 + self.h + 4.0), "tick");
-            f.text(x, self.y0 + self.h + 16.0, "middle", "axis", &x_label(self.lo.0 + t * (self.hi.0 - self.lo.0)));
             let yv = self.lo.1 + t * (self.hi.1 - self.lo.1);
             let (_, y) = self.at(self.lo.0, yv);
             f.line((self.x0 - 4.0, y), (self.x0, y), "tick");
@@ -140,11 +144,18 @@ fn range(values: impl IntoIterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// A horizontal line across the axes at `y`, labelled.
-fn reference(f: &mut Figure, ax: &Axes, y: f64, class: &str, label: &str) {
-    let (_, py) = ax.at(ax.lo.0, y);
-    f.line((ax.x0, py), (ax.x0 + ax.w, py), class);
-    f.text(ax.x0 + ax.w + 6.0, py + 4.0, "start", &format!("axis {class}"), label);
+/// Horizontal lines across the axes at each (y, class, label), labelled at the right; labels
+/// that would overlap are moved apart.
+fn references(f: &mut Figure, ax: &Axes, mut lines: Vec<(f64, &str, String)>) {
+    lines.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut last = f64::NEG_INFINITY;
+    for (y, class, label) in lines {
+        let (_, py) = ax.at(ax.lo.0, y);
+        f.line((ax.x0, py), (ax.x0 + ax.w, py), class);
+        let ty = (py + 4.0).max(last + 13.0);
+        f.text(ax.x0 + ax.w + 6.0, ty, "start", &format!("axis {class}"), &label);
+        last = ty;
+    }
 }
 
 /// k_axial at each mesh level against the nodes of that mesh (log scale), with both closed
@@ -167,16 +178,19 @@ pub fn convergence(id: &str, name: &str, fea: &Fea) -> String {
     let ax = Axes { x0: 90.0, y0: 20.0, w: 560.0, h: 220.0, lo: (xlo, xhi), hi: (xhi, 0.0) };
     let (ylo, yhi) = range(ys);
     let ax = Axes { lo: (ax.lo.0, ylo), hi: (ax.hi.0, yhi), ..ax };
-    ax.draw(&mut f, "mesh nodes (log scale)", "k_axial (N/m)", &|x| format!("{:.0}", 10f64.powf(x)));
+    let ticks: Vec<(f64, String)> = fea.levels.iter().zip(&logs).map(|(l, x)| (*x, l.nodes.to_string())).collect();
+    ax.draw(&mut f, &ticks, "mesh nodes (log scale; a point per mesh level)", "k_axial (N/m)");
+    let mut lines = Vec::new();
     if let Some(k) = fea.closed_form.series {
-        reference(&mut f, &ax, k, "series", &format!("series {} N/m", sig(k)));
+        lines.push((k, "series", format!("series {} N/m", sig(k))));
     }
     if let Some(k) = fea.closed_form.series_junction {
-        reference(&mut f, &ax, k, "junction", &format!("series+junction {} N/m", sig(k)));
+        lines.push((k, "junction", format!("series+junction {} N/m", sig(k))));
     }
     if let Some(k) = fea.k_axial_target {
-        reference(&mut f, &ax, k, "target", &format!("target {} N/m", sig(k)));
+        lines.push((k, "target", format!("target {} N/m", sig(k))));
     }
+    references(&mut f, &ax, lines);
     let mut path = String::new();
     for (l, x) in fea.levels.iter().zip(&logs) {
         let (px, py) = ax.at(*x, l.k_axial);
@@ -221,7 +235,9 @@ pub fn fea_loop(id: &str, name: &str, fea: &Fea) -> Option<String> {
         .chain([lp.target * (1.0 - lp.tolerance), lp.target * (1.0 + lp.tolerance)]);
     let (ylo, yhi) = range(ys);
     let ax = Axes { x0: 90.0, y0: 20.0, w: 560.0, h: 220.0, lo: (0.5, ylo), hi: (n + 0.5, yhi) };
-    ax.draw(&mut f, "iteration", "k_axial (N/m)", &|x| format!("{x:.1}"));
+    let ticks: Vec<(f64, String)> =
+        lp.iterations.iter().map(|s| (s.iteration as f64, s.iteration.to_string())).collect();
+    ax.draw(&mut f, &ticks, "iteration", "k_axial (N/m)");
     let (_, band_hi) = ax.at(0.0, lp.target * (1.0 + lp.tolerance));
     let (_, band_lo) = ax.at(0.0, lp.target * (1.0 - lp.tolerance));
     f.push(&format!(
@@ -231,12 +247,10 @@ pub fn fea_loop(id: &str, name: &str, fea: &Fea) -> Option<String> {
         num(ax.w),
         num(band_lo - band_hi)
     ));
-    reference(
+    references(
         &mut f,
         &ax,
-        lp.target,
-        "target",
-        &format!("target {} N/m ± {} %", sig(lp.target), sig(lp.tolerance * 100.0)),
+        vec![(lp.target, "target", format!("target {} N/m ± {} %", sig(lp.target), sig(lp.tolerance * 100.0)))],
     );
     for (class, pick) in [("curve", 0usize), ("curve model", 1)] {
         let mut path = String::new();
