@@ -217,6 +217,7 @@ fn a_design_with_overlapping_prisms_fails_with_exit_1_and_no_mesh() {
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     let e = text(&out.stderr);
     assert!(e.contains("softbot::geometry") && e.contains("prisms `base` and `hump`"), "{e}");
-    assert_eq!(files(&dir), ["report.json"]);
+    // The report, and report.html drawing the design that cannot be built; no mesh.
+    assert_eq!(files(&dir), ["report.html", "report.json"]);
     let _ = std::fs::remove_dir_all(dir);
 }
