@@ -362,6 +362,42 @@ fn the_fea_section_plots_each_mesh_level_against_both_closed_forms() {
 }
 
 #[test]
+fn the_fea_loop_is_plotted_run_by_run_against_its_target() {
+    // A real `softbot compile --fea-loop --fea-max-level 1` report, kept as test input.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/html/hitch_fea_loop/report.json");
+    let json = std::fs::read_to_string(&path).unwrap();
+    let report: Value = serde_json::from_str(&json).unwrap();
+    let html = softbot::emit::html::page_from_json(&json).unwrap();
+    let steps = report["segments"][0]["fea"]["loop"]["iterations"].as_array().unwrap();
+    assert!(steps.len() >= 2);
+    let doc = roxmltree::Document::parse(svg(&html, "segment-hitch-segment-loop")).unwrap();
+    let points: Vec<(f64, f64)> = steps
+        .iter()
+        .map(|s| {
+            let i = s["iteration"].as_u64().unwrap().to_string();
+            let p = doc.descendants().find(|n| n.attribute("data-iteration") == Some(i.as_str())).unwrap();
+            (attr(&p, "cx"), attr(&p, "cy"))
+        })
+        .collect();
+    // Iterations evenly spaced left to right; the points' heights in proportion to k_FEA.
+    let dx = points[1].0 - points[0].0;
+    assert!(dx > 0.0 && points.windows(2).all(|w| close(w[1].0 - w[0].0, dx)));
+    let k: Vec<f64> = steps.iter().map(|s| f(&s["k_fea"])).collect();
+    let slope = (points[1].1 - points[0].1) / (k[1] - k[0]);
+    assert!(slope < 0.0, "a higher k is higher up");
+    for i in 2..k.len() {
+        assert!(close(points[i].1 - points[0].1, slope * (k[i] - k[0])));
+    }
+    // Every run in the table.
+    for s in steps {
+        let shown = softbot::emit::html::plots::sig(f(&s["k_fea"]));
+        assert!(html.contains(&format!("<td>{shown}</td>")), "k_FEA {shown} missing from the loop's table");
+    }
+    assert!(html
+        .contains(&softbot::emit::html::svg::esc(report["segments"][0]["fea"]["loop"]["account"].as_str().unwrap())));
+}
+
+#[test]
 fn a_file_that_is_not_a_report_is_a_diagnostic_with_its_line_and_column() {
     let dir = scratch("bad");
     std::fs::create_dir_all(&dir).unwrap();

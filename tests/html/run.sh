@@ -29,8 +29,12 @@ for spec in specs/*.softbot; do
   esac
   [ -f "$out/$name/report.html" ] || { echo "softbot compile $spec wrote no report.html" >&2; exit 1; }
 done
-# The FEA section: a real `softbot verify` report kept as test input, redrawn.
-mkdir -p "$out/hitch_fea"
-cp tests/html/hitch_fea/report.json "$out/hitch_fea/report.json"
-./target/release/softbot report "$out/hitch_fea/report.json" >/dev/null
+# The FEA sections: real `softbot verify` and `compile --fea-loop` reports kept as test input
+# (tests/html/*/report.json), redrawn.
+for kept in tests/html/*/report.json; do
+  name=$(basename "$(dirname "$kept")")
+  mkdir -p "$out/$name"
+  cp "$kept" "$out/$name/report.json"
+  ./target/release/softbot report "$out/$name/report.json" >/dev/null
+done
 NODE_PATH="$tools/node_modules" node tests/html/render.js "$shots" "$out"/*/report.html
