@@ -413,5 +413,16 @@ fn a_file_that_is_not_a_report_is_a_diagnostic_with_its_line_and_column() {
     assert_eq!(softbot(&["report", bad.to_str().unwrap()]).status.code(), Some(1));
     let out = softbot(&["report", dir.join("missing.json").to_str().unwrap()]);
     assert_eq!(out.status.code(), Some(2));
+    // A report with undefined numbers (serde_json writes a NaN as null) is drawn without them.
+    let kept = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/html/hitch_fea/report.json");
+    let mut report: Value = serde_json::from_str(&std::fs::read_to_string(kept).unwrap()).unwrap();
+    report["segments"][0]["prisms"][0]["h"] = Value::Null;
+    report["segments"][0]["variables"][0]["value"] = Value::Null;
+    report["segments"][0]["quantities"]["com"] = serde_json::json!([null, null, null]);
+    let html = softbot::emit::html::page_from_json(&report.to_string()).unwrap();
+    assert!(!html.contains("NaN"), "an undefined number reached the page");
+    let first = report["segments"][0]["prisms"][0]["name"].as_str().unwrap();
+    let doc = roxmltree::Document::parse(svg(&html, "segment-hitch-segment-views")).unwrap();
+    assert!(doc.descendants().all(|n| n.attribute("data-prism") != Some(first)));
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -227,7 +227,13 @@ pub fn write(
     // report.html is drawn from report.json's text, as `softbot report` draws it.
     let html = |report: &crate::emit::report::Report| {
         let text = serde_json::to_string_pretty(report).expect("the report serializes");
-        let page = super::html::page_from_json(&text).expect("a report's own JSON reads back");
+        // A report always reads back; should it not, report.html says so instead of a panic.
+        let page = super::html::page_from_json(&text).unwrap_or_else(|e| {
+            format!(
+                "<!DOCTYPE html>\n<p>report.json could not be drawn: {}</p>\n",
+                super::html::svg::esc(&e.to_string())
+            )
+        });
         (out.join("report.html"), page.into_bytes())
     };
     if options.formats.contains(&Format::Json) {

@@ -3,7 +3,19 @@
 //! Fields a report may lack (an older run, a run without FEA or molds) default to empty.
 //! The schema is docs/report.md; every value is SI.
 
-use serde::Deserialize;
+use serde::{Deserialize, Deserializer};
+
+/// A number that report.json may hold as `null` (serde_json writes a non-finite f64 so: a
+/// design evaluated where an expression is undefined); read back as NaN, drawn as nothing.
+fn or_nan<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}
+
+/// Three such numbers.
+fn or_nan3<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+    let v = <[Option<f64>; 3]>::deserialize(d)?;
+    Ok(v.map(|x| x.unwrap_or(f64::NAN)))
+}
 
 #[derive(Debug, Clone, Deserialize)]
 pub struct Report {
@@ -50,8 +62,11 @@ pub struct Target {
 
 #[derive(Debug, Clone, Deserialize)]
 pub struct Quantities {
+    #[serde(deserialize_with = "or_nan")]
     pub mass: f64,
+    #[serde(deserialize_with = "or_nan3")]
     pub com: [f64; 3],
+    #[serde(deserialize_with = "or_nan3")]
     pub principal_inertia: [f64; 3],
     pub k_axial: Option<f64>,
     pub k_bend_y: Option<f64>,
@@ -61,10 +76,10 @@ pub struct Quantities {
 #[derive(Debug, Clone, Deserialize)]
 pub struct Variable {
     pub name: String,
-    /// Absent from reports written before the unit was recorded: then a length is assumed
-    /// only if the bounds say nothing else, and the page says "SI".
+    /// Absent from reports written before the unit was recorded: the page then says "SI".
     #[serde(default)]
     pub unit: Option<String>,
+    #[serde(deserialize_with = "or_nan")]
     pub value: f64,
     pub min: f64,
     pub max: f64,
@@ -79,15 +94,26 @@ pub struct Prism {
     pub foot: bool,
     pub parent: Option<String>,
     pub mirror_of: Option<String>,
+    #[serde(deserialize_with = "or_nan")]
     pub h: f64,
+    #[serde(deserialize_with = "or_nan")]
     pub w: f64,
+    #[serde(deserialize_with = "or_nan")]
     pub l: f64,
+    #[serde(deserialize_with = "or_nan")]
     pub xc: f64,
+    #[serde(deserialize_with = "or_nan")]
     pub yc: f64,
+    #[serde(deserialize_with = "or_nan")]
     pub zc: f64,
 }
 
 impl Prism {
+    /// Every size and centre is a number (a report may hold `null` for an undefined one).
+    pub fn finite(&self) -> bool {
+        [self.h, self.w, self.l, self.xc, self.yc, self.zc].iter().all(|v| v.is_finite())
+    }
+
     /// The box's lowest and highest corner (x, y, z), m: l along x, h along y, w along z.
     pub fn corners(&self) -> super::svg::Corners {
         let (c, s) = ([self.xc, self.yc, self.zc], [self.l, self.h, self.w]);
@@ -102,9 +128,12 @@ pub struct Constraint {
     pub relation: String,
     #[serde(default)]
     pub unit: Option<String>,
+    #[serde(deserialize_with = "or_nan")]
     pub value: f64,
+    #[serde(deserialize_with = "or_nan")]
     pub bound: f64,
     pub active: bool,
+    #[serde(deserialize_with = "or_nan")]
     pub violation: f64,
     pub multiplier: Option<f64>,
 }
@@ -123,6 +152,7 @@ pub struct Solver {
 #[derive(Debug, Clone, Deserialize)]
 pub struct Anchor {
     pub name: String,
+    #[serde(deserialize_with = "or_nan3")]
     pub position: [f64; 3],
 }
 
@@ -157,10 +187,14 @@ pub struct Body {
     pub name: String,
     pub segment: String,
     pub count: u32,
+    #[serde(deserialize_with = "or_nan")]
     pub length: f64,
     pub segment_offsets: Vec<f64>,
+    #[serde(deserialize_with = "or_nan")]
     pub mass: f64,
+    #[serde(deserialize_with = "or_nan3")]
     pub com: [f64; 3],
+    #[serde(deserialize_with = "or_nan3")]
     pub principal_inertia: [f64; 3],
     pub k_axial: Option<f64>,
     pub k_axial_series_of_segments: Option<f64>,

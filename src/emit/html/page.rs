@@ -4,7 +4,7 @@
 
 use std::fmt::Write as _;
 
-use super::data::{Body, Fea, Mold, Prism, Report, Segment};
+use super::data::{Anchor, Body, Fea, Mold, Prism, Report, Segment};
 use super::plots::{self, sig};
 use super::svg::esc;
 use super::views::{self, Design};
@@ -47,7 +47,9 @@ fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
 /// mm with two decimals (never `-0.00`).
 fn mm(v: f64) -> String {
     let s = format!("{:.2}", v * 1e3);
-    if s == "-0.00" {
+    if !v.is_finite() {
+        "undefined".to_string()
+    } else if s == "-0.00" {
         "0.00".to_string()
     } else {
         s
@@ -285,15 +287,18 @@ fn segment(out: &mut String, s: &Segment) {
         sig(s.material.youngs_modulus * 1e-6),
         sig(s.material.poisson)
     );
+    // Only what is defined is drawn (a report holds `null` for an undefined number).
+    let prisms: Vec<Prism> = s.prisms.iter().filter(|p| p.finite()).cloned().collect();
+    let anchors = defined(&s.anchors);
     let design = Design {
         id: &id,
         name: &s.name,
-        prisms: &s.prisms,
-        anchors: &s.anchors,
+        prisms: &prisms,
+        anchors: &anchors,
         springs: &[],
-        com: s.quantities.as_ref().map(|q| q.com),
+        com: s.quantities.as_ref().map(|q| q.com).filter(|c| c.iter().all(|v| v.is_finite())),
     };
-    if !s.prisms.is_empty() {
+    if !prisms.is_empty() {
         out.push_str(&views::orthographic(&design));
         out.push_str(&views::isometric(&design));
     }
@@ -354,6 +359,11 @@ fn segment(out: &mut String, s: &Segment) {
     out.push_str("</section>\n");
 }
 
+/// The anchors whose position is defined.
+fn defined(anchors: &[Anchor]) -> Vec<Anchor> {
+    anchors.iter().filter(|a| a.position.iter().all(|v| v.is_finite())).cloned().collect()
+}
+
 /// A body's prisms in the body frame: every copy of its segment's, named `SEGMENT_i/PRISM`.
 pub fn body_prisms(b: &Body, seg: &Segment) -> Vec<Prism> {
     b.segment_offsets
@@ -382,14 +392,15 @@ fn body(out: &mut String, b: &Body, segments: &[Segment]) {
         if b.joints_ok { "meet face to face" } else { "<span class=\"bad\">do not meet face to face</span>" }
     );
     if let Some(seg) = segments.iter().find(|s| s.name == b.segment) {
-        let prisms = body_prisms(b, seg);
+        let prisms: Vec<Prism> = body_prisms(b, seg).into_iter().filter(Prism::finite).collect();
+        let anchors = defined(&b.anchors);
         let design = Design {
             id: &id,
             name: &b.name,
             prisms: &prisms,
-            anchors: &b.anchors,
+            anchors: &anchors,
             springs: &b.springs,
-            com: Some(b.com),
+            com: Some(b.com).filter(|c| c.iter().all(|v| v.is_finite())),
         };
         out.push_str(&views::orthographic(&design));
         out.push_str(&views::isometric(&design));

@@ -42,14 +42,16 @@ pub fn variables(id: &str, name: &str, vars: &[Variable]) -> String {
         ));
         let x = left + t * bar;
         let class = if v.at_bound.is_some() { "mark at-bound" } else { "mark" };
-        let _ = write!(
-            f.body,
-            "<rect data-variable=\"{}\" data-fraction=\"{}\" x=\"{}\" y=\"{}\" width=\"4\" height=\"16\" class=\"{class}\"/>",
-            esc(&v.name),
-            num(t),
-            num(x - 2.0),
-            num(y - 8.0)
-        );
+        if t.is_finite() {
+            let _ = write!(
+                f.body,
+                "<rect data-variable=\"{}\" data-fraction=\"{}\" x=\"{}\" y=\"{}\" width=\"4\" height=\"16\" class=\"{class}\"/>",
+                esc(&v.name),
+                num(t),
+                num(x - 2.0),
+                num(y - 8.0)
+            );
+        }
         let mut words = format!("{} {unit} in [{}, {}]", sig(value), sig(lo), sig(hi));
         if let Some(b) = &v.at_bound {
             words.push_str(&format!(" — at {b} bound"));
@@ -67,8 +69,11 @@ pub fn variables(id: &str, name: &str, vars: &[Variable]) -> String {
 
 /// Four significant digits.
 pub fn sig(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
+    if !v.is_finite() {
+        return "undefined".to_string();
+    }
+    if v == 0.0 {
+        return "0".to_string();
     }
     // The exponent after rounding to four digits (0.99999 is 1.000, not 0.9999...).
     let exponent: i32 = format!("{v:.3e}").rsplit('e').next().and_then(|e| e.parse().ok()).unwrap_or(0);
@@ -259,6 +264,10 @@ pub fn fea_loop(id: &str, name: &str, fea: &Fea) -> Option<String> {
             let _ = write!(path, "{}{} {}", if path.is_empty() { "M" } else { "L" }, num(px), num(py));
         }
         f.push(&format!("<path d=\"{path}\" class=\"{class}\"/>"));
+        if let Some(last) = lp.iterations.last() {
+            let (px, py) = ax.at(last.iteration as f64, if pick == 0 { last.k_fea } else { last.k_model });
+            f.text(px + 8.0, py + 4.0, "start", "axis", if pick == 0 { "k_FEA" } else { "closed form" });
+        }
     }
     for s in &lp.iterations {
         let (px, py) = ax.at(s.iteration as f64, s.k_fea);
