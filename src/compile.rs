@@ -183,7 +183,7 @@ pub fn compile(
             notes.into_iter().filter(|n| b.targets_met == Some(false) || !n.starts_with("body targets limited")),
         );
     }
-    Compiled { report: Report { spec: spec_name.to_string(), segments, body, molds: Vec::new() }, seconds }
+    Compiled { report: Report { spec: spec_name.to_string(), segments, body, molds: Vec::new(), run: None }, seconds }
 }
 
 /// Solve the distinct segments of `body` jointly with its body targets; fill their reports
@@ -458,5 +458,5 @@ pub fn evaluate(model: &Model, spec_name: &str) -> Report {
     let segments: Vec<report::SegmentReport> =
         model.segments.iter().map(|seg| report::segment(seg, &seg.targets, &seg.start(), None, false)).collect();
     let body = bodies(model, &segments);
-    Report { spec: spec_name.to_string(), segments, body, molds: Vec::new() }
+    Report { spec: spec_name.to_string(), segments, body, molds: Vec::new(), run: None }
 }

@@ -20,14 +20,17 @@ pub enum Format {
     Scad,
     Py,
     Json,
+    /// report.html, drawn from report.json (see [`super::html`]).
+    Html,
     /// MuJoCo's MJCF, with the half meshes it shows (see [`super::mjcf`]); not in the default set.
     Mjcf,
 }
 
 impl Format {
-    pub const ALL: [Format; 6] = [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json, Format::Mjcf];
+    pub const ALL: [Format; 7] =
+        [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json, Format::Html, Format::Mjcf];
     /// What `compile` writes when `--format` is not given.
-    pub const DEFAULT: [Format; 5] = [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json];
+    pub const DEFAULT: [Format; 6] = [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json, Format::Html];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -36,6 +39,7 @@ impl Format {
             Format::Scad => "scad",
             Format::Py => "py",
             Format::Json => "json",
+            Format::Html => "html",
             Format::Mjcf => "mjcf",
         }
     }
@@ -44,9 +48,9 @@ impl Format {
         Format::ALL.into_iter().find(|f| f.name() == name.trim())
     }
 
-    /// Whether the format needs the meshes (everything but report.json).
+    /// Whether the format needs the meshes (everything but report.json and report.html).
     pub fn needs_geometry(self) -> bool {
-        self != Format::Json
+        !matches!(self, Format::Json | Format::Html)
     }
 }
 
@@ -264,8 +268,23 @@ pub fn write(
             (serde_json::to_string_pretty(report).expect("the report serializes") + "\n").into_bytes(),
         )
     };
+    // report.html is drawn from report.json's text, as `softbot report` draws it.
+    let html = |report: &crate::emit::report::Report| {
+        let text = serde_json::to_string_pretty(report).expect("the report serializes");
+        // A report always reads back; should it not, report.html says so instead of a panic.
+        let page = super::html::page_from_json(&text).unwrap_or_else(|e| {
+            format!(
+                "<!DOCTYPE html>\n<p>report.json could not be drawn: {}</p>\n",
+                super::html::svg::esc(&e.to_string())
+            )
+        });
+        (out.join("report.html"), page.into_bytes())
+    };
     if options.formats.contains(&Format::Json) {
         files.push(json(&compiled.report));
+    }
+    if options.formats.contains(&Format::Html) {
+        files.push(html(&compiled.report));
     }
     if options.formats.iter().any(|f| f.needs_geometry()) || options.molds {
         let designs = designs(model, compiled);
@@ -297,6 +316,9 @@ pub fn write(
                     }
                     if let Some(slot) = files.iter_mut().find(|(p, _)| p.ends_with("report.json")) {
                         *slot = json(&report);
+                    }
+                    if let Some(slot) = files.iter_mut().find(|(p, _)| p.ends_with("report.html")) {
+                        *slot = html(&report);
                     }
                 }
             }

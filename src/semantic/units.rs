@@ -14,6 +14,8 @@ pub const UNITS: &[(&str, f64, Dim)] = &[
     ("kPa", 1e3, Dim::PRESSURE),
     ("MPa", 1e6, Dim::PRESSURE),
     ("GPa", 1e9, Dim::PRESSURE),
+    ("s", 1.0, Dim::new(0, 0, 1)),
+    ("ms", 1e-3, Dim::new(0, 0, 1)),
     ("%", 1e-2, Dim::NONE),
 ];
 
