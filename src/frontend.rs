@@ -60,6 +60,7 @@ pub fn check(name: &str, text: &str, defines: &[String]) -> Checked {
     errors.extend(analysis.errors);
     if let Some(model) = analysis.model.as_ref().filter(|_| !syntax_failed && !errors.iter().any(Error::is_error)) {
         errors.extend(crate::geometry::connect::decided_at_check(model));
+        errors.extend(crate::emit::advice::scale_warnings(model));
     }
     errors.sort_by_key(|e| (e.span.start, e.span.end));
     errors.dedup();

@@ -170,7 +170,7 @@ fn unreachable_targets_exit_with_3_and_say_what_limits_them() {
     assert_eq!(out.status.code(), Some(3), "{}", text(&out.stderr));
     let table = text(&out.stdout);
     assert!(table.contains("NO"), "{table}");
-    assert!(table.contains("targets not met") && table.contains("limited most by"), "{table}");
+    assert!(table.contains("targets not met") && table.contains("bound from"), "{table}");
     assert!(dir.join("report.json").exists(), "the best design is still written");
     std::fs::remove_dir_all(&dir).unwrap();
 }

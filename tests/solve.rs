@@ -168,11 +168,7 @@ fn pyramidal_designs_report_their_best_and_what_limits_them() {
         // minimize the squared errors and keep the start with the lowest objective, which
         // need not be the one with the lowest mean error (the detailed model lands on 21.39 %).
         assert!(mean > 0.15 && mean < 0.22, "{spec}: mean relative error {mean}");
-        assert!(
-            s.notes.iter().any(|n| n.contains("targets not met") && n.contains("limited most by")),
-            "{:?}",
-            s.notes
-        );
+        assert!(s.notes.iter().any(|n| n.contains("targets not met") && n.contains("to first order")), "{:?}", s.notes);
         let binding =
             s.constraints.iter().filter_map(|c| c.multiplier).chain(s.variables.iter().filter_map(|v| v.multiplier));
         assert!(binding.into_iter().any(|l| l > 0.0), "no multiplier names what limits {spec}");

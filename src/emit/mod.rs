@@ -1,5 +1,6 @@
 //! The last stage — emit: one module per output format.
 
+pub mod advice;
 pub mod cadquery;
 pub mod glb;
 pub mod mold;

@@ -387,7 +387,7 @@ pub fn segment(
     let feasible = constraints.iter().all(|c| c.violation * 1e3 <= FEASIBILITY_TOL)
         && seg.variables.iter().zip(x).all(|(v, xi)| *xi >= v.min - 1e-12 && *xi <= v.max + 1e-12);
 
-    let variables = seg
+    let variables: Vec<VariableReport> = seg
         .variables
         .iter()
         .enumerate()
@@ -488,29 +488,20 @@ pub fn segment(
                 _ => format!("{n} undefined"),
             })
             .collect();
-        let mut limits: Vec<(String, f64)> = constraints
+        let mut limits: Vec<super::advice::Limit> = constraints
             .iter()
-            .filter_map(|c| c.multiplier.filter(|l| *l > 1e-12).map(|l| (format!("constraint `{}`", c.name), l)))
+            .enumerate()
+            .filter(|(_, c)| c.active)
+            .map(|(index, c)| super::advice::Limit::Constraint { index, multiplier: c.multiplier.unwrap_or(0.0) })
             .collect();
-        limits.extend(seg.variables.iter().enumerate().filter_map(|(i, v)| {
-            multipliers.iter().find_map(|(a, l)| match a {
-                ActiveRow::Bound { var, upper } if *var == i && *l > 1e-12 => {
-                    Some((format!("{} at its {} bound", v.name, if *upper { "upper" } else { "lower" }), *l))
-                }
-                _ => None,
+        limits.extend(variables.iter().enumerate().filter_map(|(var, v)| {
+            v.at_bound.map(|b| super::advice::Limit::Bound {
+                var,
+                upper: b == "upper",
+                multiplier: v.multiplier.unwrap_or(0.0),
             })
         }));
-        limits.sort_by(|a, b| b.1.total_cmp(&a.1));
-        let limiting: Vec<String> = limits.iter().take(4).map(|(n, l)| format!("{n} (multiplier {l:.3e})")).collect();
-        notes.push(format!(
-            "targets not met: {}; limited most by {}",
-            off.join(", "),
-            if limiting.is_empty() {
-                "the targets conflicting with each other".to_string()
-            } else {
-                limiting.join(", ")
-            }
-        ));
+        notes.push(format!("targets not met: {}; {}", off.join(", "), super::advice::advise(seg, targets, x, limits)));
     }
 
     SegmentReport {

@@ -12,7 +12,7 @@
 
 mod gauss_newton;
 mod problem;
-mod qp;
+pub(crate) mod qp;
 
 use std::time::Instant;
 
