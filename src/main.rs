@@ -415,6 +415,11 @@ fn compile(
             if !written.molds.is_empty() {
                 print!("\n{}", softbot::emit::mold::table(&written.molds));
             }
+            if !written.warnings.is_empty() {
+                let d =
+                    softbot::diagnostic::Diagnostics::new(path.display().to_string(), text.clone(), written.warnings);
+                eprint!("{}", d.render(color()));
+            }
             for file in written.files {
                 println!("wrote {}", file.display());
             }

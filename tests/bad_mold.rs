@@ -62,3 +62,46 @@ fn tempfile_dir(name: &str) -> std::path::PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// `compile` runs the mold stage's own checks as warnings (issue 10): every design of the
+/// corpus gets, as warnings, exactly the diagnostics `softbot mold` stops with, at the same
+/// places; `compile` still succeeds and writes the solid.
+#[test]
+fn compile_warns_of_what_mold_would_reject() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/bad_mold");
+    let mut paths: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    paths.sort();
+    for path in paths.iter().filter(|p| p.extension().is_some_and(|e| e == "softbot")) {
+        let text = std::fs::read_to_string(path).unwrap();
+        let model = frontend::check("spec", &text, &[]).model.unwrap();
+        let compiled = compile::compile(&model, "spec", &CompileOptions::default(), &mut |_, _, _| {});
+        let designs = softbot::emit::outputs::designs(&model, &compiled);
+        let Err(errors) = softbot::emit::outputs::molds(&model, &designs, &[]) else {
+            panic!("{} molds", path.display())
+        };
+        let warnings = softbot::emit::outputs::moldability_warnings(&model, &designs);
+        assert_eq!(warnings.len(), errors.len(), "{}", path.display());
+        for (w, e) in warnings.iter().zip(&errors) {
+            assert!(!w.is_error(), "{}", w.message);
+            assert_eq!(w.message, format!("not moldable: {}", e.message));
+            assert_eq!((w.span, &w.related), (e.span, &e.related));
+        }
+    }
+    let spec = dir.join("body_tube_steps.softbot");
+    let out = tempfile_dir("bad_mold_compile");
+    let run = std::process::Command::new(env!("CARGO_BIN_EXE_softbot"))
+        .args(["compile", spec.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(0), "{stderr}");
+    assert!(stderr.contains("not moldable: the open void") && stderr.contains("narrows and widens again"), "{stderr}");
+    assert!(out.join("pair.stl").exists());
+    std::fs::remove_dir_all(&out).unwrap();
+    // A moldable spec draws no warning.
+    let model =
+        frontend::check("spec", &std::fs::read_to_string("specs/caterpillar.softbot").unwrap(), &[]).model.unwrap();
+    let compiled = compile::compile(&model, "spec", &CompileOptions::default(), &mut |_, _, _| {});
+    assert!(softbot::emit::outputs::moldability_warnings(&model, &softbot::emit::outputs::designs(&model, &compiled))
+        .is_empty());
+}

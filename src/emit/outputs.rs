@@ -214,6 +214,7 @@ pub fn write(
     options: &OutputOptions,
 ) -> Result<Written, OutputError> {
     let mut mold_reports = Vec::new();
+    let mut warnings = Vec::new();
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let json = |report: &crate::emit::report::Report| {
         (
@@ -234,6 +235,9 @@ pub fn write(
                 });
         match built {
             Ok((geometry, molds)) => {
+                if !options.molds {
+                    warnings = moldability_warnings(model, &designs);
+                }
                 files.extend(
                     render(model, &designs, &geometry, spec, options).into_iter().map(|o| (out.join(o.file), o.bytes)),
                 );
@@ -260,7 +264,25 @@ pub fn write(
         }
     }
     write_atomic_all(&files).map_err(|(path, e)| OutputError::Io(path, e))?;
-    Ok(Written { files: files.into_iter().map(|(path, _)| path).collect(), molds: mold_reports })
+    Ok(Written { files: files.into_iter().map(|(path, _)| path).collect(), molds: mold_reports, warnings })
+}
+
+/// The mold stage's own checks, run at `compile` time as warnings (issue 10): each diagnostic
+/// `softbot mold` would stop with (a tube that narrows and widens again, a capped tube, a wall
+/// too thin for the keys ...), pointing at the same prisms, so a design is known not to cast
+/// before the mold is asked for.
+pub fn moldability_warnings(model: &Model, designs: &[Vec<f64>]) -> Vec<Error> {
+    match molds(model, designs, &[]) {
+        Ok(_) => Vec::new(),
+        Err(errors) => errors
+            .into_iter()
+            .map(|e| {
+                Error { message: format!("not moldable: {}", e.message), ..e }
+                    .hint("`softbot mold` stops here; the solid itself is written")
+                    .warning()
+            })
+            .collect(),
+    }
 }
 
 /// What [`write`] wrote.
@@ -270,4 +292,6 @@ pub struct Written {
     pub files: Vec<PathBuf>,
     /// The molds' report entries (also in report.json), when molds were asked for.
     pub molds: Vec<mold::MoldReport>,
+    /// Moldability warnings, when molds were not asked for ([`moldability_warnings`]).
+    pub warnings: Vec<Error>,
 }
