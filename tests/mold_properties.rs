@@ -35,18 +35,23 @@ fn worm() -> impl Strategy<Value = Worm> {
         (0.3f64..1.0, 0.3f64..1.0, 0.5f64..8.0),
         (1.0f64..8.0, 1.0f64..6.0, 0.2f64..1.0),
         (prop::option::of((0.2f64..0.6, 0.2f64..0.6)), prop::option::of((0.2f64..0.9, 0.2f64..0.9))),
+        prop::bool::weighted(0.7),
         (prop::option::of(0.25f64..0.45), 1u32..9),
     )
-        .prop_map(|((length, bh, bw), (nh, nw, nl), (fh, fw, fl), (tube, bore), (foot_wall, count))| {
+        .prop_map(|((length, bh, bw), (nh, nw, nl), (fh, fw, fl), (tube, bore), straight, (foot_wall, count))| {
             // Round to 0.01 mm, as a user writes numbers.
             let r = |v: f64| (v * 100.0).round() / 100.0;
             let neck = [r(nh * bh).max(2.0), r(nw * bw).max(2.0), r(nl.min(length / 4.0))];
             let fw = r(fw.min(bw / 3.0));
-            let tube = tube.map(|(a, b)| [r(a * bh), r(b * bw)]);
-            // A bore no wider than the tube it continues: a tube narrows outward (or is absent).
-            let bore = bore.map(|(a, b)| {
-                let [h, w] = tube.unwrap_or([neck[0] - 1.0, neck[1] - 1.0]);
-                [r((a * h).min(neck[0] - 1.0)).max(0.5), r((b * w).min(neck[1] - 1.0)).max(0.5)]
+            // A tube no wider than the necks less a wall, continued through them by a bore: mostly
+            // straight (the worm), else narrower (a tube that narrows outward, which a
+            // body of several copies cannot cast: it widens again at each joint). Without a
+            // tube, no bore (a blind bore has no core that slides out).
+            let tube =
+                tube.map(|(a, b)| [r((a * bh).min(neck[0] - 1.0)).max(0.5), r((b * bw).min(neck[1] - 1.0)).max(0.5)]);
+            let bore = tube.map(|[h, w]| match (straight, bore) {
+                (false, Some((a, b))) => [r(a * h).max(0.5), r(b * w).max(0.5)],
+                _ => [h, w],
             });
             Worm {
                 length: r(length),
