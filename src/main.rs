@@ -595,6 +595,11 @@ fn compile(
             if !written.molds.is_empty() {
                 print!("\n{}", softbot::emit::mold::table(&written.molds));
             }
+            if !written.warnings.is_empty() {
+                for d in sources.diagnostics(written.warnings) {
+                    eprint!("{}", d.render(color()));
+                }
+            }
             for file in written.files {
                 println!("wrote {}", file.display());
             }

@@ -13,7 +13,7 @@
 mod gauss_newton;
 pub mod joint;
 mod problem;
-mod qp;
+pub(crate) mod qp;
 
 use std::time::Instant;
 
