@@ -5,7 +5,7 @@ use crate::diagnostic::{Error, ErrorKind, Span};
 use crate::emit::report::{self, Report};
 use crate::model::{Dim, Model, Quantity, Target, Tolerance, DEFAULT_TOLERANCE};
 use crate::semantic;
-use crate::solve::{self, Options, Solution, SolveError};
+use crate::solve::{self, LowerError, Options, Problem, Solution, SolveError};
 
 /// A `--target [SEGMENT.]QUANTITY=VALUE` override.
 #[derive(Debug, Clone, PartialEq)]
@@ -134,29 +134,60 @@ pub fn compile(
     options: &CompileOptions,
     progress: &mut dyn FnMut(&str, usize, usize),
 ) -> Compiled {
+    compile_lowered(model, &lower(model), spec_name, options, progress)
+}
+
+/// Every segment of `model` lowered to its problem (for no targets yet: see
+/// [`Problem::retarget`]).
+pub fn lower(model: &Model) -> Vec<Result<Problem<'_>, LowerError>> {
+    model.segments.iter().map(|seg| Problem::new(seg, Vec::new())).collect()
+}
+
+/// [`compile`] with the segments already lowered (`lowered[i]` for segment i).
+pub fn compile_lowered(
+    model: &Model,
+    lowered: &[Result<Problem, LowerError>],
+    spec_name: &str,
+    options: &CompileOptions,
+    progress: &mut dyn FnMut(&str, usize, usize),
+) -> Compiled {
     let mut segments = Vec::new();
     let mut seconds = Vec::new();
-    for seg in &model.segments {
+    for (seg, lowered) in model.segments.iter().zip(lowered) {
         let targets = targets_for(seg, &options.targets);
-        let result = if targets.is_empty() {
-            Err(SolveError::NothingFree)
-        } else {
-            solve::solve(seg, &targets, &options.solve, &mut |d, t| progress(&seg.name, d, t))
-        };
-        let (x, solution): (Vec<f64>, Option<Solution>) = match result {
-            Ok(s) => (s.x.clone(), Some(s)),
-            Err(SolveError::NothingFree) => (seg.start(), None),
-            Err(SolveError::Lower(e)) => {
-                segments.push(report::segment_unsolvable(seg, &targets, &e));
-                seconds.push(None);
-                continue;
-            }
-        };
-        seconds.push(solution.as_ref().map(|s| s.seconds));
-        segments.push(report::segment(seg, &targets, &x, solution.as_ref(), options.timings));
+        let (report, s) = solve_segment(seg, targets, lowered.as_ref(), options, &mut |d, t| progress(&seg.name, d, t));
+        segments.push(report);
+        seconds.push(s);
     }
     let body = bodies(model, &segments);
     Compiled { report: Report { spec: spec_name.to_string(), segments, body, molds: Vec::new() }, seconds }
+}
+
+/// Solve one segment for `targets` and build its report, with the solve's wall-clock seconds.
+/// `lowered` is the segment lowered for any targets (`Err`: its constraints cannot be
+/// lowered): only the target vector changes, so a batch lowers each segment once.
+pub fn solve_segment(
+    seg: &crate::model::Segment,
+    targets: Vec<Target>,
+    lowered: Result<&Problem, &LowerError>,
+    options: &CompileOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> (report::SegmentReport, Option<f64>) {
+    let clock = std::time::Instant::now();
+    let problem = lowered.map(|p| p.retarget(targets.clone()));
+    let result = match &problem {
+        _ if targets.is_empty() => Err(SolveError::NothingFree),
+        Ok(p) => solve::solve_lowered(p, &options.solve, clock, progress),
+        Err(e) => Err(SolveError::Lower((*e).clone())),
+    };
+    let (x, solution): (Vec<f64>, Option<Solution>) = match result {
+        Ok(s) => (s.x.clone(), Some(s)),
+        Err(SolveError::NothingFree) => (seg.start(), None),
+        Err(SolveError::Lower(e)) => return (report::segment_unsolvable(seg, &targets, &e), None),
+    };
+    let seconds = solution.as_ref().map(|s| s.seconds);
+    let report = report::segment_lowered(seg, &targets, &x, solution.as_ref(), options.timings, problem.as_ref().ok());
+    (report, seconds)
 }
 
 /// The prisms of a body at the solved designs: `count` copies of its segment's prisms, copy

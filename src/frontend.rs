@@ -42,6 +42,20 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<String, Diagnostics> {
 
 /// Parse and analyze `text` (named `name` in diagnostics) with `-D NAME=VALUE` overrides.
 pub fn check(name: &str, text: &str, defines: &[String]) -> Checked {
+    let (file, errors) = syntax::parse(text);
+    check_parsed(name, text, &file, errors, defines)
+}
+
+/// [`check`] of a spec already parsed into `file` with `errors` (a batch parses once and
+/// analyzes once per set of overrides).
+pub fn check_parsed(
+    name: &str,
+    text: &str,
+    file: &syntax::ast::File,
+    errors: Vec<Error>,
+    defines: &[String],
+) -> Checked {
+    let mut errors = errors;
     let mut diagnostics = Vec::new();
     let mut overrides = Vec::new();
     let mut bad_override = false;
@@ -54,8 +68,7 @@ pub fn check(name: &str, text: &str, defines: &[String]) -> Checked {
             }
         }
     }
-    let (file, mut errors) = syntax::parse(text);
-    let analysis = semantic::analyze(&file, &overrides);
+    let analysis = semantic::analyze(file, &overrides);
     let syntax_failed = errors.iter().any(Error::is_error);
     errors.extend(analysis.errors);
     errors.sort_by_key(|e| (e.span.start, e.span.end));

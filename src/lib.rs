@@ -17,6 +17,7 @@
 //! Every stage reports problems as [`diagnostic::Error`]s; none of them prints or panics on
 //! user input.
 
+pub mod batch;
 pub mod compile;
 pub mod diagnostic;
 pub mod emit;

@@ -27,6 +27,15 @@ enum MethodArg {
     Slsqp,
 }
 
+impl MethodArg {
+    fn method(self) -> softbot::solve::Method {
+        match self {
+            MethodArg::GaussNewton => softbot::solve::Method::GaussNewton,
+            MethodArg::Slsqp => softbot::solve::Method::Slsqp,
+        }
+    }
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Check a spec and print a summary of its segments, prisms, variables, constraints and targets.
@@ -110,6 +119,24 @@ enum Command {
         /// Mold only these segments or bodies, comma-separated (default: every one).
         #[arg(long, value_delimiter = ',', value_name = "NAME")]
         only: Vec<String>,
+    },
+    /// Solve many jobs for one spec in parallel: JSON lines on stdin (or --input), e.g.
+    /// {"id": "a", "params": {"E": "0.4MPa"}, "targets": {"mass": "19.5g"}, "seed": 0, "starts": 16};
+    /// one JSON line per job on stdout, in input order (docs/python.md).
+    Batch {
+        spec: PathBuf,
+        /// Read the jobs from FILE instead of stdin.
+        #[arg(long, value_name = "FILE")]
+        input: Option<PathBuf>,
+        /// Worker threads (default: every core).
+        #[arg(short = 'j', long, default_value_t = 0)]
+        threads: usize,
+        /// Add each job's wall-clock seconds to its line.
+        #[arg(long)]
+        timings: bool,
+        /// Optimizer: gauss-newton (default; SLSQP when a constraint is nonlinear) or slsqp.
+        #[arg(long, value_enum, default_value = "gauss-newton")]
+        method: MethodArg,
     },
     /// Print the quantities at the spec's fixed and start values, without solving.
     Eval {
@@ -215,11 +242,7 @@ fn main() -> ExitCode {
             fea_loop,
             fea_args,
         } => {
-            let method = match method {
-                MethodArg::GaussNewton => softbot::solve::Method::GaussNewton,
-                MethodArg::Slsqp => softbot::solve::Method::Slsqp,
-            };
-            let solve = softbot::solve::Options { method, ..solve_args.options() };
+            let solve = softbot::solve::Options { method: method.method(), ..solve_args.options() };
             let formats = match format.iter().map(|f| softbot::emit::outputs::Format::from_name(f).ok_or(f)).collect() {
                 Ok(formats) => formats,
                 Err(f) => {
@@ -262,6 +285,66 @@ fn main() -> ExitCode {
             compile(&spec, &out, &solve, solve.options(), &outputs, false, Fea::Off)
         }
         Command::Eval { spec, define } => eval(&spec, &define),
+        Command::Batch { spec, input, threads, timings, method } => {
+            batch(&spec, input.as_deref(), threads, timings, method)
+        }
+    }
+}
+
+/// `softbot batch`: exit 0 when every job met its targets, 3 when one did not, 1 when a line
+/// was bad (or the spec is invalid), 2 when a file cannot be read, 130 on Ctrl-C.
+fn batch(path: &Path, input: Option<&Path>, threads: usize, timings: bool, method: MethodArg) -> ExitCode {
+    let text = match read(path) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
+    let mut batch = match softbot::batch::Batch::new(&path.display().to_string(), &text) {
+        Ok(b) => b,
+        Err(rendered) => {
+            eprint!("{rendered}");
+            return ExitCode::from(1);
+        }
+    };
+    eprint!("{}", batch.warnings);
+    batch.options = softbot::batch::options(method.method());
+    batch.timings = timings;
+    let (reader, source): (Box<dyn std::io::BufRead + Send>, String) = match input {
+        None => (Box::new(std::io::BufReader::new(std::io::stdin())), "stdin".into()),
+        Some(file) => match std::fs::File::open(file) {
+            Ok(f) => (Box::new(std::io::BufReader::new(f)), file.display().to_string()),
+            Err(e) => {
+                eprintln!("error: cannot read {}: {e}", file.display());
+                return ExitCode::from(2);
+            }
+        },
+    };
+    softbot::fea::tools::install_interrupt_handler();
+    let stop = softbot::fea::tools::interrupted;
+    let stdout = std::io::stdout();
+    let mut out = std::io::BufWriter::new(stdout.lock());
+    let done = match softbot::batch::stream(&batch, reader, &source, &mut out, threads, &stop) {
+        Ok(d) => d,
+        Err(e) => {
+            eprintln!("error: batch input or output failed: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    eprintln!(
+        "softbot batch: {} lines written, {} met their targets, {} not, {} errors{}",
+        done.written,
+        done.met,
+        done.written - done.met - done.failed,
+        done.failed,
+        if done.interrupted { "; interrupted: the lines after those were not run" } else { "" }
+    );
+    if done.interrupted {
+        ExitCode::from(130)
+    } else if done.failed > 0 {
+        ExitCode::from(1)
+    } else if done.met < done.written {
+        ExitCode::from(3)
+    } else {
+        ExitCode::SUCCESS
     }
 }
 

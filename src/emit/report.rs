@@ -282,6 +282,20 @@ pub fn segment(
     solution: Option<&Solution>,
     timings: bool,
 ) -> SegmentReport {
+    let problem = Problem::new(seg, targets.to_vec()).ok();
+    segment_lowered(seg, targets, x, solution, timings, problem.as_ref())
+}
+
+/// [`segment`] with the segment's problem already lowered for `targets` (`None`: its
+/// constraints cannot be lowered).
+pub fn segment_lowered(
+    seg: &Segment,
+    targets: &[Target],
+    x: &[f64],
+    solution: Option<&Solution>,
+    timings: bool,
+    problem: Option<&Problem>,
+) -> SegmentReport {
     let q = solve::evaluate(seg, x);
     let prism_values = seg.prism_values(x);
     let mut notes = Vec::new();
@@ -341,13 +355,12 @@ pub fn segment(
     }
 
     // Constraint status, with multipliers of the active ones.
-    let problem = Problem::new(seg, targets.to_vec()).ok();
-    let multipliers = match (&problem, solution) {
+    let multipliers = match (problem, solution) {
         (Some(p), Some(_)) if !targets.is_empty() => solve::multipliers(p, x),
         _ => Vec::new(),
     };
     let row_multiplier = |ci: usize| -> Option<f64> {
-        let p = problem.as_ref()?;
+        let p = problem?;
         multipliers
             .iter()
             .filter_map(|(a, l)| match a {

@@ -221,6 +221,18 @@ pub fn solve(
 ) -> Result<Solution, SolveError> {
     let clock = Instant::now();
     let p = Problem::new(segment, targets.to_vec()).map_err(SolveError::Lower)?;
+    solve_lowered(&p, options, clock, progress)
+}
+
+/// Solve an already lowered problem (its segment and targets are `p`'s); `clock` started
+/// before the lowering, so [`Solution::seconds`] counts it.
+pub fn solve_lowered(
+    p: &Problem,
+    options: &Options,
+    clock: Instant,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Solution, SolveError> {
+    let segment = p.segment;
     if p.dim() == 0 {
         return Err(SolveError::NothingFree);
     }
@@ -230,7 +242,7 @@ pub fn solve(
     let mut best: Option<StartResult> = None;
     let (mut iterations, mut evaluations, mut feasible_starts) = (0, 0, 0);
     for (i, u0) in points.iter().enumerate() {
-        let (r, it, ev) = run_start_sized(&p, u0, options);
+        let (r, it, ev) = run_start_sized(p, u0, options);
         iterations += it;
         evaluations += ev;
         let feasible = r.violation <= FEASIBILITY_TOL;
@@ -254,7 +266,7 @@ pub fn solve(
     }
     let best = best.expect("at least one start");
     // Polish the winner from where it stopped.
-    let (polished, it, ev) = run_start_sized(&p, &best.u, options);
+    let (polished, it, ev) = run_start_sized(p, &best.u, options);
     iterations += it;
     evaluations += ev;
     let keep_polished = (polished.violation <= FEASIBILITY_TOL || best.violation > FEASIBILITY_TOL)

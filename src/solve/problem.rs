@@ -246,6 +246,18 @@ impl<'a> Problem<'a> {
         })
     }
 
+    /// The same lowered problem with other targets: lowering depends only on the variables
+    /// and constraints, so a batch lowers each segment once and only swaps the target vector.
+    pub fn retarget(&self, targets: Vec<Target>) -> Problem<'a> {
+        let needs = |q: Quantity| targets.iter().any(|t| t.quantity == q && t.weight > 0.0);
+        Problem {
+            needs_axial: needs(Quantity::KAxial),
+            needs_bend: [needs(Quantity::KBendY), needs(Quantity::KBendZ)],
+            targets,
+            ..self.clone()
+        }
+    }
+
     /// Number of reduced (optimizer) variables.
     pub fn dim(&self) -> usize {
         self.reduced.len()
