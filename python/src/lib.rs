@@ -1,0 +1,129 @@
+//! The Python package's native module `softbot._softbot`: thin bindings over the library's
+//! front end, [`softbot::compile`] and [`softbot::batch`]. Values cross as JSON text (the
+//! pure-Python layer in python/softbot parses it), so a report reaches Python exactly as
+//! report.json has it. Every call releases the GIL while it works.
+
+use std::path::{Path, PathBuf};
+
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+
+use softbot::batch::{Batch, Job};
+use softbot::emit::outputs::{self, OutputError, OutputOptions};
+
+create_exception!(
+    _softbot,
+    SpecError,
+    PyValueError,
+    "The spec, a param or a target is invalid; str(e) is the rendered diagnostic with file, line and column."
+);
+create_exception!(
+    _softbot,
+    BuildError,
+    SpecError,
+    "The solved design's solid cannot be built (overlapping prisms, a pinch); str(e) is the diagnostic."
+);
+
+/// Why a call failed, before it is turned into a Python exception (with the GIL held).
+enum Failure {
+    Io(std::io::Error),
+    Spec(String),
+    Build(String),
+}
+
+impl From<Failure> for PyErr {
+    fn from(f: Failure) -> PyErr {
+        match f {
+            Failure::Io(e) => e.into(),
+            Failure::Spec(text) => SpecError::new_err(text),
+            Failure::Build(text) => BuildError::new_err(text),
+        }
+    }
+}
+
+/// Read and decode the spec at `path`.
+fn read(path: &Path) -> Result<String, Failure> {
+    let bytes = std::fs::read(path)
+        .map_err(|e| Failure::Io(std::io::Error::new(e.kind(), format!("cannot read {}: {e}", path.display()))))?;
+    softbot::frontend::decode(&path.display().to_string(), &bytes).map_err(|d| Failure::Spec(d.render(false)))
+}
+
+fn batch_of(path: &Path) -> Result<Batch, Failure> {
+    let text = read(path)?;
+    Batch::new(&path.display().to_string(), &text).map_err(Failure::Spec)
+}
+
+/// The resolved model of the spec at `path` with `-D` overrides, as JSON.
+#[pyfunction]
+fn check(py: Python<'_>, path: PathBuf, defines: Vec<String>) -> PyResult<String> {
+    py.detach(|| {
+        let text = read(&path)?;
+        let checked = softbot::frontend::check(&path.display().to_string(), &text, &defines);
+        match &checked.model {
+            Some(model) if !checked.has_errors() => Ok(serde_json::to_string(model).expect("the model serializes")),
+            _ => Err(Failure::Spec(checked.render(false))),
+        }
+    })
+    .map_err(PyErr::from)
+}
+
+/// Compile one job (JSON, shaped like a batch line) of the spec at `path`: report.json's text;
+/// with `out`, every output is written there as `softbot compile -o OUT` writes it.
+#[pyfunction]
+#[pyo3(signature = (path, job, out=None))]
+fn compile(py: Python<'_>, path: PathBuf, job: String, out: Option<PathBuf>) -> PyResult<String> {
+    py.detach(|| {
+        let batch = batch_of(&path)?;
+        let job = Job::parse(&job, "compile", 1).map_err(|f| Failure::Spec(f.error))?;
+        let (model, compiled) = batch.compile(&job).map_err(|f| Failure::Spec(f.error))?;
+        let model = model.as_ref().as_ref().map_err(|e| Failure::Spec(e.clone()))?;
+        if let Some(out) = out {
+            std::fs::create_dir_all(&out).map_err(Failure::Io)?;
+            let spec_file =
+                path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+            match outputs::write(model, &compiled, &spec_file, &out, &OutputOptions::default()) {
+                Ok(_) => {}
+                Err(OutputError::Io(file, e)) => {
+                    return Err(Failure::Io(std::io::Error::new(
+                        e.kind(),
+                        format!("cannot write {}: {e}", file.display()),
+                    )))
+                }
+                Err(OutputError::Geometry { errors, .. }) => {
+                    let text = read(&path)?;
+                    let d = softbot::diagnostic::Diagnostics::new(path.display().to_string(), text, errors);
+                    return Err(Failure::Build(d.render(false)));
+                }
+            }
+        }
+        Ok(serde_json::to_string(&compiled.report).expect("the report serializes"))
+    })
+    .map_err(PyErr::from)
+}
+
+/// Solve `jobs` (JSON texts) of the spec at `path` on `threads` threads (0: every core): one
+/// JSON line per job, in order.
+#[pyfunction]
+#[pyo3(signature = (path, jobs, threads=0, timings=false))]
+fn batch(py: Python<'_>, path: PathBuf, jobs: Vec<String>, threads: usize, timings: bool) -> PyResult<Vec<String>> {
+    py.detach(|| {
+        let mut batch = batch_of(&path)?;
+        batch.timings = timings;
+        let lines: Vec<(usize, String)> = jobs.into_iter().enumerate().map(|(i, j)| (i + 1, j)).collect();
+        let outcomes = batch.run(&lines, "jobs", threads, &|| false);
+        Ok(outcomes.iter().map(softbot::batch::to_json).collect())
+    })
+    .map_err(|f: Failure| PyErr::from(f))
+}
+
+#[pymodule]
+fn _softbot(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(check, m)?)?;
+    m.add_function(wrap_pyfunction!(compile, m)?)?;
+    m.add_function(wrap_pyfunction!(batch, m)?)?;
+    m.add("SpecError", m.py().get_type::<SpecError>())?;
+    m.add("BuildError", m.py().get_type::<BuildError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}
