@@ -306,6 +306,11 @@ impl Batch {
         self.models.lock().unwrap_or_else(|e| e.into_inner())
     }
 
+    /// How many models (distinct `params` sets, the spec's own included) are cached.
+    pub fn cached_models(&self) -> usize {
+        self.lock().len()
+    }
+
     /// The name of the spec (as in report.json's `spec`).
     pub fn name(&self) -> &str {
         &self.name
@@ -469,8 +474,19 @@ pub fn stream(
     });
     {
         loop {
-            // Block for the first line, then take what has already arrived.
-            let Ok(first) = receive.recv() else { return Ok(done) };
+            // Wait for the first line (looking at `stop()` while waiting), then take what has
+            // already arrived.
+            let first = loop {
+                match receive.recv_timeout(std::time::Duration::from_millis(50)) {
+                    Ok(line) => break line,
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) if stop() => {
+                        done.interrupted = true;
+                        return Ok(done);
+                    }
+                    Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {}
+                    Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => return Ok(done),
+                }
+            };
             let mut chunk = vec![first?];
             while chunk.len() < CHUNK {
                 match receive.try_recv() {
