@@ -21,10 +21,10 @@ import json
 import os
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Union
 
-from ._softbot import BuildError, SpecError, __version__
+from ._softbot import BuildError, FeaError, SpecError, __version__
 from . import _softbot
 
-__all__ = ["check", "compile", "batch", "SpecError", "BuildError", "__version__"]
+__all__ = ["check", "compile", "batch", "SpecError", "BuildError", "FeaError", "__version__"]
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -56,6 +56,8 @@ def compile(
     out: Optional[PathLike] = None,
     seed: int = 0,
     starts: int = 16,
+    fea: Optional[int] = None,
+    fea_cores: int = 0,
 ) -> Dict[str, Any]:
     """Solve every segment of the spec at ``path`` and return the report, equal to the
     ``report.json`` that ``softbot compile`` writes for the same inputs.
@@ -66,17 +68,27 @@ def compile(
     ``out`` names a folder. Whether every target was met is ``all(s["met"] for s in
     report["segments"])``.
 
+    ``fea=N`` (needs ``out``) verifies each segment's axial stiffness by FEA (gmsh + CalculiX,
+    mesh levels 1..N, stopping once k changes by < 1 %) before writing, as ``softbot compile
+    --fea --fea-max-level N`` does: each segment's report then has an ``"fea"`` entry with
+    ``k_axial`` by FEA beside the closed forms; files in ``out/fea``. ``fea_cores`` caps the
+    cores it uses (0: every core). Minutes per segment at the finer levels.
+
     Raises :class:`SpecError` for an invalid spec, param or target, :class:`BuildError` when
-    ``out`` is given and the solved solid cannot be built, ``OSError`` for unreadable or
-    unwritable files.
+    ``out`` is given and the solved solid cannot be built, :class:`FeaError` when the FEA
+    cannot run, ``OSError`` for unreadable or unwritable files.
     """
+    if fea is not None and out is None:
+        raise ValueError("fea needs out: the FEA writes its meshes and results into out/fea")
     job = {
         "params": _values("params", params),
         "targets": _values("targets", targets),
         "seed": seed,
         "starts": starts,
     }
-    text = _softbot.compile(os.fspath(path), json.dumps(job), None if out is None else os.fspath(out))
+    text = _softbot.compile(
+        os.fspath(path), json.dumps(job), None if out is None else os.fspath(out), fea, fea_cores
+    )
     return json.loads(text)
 
 

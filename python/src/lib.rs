@@ -20,6 +20,12 @@ create_exception!(
 );
 create_exception!(
     _softbot,
+    FeaError,
+    pyo3::exceptions::PyRuntimeError,
+    "The FEA could not run (gmsh or ccx missing or failing, or interrupted); str(e) says why."
+);
+create_exception!(
+    _softbot,
     BuildError,
     SpecError,
     "The solved design's solid cannot be built (overlapping prisms, a pinch); str(e) is the diagnostic."
@@ -30,6 +36,7 @@ enum Failure {
     Io(std::io::Error),
     Spec(String),
     Build(String),
+    Fea(String),
 }
 
 impl From<Failure> for PyErr {
@@ -38,6 +45,7 @@ impl From<Failure> for PyErr {
             Failure::Io(e) => e.into(),
             Failure::Spec(text) => SpecError::new_err(text),
             Failure::Build(text) => BuildError::new_err(text),
+            Failure::Fea(text) => FeaError::new_err(text),
         }
     }
 }
@@ -69,35 +77,50 @@ fn check(py: Python<'_>, path: PathBuf, defines: Vec<String>) -> PyResult<String
 }
 
 /// Compile one job (JSON, shaped like a batch line) of the spec at `path`: report.json's text;
-/// with `out`, every output is written there as `softbot compile -o OUT` writes it.
+/// with `out`, every output is written there as `softbot compile -o OUT` writes it. With
+/// `fea_level` (needs `out`), each segment's stiffness is verified by FEA first, as
+/// `softbot compile --fea --fea-max-level N` does, on `fea_cores` cores (0: every core).
 #[pyfunction]
-#[pyo3(signature = (path, job, out=None))]
-fn compile(py: Python<'_>, path: PathBuf, job: String, out: Option<PathBuf>) -> PyResult<String> {
+#[pyo3(signature = (path, job, out=None, fea_level=None, fea_cores=0))]
+fn compile(
+    py: Python<'_>,
+    path: PathBuf,
+    job: String,
+    out: Option<PathBuf>,
+    fea_level: Option<u32>,
+    fea_cores: usize,
+) -> PyResult<String> {
     py.detach(|| {
         let batch = batch_of(&path)?;
         let job = Job::parse(&job, "compile", 1).map_err(|f| Failure::Spec(f.error))?;
-        let (model, compiled) = batch.compile(&job).map_err(|f| Failure::Spec(f.error))?;
+        let (model, mut compiled) = batch.compile(&job).map_err(|f| Failure::Spec(f.error))?;
         let model = model.as_ref().as_ref().map_err(|e| Failure::Spec(e.clone()))?;
-        if let Some(out) = out {
-            std::fs::create_dir_all(&out).map_err(Failure::Io)?;
-            let spec_file =
-                path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-            match outputs::write(model, &compiled, &spec_file, &out, &OutputOptions::default()) {
-                Ok(_) => {}
-                Err(OutputError::Io(file, e)) => {
-                    return Err(Failure::Io(std::io::Error::new(
-                        e.kind(),
-                        format!("cannot write {}: {e}", file.display()),
-                    )))
-                }
-                Err(OutputError::Geometry { errors, .. }) => {
-                    let text = read(&path)?;
-                    let d = softbot::diagnostic::Diagnostics::new(path.display().to_string(), text, errors);
-                    return Err(Failure::Build(d.render(false)));
-                }
+        let Some(out) = out else { return Ok(serde_json::to_string(&compiled.report).expect("the report serializes")) };
+        std::fs::create_dir_all(&out).map_err(Failure::Io)?;
+        if let Some(level) = fea_level {
+            let mut options = softbot::fea::Options { max_level: level.clamp(1, 20), ..Default::default() };
+            if fea_cores > 0 {
+                options.cores = fea_cores;
+            }
+            softbot::fea::verify(model, &mut compiled.report, &options, &out, false, &|_: &str, _: &str| {}).map_err(
+                |errors| {
+                    Failure::Fea(softbot::diagnostic::Diagnostics::new("softbot", String::new(), errors).render(false))
+                },
+            )?;
+        }
+        let spec_file =
+            path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+        match outputs::write(model, &compiled, &spec_file, &out, &OutputOptions::default()) {
+            Ok(_) => Ok(serde_json::to_string(&compiled.report).expect("the report serializes")),
+            Err(OutputError::Io(file, e)) => {
+                Err(Failure::Io(std::io::Error::new(e.kind(), format!("cannot write {}: {e}", file.display()))))
+            }
+            Err(OutputError::Geometry { errors, .. }) => {
+                let text = read(&path)?;
+                let d = softbot::diagnostic::Diagnostics::new(path.display().to_string(), text, errors);
+                Err(Failure::Build(d.render(false)))
             }
         }
-        Ok(serde_json::to_string(&compiled.report).expect("the report serializes"))
     })
     .map_err(PyErr::from)
 }
@@ -124,6 +147,7 @@ fn _softbot(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(batch, m)?)?;
     m.add("SpecError", m.py().get_type::<SpecError>())?;
     m.add("BuildError", m.py().get_type::<BuildError>())?;
+    m.add("FeaError", m.py().get_type::<FeaError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }
