@@ -38,6 +38,11 @@ pub const CHUNK: usize = 4096;
 /// The most distinct `params` sets whose models are kept (the cache is emptied when full).
 const CACHE_MODELS: usize = 1024;
 
+/// The spec's model for one set of params, or its rendered diagnostics.
+pub type CachedModel = Arc<Result<Model, String>>;
+
+type Cache = HashMap<Vec<String>, CachedModel>;
+
 /// One job, as read from a line.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Job {
@@ -251,7 +256,7 @@ pub struct Batch {
     file: syntax::ast::File,
     /// Diagnostics of the spec without params that are not errors (warnings), rendered.
     pub warnings: String,
-    models: Mutex<HashMap<Vec<String>, Arc<Result<Model, String>>>>,
+    models: Mutex<Cache>,
     /// Settings every job starts from (a job's `seed` and `starts` replace these).
     pub options: CompileOptions,
     /// Report each job's wall-clock seconds.
@@ -282,7 +287,7 @@ impl Batch {
     }
 
     /// The spec's model for `params` (`-D` texts, sorted): analyzed once per distinct set.
-    pub fn model(&self, params: &[String]) -> Arc<Result<Model, String>> {
+    pub fn model(&self, params: &[String]) -> CachedModel {
         if let Some(m) = self.lock().get(params) {
             return m.clone();
         }
@@ -302,7 +307,7 @@ impl Batch {
         cache.entry(params.to_vec()).or_insert(model).clone()
     }
 
-    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<Vec<String>, Arc<Result<Model, String>>>> {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Cache> {
         self.models.lock().unwrap_or_else(|e| e.into_inner())
     }
 
@@ -355,7 +360,7 @@ impl Batch {
 
     /// Run one job on its own (lowering its model's segments for it): the full report, as
     /// `softbot compile` writes it, and the model (for writing the outputs).
-    pub fn compile(&self, job: &Job) -> Result<(Arc<Result<Model, String>>, Compiled), Failure> {
+    pub fn compile(&self, job: &Job) -> Result<(CachedModel, Compiled), Failure> {
         let model = self.model(&job.params);
         let m = model.as_ref().as_ref().map_err(|e| Failure { id: job.id.clone(), line: 1, error: e.clone() })?;
         let lowered = compile::lower(m);
@@ -381,11 +386,11 @@ impl Batch {
         let mut keys: Vec<&Vec<String>> = jobs.iter().filter_map(|j| j.as_ref().ok()).map(|j| &j.params).collect();
         keys.sort();
         keys.dedup();
-        let models: Vec<OnceLock<Arc<Result<Model, String>>>> = keys.iter().map(|_| OnceLock::new()).collect();
+        let models: Vec<OnceLock<CachedModel>> = keys.iter().map(|_| OnceLock::new()).collect();
         parallel(keys.len(), threads, stop, |i| {
             let _ = models[i].set(self.model(keys[i]));
         });
-        let models: Vec<Option<&Arc<Result<Model, String>>>> = models.iter().map(OnceLock::get).collect();
+        let models: Vec<Option<&CachedModel>> = models.iter().map(OnceLock::get).collect();
         // Each model's segments lowered once.
         let lowered: Vec<Option<Vec<Result<Problem, LowerError>>>> =
             models.iter().map(|m| m.and_then(|m| m.as_ref().as_ref().ok()).map(compile::lower)).collect();
