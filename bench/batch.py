@@ -4,7 +4,7 @@
 1. in-process batch (softbot.batch) on 1 and 2 threads: target sets per second, per core;
 2. the CLI one process per target set (`softbot compile --format json`) against one
    `softbot batch` process for the same target sets;
-3. the Python call overhead of softbot.compile against the job's time inside Rust.
+3. the Python call overhead of softbot.compile against the same job solved in Rust.
 
     python bench/batch.py [--jobs 2000] [--cli-jobs 40] [--binary target/release/softbot]
 
@@ -50,15 +50,17 @@ def main() -> None:
     print(f"flexible hitch, 16 starts per target set; load average {os.getloadavg()[0]:.1f}")
 
     work = jobs(args.jobs)
-    rate = {}
+    rate, cpu = {}, {}
     for threads in (1, 2):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         results = softbot.batch(SPEC, work, threads=threads)
         rate[threads] = per_second(len(work), time.perf_counter() - t)
+        cpu[threads] = per_second(len(work), time.process_time() - c)
         assert all(r["met"] for r in results), "every target set here is reachable"
-    print(f"{'in-process batch':42} {'target sets/s':>14} {'per core':>10}")
-    print(f"{'  1 thread':42} {rate[1]:14.1f} {rate[1]:10.1f}")
-    print(f"{'  2 threads':42} {rate[2]:14.1f} {rate[2] / 2:10.1f}")
+    # Per CPU-second: what one core does when it is not shared (the machine may be loaded).
+    print(f"{'in-process batch':42} {'target sets/s':>14} {'per core':>10} {'per CPU-s':>10}")
+    print(f"{'  1 thread':42} {rate[1]:14.1f} {rate[1]:10.1f} {cpu[1]:10.1f}")
+    print(f"{'  2 threads':42} {rate[2]:14.1f} {rate[2] / 2:10.1f} {cpu[2]:10.1f}")
     print(f"  -> 2 threads / 1 thread: {rate[2] / rate[1]:.2f}x")
     print(f"  -> 1e5 target sets on 2 threads: {1e5 / rate[2]:.0f} s")
 
@@ -80,19 +82,22 @@ def main() -> None:
     print(f"{'  one `softbot batch -j 1` process':42} {batch_cli:14.1f}")
     print(f"  -> batch / one process per set: {batch_cli / cli:.2f}x")
 
+    # CPU time (this process, all threads), alternating the two calls: robust to a loaded
+    # machine, where wall-clock medians mostly measure the other jobs.
     one = work[0]
-    inside = []
-    outside = []
-    for _ in range(30):
-        inside.append(softbot.batch(SPEC, [one], threads=1, timings=True)[0]["seconds"])
-        t = time.perf_counter()
+    inside, outside = [], []
+    for _ in range(60):
+        c = time.process_time()
+        softbot.batch(SPEC, [one], threads=1)
+        inside.append(time.process_time() - c)
+        c = time.process_time()
         softbot.compile(SPEC, targets=one["targets"])
-        outside.append(time.perf_counter() - t)
+        outside.append(time.process_time() - c)
     solve, call = statistics.median(inside), statistics.median(outside)
-    print(f"{'softbot.compile from Python (median of 30)':42} {'ms':>14}")
-    print(f"{'  the job inside Rust (solve + report)':42} {solve * 1e3:14.2f}")
-    print(f"{'  softbot.compile(...) as Python sees it':42} {call * 1e3:14.2f}")
-    print(f"  -> overhead (read, parse and check the spec, JSON both ways): {(call - solve) / solve * 100:.1f} % of the job")
+    print(f"{'one target set from Python (median of 60)':42} {'CPU ms':>14}")
+    print(f"{'  softbot.batch of one job (solve + report)':42} {solve * 1e3:14.2f}")
+    print(f"{'  softbot.compile(...), the full report':42} {call * 1e3:14.2f}")
+    print(f"  -> compile's overhead over the job (report.json in full, JSON both ways): {(call - solve) / solve * 100:.1f} %")
 
 
 if __name__ == "__main__":

@@ -249,18 +249,25 @@ fn kind_name(v: &Value) -> &'static str {
     }
 }
 
-/// A spec ready for many jobs: parsed once, its models cached per set of `params`.
+/// A spec ready for many jobs: parsed once, its models cached per set of `params`. Clones
+/// share the parsed spec and the cache (so a caller can keep one per spec and vary the
+/// settings per run).
+#[derive(Clone)]
 pub struct Batch {
-    name: String,
-    text: String,
-    file: syntax::ast::File,
-    /// Diagnostics of the spec without params that are not errors (warnings), rendered.
-    pub warnings: String,
-    models: Mutex<Cache>,
+    spec: Arc<Parsed>,
     /// Settings every job starts from (a job's `seed` and `starts` replace these).
     pub options: CompileOptions,
     /// Report each job's wall-clock seconds.
     pub timings: bool,
+}
+
+/// The shared part of a [`Batch`].
+struct Parsed {
+    name: String,
+    text: String,
+    file: syntax::ast::File,
+    warnings: String,
+    models: Mutex<Cache>,
 }
 
 impl Batch {
@@ -275,15 +282,24 @@ impl Batch {
         let model = checked.model.clone().expect("a checked spec without errors has a model");
         let mut models = HashMap::new();
         models.insert(Vec::new(), Arc::new(Ok(model)));
-        Ok(Batch {
+        let spec = Parsed {
             name: name.to_string(),
             text: text.to_string(),
             file,
             warnings: checked.render(false),
             models: Mutex::new(models),
-            options: CompileOptions::default(),
-            timings: false,
-        })
+        };
+        Ok(Batch { spec: Arc::new(spec), options: CompileOptions::default(), timings: false })
+    }
+
+    /// The spec's text, as given to [`Batch::new`].
+    pub fn text(&self) -> &str {
+        &self.spec.text
+    }
+
+    /// Diagnostics of the spec without params that are not errors (warnings), rendered.
+    pub fn warnings(&self) -> &str {
+        &self.spec.warnings
     }
 
     /// The spec's model for `params` (`-D` texts, sorted): analyzed once per distinct set.
@@ -293,8 +309,8 @@ impl Batch {
         }
         // Analyze without holding the lock; two threads may analyze the same set at once, and
         // both get the same model.
-        let (errors, file) = (Vec::new(), &self.file);
-        let checked = frontend::check_parsed(&self.name, &self.text, file, errors, params);
+        let spec = &self.spec;
+        let checked = frontend::check_parsed(&spec.name, &spec.text, &spec.file, Vec::new(), params);
         let model = match checked.model {
             Some(m) if !checked.has_errors() => Ok(m),
             _ => Err(checked.render(false)),
@@ -308,7 +324,7 @@ impl Batch {
     }
 
     fn lock(&self) -> std::sync::MutexGuard<'_, Cache> {
-        self.models.lock().unwrap_or_else(|e| e.into_inner())
+        self.spec.models.lock().unwrap_or_else(|e| e.into_inner())
     }
 
     /// How many models (distinct `params` sets, the spec's own included) are cached.
@@ -318,7 +334,7 @@ impl Batch {
 
     /// The name of the spec (as in report.json's `spec`).
     pub fn name(&self) -> &str {
-        &self.name
+        &self.spec.name
     }
 
     /// Compile one job exactly as `softbot compile` would, with the segments of `model`
@@ -355,7 +371,7 @@ impl Batch {
         options.targets = targets;
         options.solve.seed = job.seed.unwrap_or(options.solve.seed);
         options.solve.starts = job.starts.unwrap_or(options.solve.starts);
-        Ok(compile::compile_lowered(model, lowered, &self.name, &options, &mut |_, _, _| {}))
+        Ok(compile::compile_lowered(model, lowered, &self.spec.name, &options, &mut |_, _, _| {}))
     }
 
     /// Run one job on its own (lowering its model's segments for it): the full report, as

@@ -14,6 +14,9 @@
 //!   → emit      report.json, the target-vs-achieved table, the check summary; STL, glTF, OpenSCAD, CadQuery
 //! ```
 //!
+//! [`batch`] runs the front end and the solver for many jobs of one spec at once (`softbot
+//! batch`, the Python package in python/).
+//!
 //! Every stage reports problems as [`diagnostic::Error`]s; none of them prints or panics on
 //! user input.
 

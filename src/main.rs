@@ -305,7 +305,7 @@ fn batch(path: &Path, input: Option<&Path>, threads: usize, timings: bool, metho
             return ExitCode::from(1);
         }
     };
-    eprint!("{}", batch.warnings);
+    eprint!("{}", batch.warnings());
     batch.options = softbot::batch::options(method.method());
     batch.timings = timings;
     let (reader, source): (Box<dyn std::io::BufRead + Send>, String) = match input {

@@ -4,6 +4,7 @@
 //! report.json has it. Every call releases the GIL while it works.
 
 use std::path::{Path, PathBuf};
+use std::sync::Mutex;
 
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
@@ -57,9 +58,28 @@ fn read(path: &Path) -> Result<String, Failure> {
     softbot::frontend::decode(&path.display().to_string(), &bytes).map_err(|d| Failure::Spec(d.render(false)))
 }
 
+/// The batch of the spec at `path`. The file is read on every call, but a spec whose text has
+/// not changed is parsed and analyzed only once per process (for each of the last few specs):
+/// a GA calling `compile` or `batch` thousands of times pays for the parse once.
 fn batch_of(path: &Path) -> Result<Batch, Failure> {
+    static SPECS: Mutex<Vec<(PathBuf, Batch)>> = Mutex::new(Vec::new());
+    const KEEP: usize = 16;
     let text = read(path)?;
-    Batch::new(&path.display().to_string(), &text).map_err(Failure::Spec)
+    let mut specs = SPECS.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(i) = specs.iter().position(|(p, b)| p == path && b.text() == text) {
+        let hit = specs.remove(i);
+        specs.push(hit.clone());
+        return Ok(hit.1);
+    }
+    drop(specs);
+    let batch = Batch::new(&path.display().to_string(), &text).map_err(Failure::Spec)?;
+    let mut specs = SPECS.lock().unwrap_or_else(|e| e.into_inner());
+    specs.retain(|(p, _)| p != path);
+    if specs.len() >= KEEP {
+        specs.remove(0);
+    }
+    specs.push((path.to_path_buf(), batch.clone()));
+    Ok(batch)
 }
 
 /// The resolved model of the spec at `path` with `-D` overrides, as JSON.
