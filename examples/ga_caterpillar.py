@@ -13,10 +13,13 @@ block at Table 2's mass), so the prism targets are
 
 with Rga and Lga passed to the spec as params (they set the segment's length and its feet).
 
-Objective (a simple stated one): the lightest segment whose axial spring-mass frequency
-sqrt(k/m) / 2 pi is at least F_MIN = 12 Hz (stiff enough for the gait), subject to the prism
-model realizing the lumped targets (softbot: every target within 0.1 %, every wall >= 2 mm).
-Infeasible individuals are ranked behind every feasible one by how far they are from
+Objective (a simple stated one): the most room per gram -- the lowest mean density
+m / (2 Rga x 2 Rga x 2 Lga) of the segment's envelope, for a hollow body that carries a
+payload -- with an axial spring-mass frequency sqrt(k/m) / 2 pi of at least F_MIN = 12 Hz
+(stiff enough for the gait), subject to the prism model realizing the lumped targets
+(softbot: every target within 0.1 %, every wall >= 2 mm). Light and large pulls against
+realizable (thin walls), so the optimum lies on the prism model's boundary. Infeasible
+individuals rank behind every feasible one (fitness >= INFEASIBLE) by how far they are from
 feasibility. Each generation is evaluated in one softbot.batch call (all cores, GIL released).
 
     python examples/ga_caterpillar.py --population 40 --generations 15
@@ -36,6 +39,7 @@ import softbot
 
 SPEC = str(pathlib.Path(__file__).resolve().parents[1] / "specs" / "caterpillar.softbot")
 F_MIN = 12.0  # Hz
+INFEASIBLE = 1e4  # fitness of the best infeasible individual (feasible ones: 300-1500 kg/m^3)
 # Gene ranges (SI): +-25 % around Table 1 (Rga, Lga) and Table 2 (mass, k_axial).
 RANGES: Dict[str, Tuple[float, float]] = {
     "mass": (0.75 * 20.6e-3, 1.25 * 20.6e-3),
@@ -75,16 +79,22 @@ def frequency(genes: Sequence[float]) -> float:
     return math.sqrt(p["k_axial"] / p["mass"]) / (2 * math.pi)
 
 
+def envelope_density(genes: Sequence[float]) -> float:
+    """The segment's mass over its envelope 2 Rga x 2 Rga x 2 Lga, kg/m^3."""
+    p = lumped(genes)
+    return p["mass"] / (8 * p["Rga"] ** 2 * p["Lga"])
+
+
 def fitness(genes: Sequence[float], result: dict) -> float:
-    """To minimize: the mass in grams when feasible; past 100 g by the distance from feasibility
-    otherwise (a realizability miss weighs 100 g per 1 % of mean target error)."""
+    """To minimize: the envelope density (kg/m^3) when feasible; past INFEASIBLE by the distance
+    from feasibility otherwise (a realizability miss weighs 1000 per 1 % of mean target error)."""
     shortfall = max(0.0, F_MIN - frequency(genes)) / F_MIN
     if "error" in result:
-        return 1e6
+        return 100 * INFEASIBLE
     miss = 0.0 if result["met"] else max(s["mean_rel_error"] or 1.0 for s in result["segments"])
     if shortfall == 0.0 and miss == 0.0:
-        return lumped(genes)["mass"] * 1e3
-    return 100.0 + 1e4 * miss + 1e3 * shortfall
+        return envelope_density(genes)
+    return INFEASIBLE + 1e5 * miss + 1e4 * shortfall
 
 
 def evaluate(population: List[list], starts: int, spec: str = SPEC) -> List[dict]:
@@ -142,7 +152,8 @@ def describe(genes: Sequence[float], spec: str = SPEC) -> str:
     lines = [
         f"best individual: mass {p['mass'] * 1e3:.2f} g, k_axial {p['k_axial']:.1f} N/m, "
         f"Rga {p['Rga'] * 1e3:.2f} mm, Lga {p['Lga'] * 1e3:.2f} mm, "
-        f"axial frequency {frequency(genes):.2f} Hz (>= {F_MIN} Hz)",
+        f"axial frequency {frequency(genes):.2f} Hz (>= {F_MIN} Hz), "
+        f"envelope density {envelope_density(genes):.1f} kg/m^3",
     ]
     for seg in report["segments"]:
         lines.append(
@@ -172,7 +183,10 @@ def main() -> None:
     ap.add_argument("--starts", type=int, default=8, help="multistart starts per evaluation")
     args = ap.parse_args()
     best, result, history = evolve(args.population, args.generations, args.seed, args.starts)
-    print("best fitness per generation (g; > 100: infeasible):", " ".join(f"{h:.2f}" for h in history))
+    print(
+        f"best fitness per generation (envelope density, kg/m^3; >= {INFEASIBLE:g}: infeasible):",
+        " ".join(f"{h:.1f}" for h in history),
+    )
     print(describe(best))
 
 

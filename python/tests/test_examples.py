@@ -18,14 +18,14 @@ import dask_sweep  # noqa: E402
 import ga_caterpillar as ga  # noqa: E402
 
 
-def test_ga_finds_a_realizable_light_segment():
+def test_ga_finds_a_realizable_roomy_segment():
     best, result, history = ga.evolve(population=10, generations=3, seed=1, starts=4)
     assert all(b <= a for a, b in zip(history, history[1:])), "elitism keeps the best"
-    assert history[-1] < 100, f"no feasible individual: {history}"
+    assert history[-1] < ga.INFEASIBLE, f"no feasible individual: {history}"
     assert result["met"], result
     p = ga.lumped(best)
     assert ga.frequency(best) >= ga.F_MIN
-    assert history[-1] == pytest.approx(p["mass"] * 1e3)
+    assert history[-1] == pytest.approx(p["mass"] / (8 * p["Rga"] ** 2 * p["Lga"]))
     for g, (lo, hi) in ga.RANGES.items():
         assert lo <= p[g] <= hi
     # The design really realizes the individual's lumped targets.
@@ -47,11 +47,12 @@ def test_ga_ranks_unrealizable_individuals_behind_realizable_ones():
     # The middle of the ranges is realizable and fast enough; the lightest, softest, thinnest
     # and shortest segment is fast enough but not realizable (the foot cavity's 2 mm walls
     # limit it); the softest is below F_MIN.
-    assert results[0]["met"] and scores[0] == pytest.approx(ga.lumped(pop[0])["mass"] * 1e3)
+    assert results[0]["met"] and scores[0] == pytest.approx(ga.envelope_density(pop[0]))
+    assert max(scores[0], ga.envelope_density(pop[1])) < ga.INFEASIBLE
     assert ga.frequency(pop[1]) >= ga.F_MIN
-    assert not results[1]["met"] and scores[1] > 100
+    assert not results[1]["met"] and scores[1] > ga.INFEASIBLE
     assert any(c["name"].startswith("wall foot_cavity") for c in results[1]["segments"][0]["limiting"])
-    assert ga.frequency(pop[2]) < ga.F_MIN and scores[2] > 100
+    assert ga.frequency(pop[2]) < ga.F_MIN and scores[2] > ga.INFEASIBLE
 
 
 @pytest.fixture(scope="module")
