@@ -5,7 +5,7 @@ use crate::diagnostic::{Error, ErrorKind, Span};
 use crate::emit::report::{self, Report};
 use crate::model::{Body, Dim, Model, Quantity, Segment, Target, Tolerance, DEFAULT_TOLERANCE};
 use crate::semantic;
-use crate::solve::{self, Options, Solution, SolveError};
+use crate::solve::{self, LowerError, Options, Problem, Solution, SolveError};
 
 /// A `--target [SEGMENT.]QUANTITY=VALUE` override.
 #[derive(Debug, Clone, PartialEq)]
@@ -128,13 +128,31 @@ impl Compiled {
     }
 }
 
-/// A segment solved with its body: its report, the solve's seconds and its design.
+/// A solved segment: its report, the solve's seconds and its design.
 type Solved = (report::SegmentReport, Option<f64>, Vec<f64>);
 
 /// Solve every segment of `model` and build the report. `progress(segment, done, total)`.
 /// The segments of a body with body targets are solved jointly, once, with the body.
 pub fn compile(
     model: &Model,
+    spec_name: &str,
+    options: &CompileOptions,
+    progress: &mut dyn FnMut(&str, usize, usize),
+) -> Compiled {
+    compile_lowered(model, &lower(model), spec_name, options, progress)
+}
+
+/// Every segment of `model` lowered to its problem (for no targets yet: see
+/// [`Problem::retarget`]).
+pub fn lower(model: &Model) -> Vec<Result<Problem<'_>, LowerError>> {
+    model.segments.iter().map(|seg| Problem::new(seg, Vec::new())).collect()
+}
+
+/// [`compile`] with the segments already lowered (`lowered[i]` for segment i). The segments of
+/// a body with body targets are solved jointly first; every other segment on its own.
+pub fn compile_lowered(
+    model: &Model,
+    lowered: &[Result<Problem, LowerError>],
     spec_name: &str,
     options: &CompileOptions,
     progress: &mut dyn FnMut(&str, usize, usize),
@@ -148,31 +166,16 @@ pub fn compile(
     let mut segments = Vec::new();
     let mut seconds = Vec::new();
     let mut xs: Vec<Vec<f64>> = Vec::new();
-    for (seg, done) in model.segments.iter().zip(solved) {
-        if let Some((report, s, x)) = done {
-            segments.push(report);
-            seconds.push(s);
-            xs.push(x);
-            continue;
-        }
-        let targets = targets_for(seg, &options.targets);
-        let result = if targets.is_empty() {
-            Err(SolveError::NothingFree)
-        } else {
-            solve::solve(seg, &targets, &options.solve, &mut |d, t| progress(&seg.name, d, t))
-        };
-        let (x, solution): (Vec<f64>, Option<Solution>) = match result {
-            Ok(s) => (s.x.clone(), Some(s)),
-            Err(SolveError::NothingFree) => (seg.start(), None),
-            Err(SolveError::Lower(e)) => {
-                segments.push(report::segment_unsolvable(seg, &targets, &e));
-                seconds.push(None);
-                xs.push(seg.start());
-                continue;
+    for ((seg, lowered), done) in model.segments.iter().zip(lowered).zip(solved) {
+        let (report, s, x) = match done {
+            Some(done) => done,
+            None => {
+                let targets = targets_for(seg, &options.targets);
+                solve_segment(seg, targets, lowered.as_ref(), options, &mut |d, t| progress(&seg.name, d, t))
             }
         };
-        seconds.push(solution.as_ref().map(|s| s.seconds));
-        segments.push(report::segment(seg, &targets, &x, solution.as_ref(), options.timings));
+        segments.push(report);
+        seconds.push(s);
         xs.push(x);
     }
     // Bodies join their copies at the solved segment lengths (a free length is solved too).
@@ -243,6 +246,34 @@ fn solve_jointly(
         _ => {}
     }
     notes
+}
+
+/// Solve one segment for `targets` and build its report, with the solve's wall-clock seconds
+/// and the design (the start point when nothing could be solved).
+/// `lowered` is the segment lowered for any targets (`Err`: its constraints cannot be
+/// lowered): only the target vector changes, so a batch lowers each segment once.
+pub fn solve_segment(
+    seg: &crate::model::Segment,
+    targets: Vec<Target>,
+    lowered: Result<&Problem, &LowerError>,
+    options: &CompileOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Solved {
+    let clock = std::time::Instant::now();
+    let problem = lowered.map(|p| p.retarget(targets.clone()));
+    let result = match &problem {
+        _ if targets.is_empty() => Err(SolveError::NothingFree),
+        Ok(p) => solve::solve_lowered(p, &seg.start(), clock, &options.solve, progress),
+        Err(e) => Err(SolveError::Lower((*e).clone())),
+    };
+    let (x, solution): (Vec<f64>, Option<Solution>) = match result {
+        Ok(s) => (s.x.clone(), Some(s)),
+        Err(SolveError::NothingFree) => (seg.start(), None),
+        Err(SolveError::Lower(e)) => return (report::segment_unsolvable(seg, &targets, &e), None, seg.start()),
+    };
+    let seconds = solution.as_ref().map(|s| s.seconds);
+    let report = report::segment_lowered(seg, &targets, &x, solution.as_ref(), options.timings, problem.as_ref().ok());
+    (report, seconds, x)
 }
 
 /// Every copy of `body` laid out: its segment's index, its centre's x and its prisms at the

@@ -77,9 +77,37 @@ pub fn decode(name: &str, bytes: &[u8]) -> Result<String, Diagnostics> {
     }
 }
 
+/// A spec parsed, with every file it imports read and expanded into it: what [`check_parsed`]
+/// analyzes. A batch parses once and analyzes once per set of overrides.
+#[derive(Debug, Clone)]
+pub struct Parsed {
+    pub file: syntax::ast::File,
+    /// Syntax and import errors.
+    pub errors: Vec<Error>,
+    /// The spec and every file it imports.
+    pub sources: SourceMap,
+}
+
+/// Parse `text` (named `name` in diagnostics; also the spec's path: its imports are read
+/// relative to its folder) and expand its imports.
+pub fn parse(name: &str, text: &str) -> Parsed {
+    let mut sources = SourceMap::default();
+    sources.add(name, text);
+    let (file, mut errors) = syntax::parse(text);
+    let mut resolver = imports::Resolver::new(&mut sources);
+    let file = resolver.expand_spec(file, std::path::Path::new(name));
+    errors.append(&mut resolver.errors);
+    Parsed { file, errors, sources }
+}
+
 /// Parse and analyze `text` (named `name` in diagnostics) with `-D NAME=VALUE` overrides. `name`
 /// is also the spec's path: its imports are read relative to its folder.
 pub fn check(name: &str, text: &str, defines: &[String]) -> Checked {
+    check_parsed(&parse(name, text), defines)
+}
+
+/// [`check`] of a spec already [`parse`]d.
+pub fn check_parsed(parsed: &Parsed, defines: &[String]) -> Checked {
     let mut diagnostics = Vec::new();
     let mut overrides = Vec::new();
     let mut bad_override = false;
@@ -92,13 +120,9 @@ pub fn check(name: &str, text: &str, defines: &[String]) -> Checked {
             }
         }
     }
-    let mut sources = SourceMap::default();
-    sources.add(name, text);
-    let (file, mut errors) = syntax::parse(text);
-    let mut resolver = imports::Resolver::new(&mut sources);
-    let file = resolver.expand_spec(file, std::path::Path::new(name));
-    errors.append(&mut resolver.errors);
-    let analysis = semantic::analyze(&file, &overrides);
+    let sources = parsed.sources.clone();
+    let mut errors = parsed.errors.clone();
+    let analysis = semantic::analyze(&parsed.file, &overrides);
     let syntax_failed = errors.iter().any(Error::is_error);
     errors.extend(analysis.errors);
     if let Some(model) = analysis.model.as_ref().filter(|_| !syntax_failed && !errors.iter().any(Error::is_error)) {

@@ -14,9 +14,13 @@
 //!   → emit      report.json, the target-vs-achieved table, the check summary; STL, glTF, OpenSCAD, CadQuery
 //! ```
 //!
+//! [`batch`] runs the front end and the solver for many jobs of one spec at once (`softbot
+//! batch`, the Python package in python/).
+//!
 //! Every stage reports problems as [`diagnostic::Error`]s; none of them prints or panics on
 //! user input.
 
+pub mod batch;
 pub mod compile;
 pub mod diagnostic;
 pub mod emit;

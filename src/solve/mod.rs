@@ -299,8 +299,10 @@ pub fn solve_body(
     Ok(BodySolution { solution, designs: slices, limits })
 }
 
-/// Multistart and polish of a lowered problem from the model point `start`.
-fn solve_lowered(
+/// Multistart and polish of an already lowered problem (its segment and targets are `p`'s)
+/// from the model point `start`; `clock` started before the lowering, so
+/// [`Solution::seconds`] counts it.
+pub fn solve_lowered(
     p: &Problem,
     start: &[f64],
     clock: Instant,
