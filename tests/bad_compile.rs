@@ -43,3 +43,50 @@ fn an_overlap_names_both_prisms_and_points_at_them() {
     assert!(r.contains("this prism") && r.contains("overlaps this one"), "{r}");
     assert!(r.contains("the solid's volume is 9800.000 mm^3, the closed forms' 10000.000 mm^3"), "{r}");
 }
+
+/// A hitch glued to the body's end face with a free height (`yc`): a com.y target above the
+/// body would lift it clear of the body (a solid in three pieces). The contact constraints
+/// (`hitch meets body in y`, semantic::contact) keep it on the body's end face: the solved
+/// design builds as one solid and the constraint is what limits it.
+#[test]
+fn a_hitch_with_a_free_height_stays_on_the_body() {
+    let text = r#"
+material Silicone {
+    density = 1070 kg/m^3;
+    youngs_modulus = 0.26 MPa;
+}
+
+segment lifted {
+    material = Silicone;
+    length = 40 mm;
+    symmetry fore_aft, bilateral;
+
+    prism body + {
+        h = 10 mm;
+        w = 10 mm;
+        l = 30 mm;
+        yc = 5 mm;
+    }
+    prism hitch + {
+        h = 4 mm;
+        w = 4 mm;
+        l = 5 mm;
+        xc = body.l / 2 + hitch.l / 2;
+        yc = free 2 mm .. 60 mm start 5 mm;
+    }
+
+    target com.y = 12 mm;
+}
+"#;
+    let model = frontend::check("lifted", text, &[]).model.unwrap();
+    let names: Vec<&str> = model.segments[0].constraints.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(names, ["hitch meets body in y", "hitch meets body in y"], "{names:?}");
+    let compiled = compile::compile(&model, "lifted", &CompileOptions::default(), &mut |_, _, _| {});
+    let s = &compiled.report.segments[0];
+    assert!(s.constraints.iter().any(|c| c.kind == "contact" && c.active), "{:?}", s.constraints);
+    let hitch = s.prisms.iter().find(|p| p.name == "hitch").unwrap();
+    assert!(hitch.yc - hitch.h / 2.0 < 10e-3, "the hitch overlaps the body: yc {}", hitch.yc);
+    let designs = softbot::emit::outputs::designs(&model, &compiled);
+    let solid = geometry::build(&model, &designs).unwrap_or_else(|e| panic!("{}", e[0].message));
+    assert_eq!(solid.segments[0].topology.shells, 1);
+}

@@ -253,6 +253,7 @@ fn kind_name(k: &ConstraintKind) -> &'static str {
         ConstraintKind::Mirror { .. } => "mirror",
         ConstraintKind::Positive { .. } => "positive",
         ConstraintKind::Ordering => "ordering",
+        ConstraintKind::Contact { .. } => "contact",
         ConstraintKind::User => "user",
     }
 }

@@ -116,7 +116,7 @@ pub fn summary(model: &Model, spec_name: &str) -> String {
             count(&|k| matches!(k, ConstraintKind::Mirror { .. })),
             count(&|k| matches!(k, ConstraintKind::Positive { .. })),
             count(&|k| matches!(k, ConstraintKind::Ordering)),
-            count(&|k| matches!(k, ConstraintKind::User)),
+            count(&|k| matches!(k, ConstraintKind::User | ConstraintKind::Contact { .. })),
         );
         for c in &seg.constraints {
             let rel = if c.relation == Relation::Eq { "==" } else { ">=" };

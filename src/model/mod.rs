@@ -284,6 +284,8 @@ pub enum ConstraintKind {
     Positive { prism: usize },
     /// `a.f >= b.f` between two prisms' fields.
     Ordering,
+    /// Prism `b`, glued to prism `a`'s end face, must overlap it in y or z (one side each).
+    Contact { a: usize, b: usize },
     /// Any other constraint the spec states.
     User,
 }

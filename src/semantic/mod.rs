@@ -7,6 +7,7 @@
 //! file is reported; a model is produced only when there is none.
 
 mod attach;
+mod contact;
 mod expr;
 mod segment;
 mod units;

@@ -1212,6 +1212,9 @@ impl<'a> Checker<'a> {
             }
         }
 
+        // Prisms glued end to end by definition must overlap in y and z (semantic::contact).
+        out.extend(super::contact::constraints(prisms, start));
+
         // The user's constraints.
         for st in &s.statements {
             let ast::Statement::Constraint(c) = st else {
