@@ -68,6 +68,8 @@ pub enum ErrorKind {
     Tool,
     /// The run was stopped by Ctrl-C.
     Interrupted,
+    /// An `import` or `use` that cannot be followed (a missing file, a cycle).
+    Import,
 }
 
 impl ErrorKind {
@@ -86,6 +88,7 @@ impl ErrorKind {
             ErrorKind::Geometry => "softbot::geometry",
             ErrorKind::Tool => "softbot::tool",
             ErrorKind::Interrupted => "softbot::interrupted",
+            ErrorKind::Import => "softbot::import",
         }
     }
 }
@@ -155,6 +158,11 @@ impl Diagnostics {
         Diagnostics { source: Arc::new(NamedSource::new(name, text.into())), errors }
     }
 
+    /// Errors about no text (a tool that is missing, Ctrl-C): rendered without a location.
+    pub fn unplaced(errors: Vec<Error>) -> Diagnostics {
+        Diagnostics::new("", String::new(), errors)
+    }
+
     pub fn has_errors(&self) -> bool {
         self.errors.iter().any(Error::is_error)
     }
@@ -193,9 +201,25 @@ impl fmt::Display for Rendered<'_> {
 
 impl std::error::Error for Rendered<'_> {}
 
-fn clamp(span: Span, len: usize) -> SourceSpan {
+impl Rendered<'_> {
+    /// No source to show (see [`Diagnostics::unplaced`]).
+    fn unplaced(&self) -> bool {
+        self.source.name().is_empty() && self.source.inner().is_empty()
+    }
+}
+
+/// A label spans at most this many lines; a longer one (a whole segment) is shown by its first
+/// line, so a diagnostic prints the lines around its label, not the whole block.
+const MAX_LABEL_LINES: usize = 3;
+
+fn clamp(span: Span, text: &str) -> SourceSpan {
+    let len = text.len();
     let start = span.start.min(len);
-    let end = span.end.clamp(start, len);
+    let mut end = span.end.clamp(start, len);
+    let body = text.get(start..end).unwrap_or("");
+    if body.matches('\n').count() >= MAX_LABEL_LINES {
+        end = start + body.find('\n').unwrap_or(body.len());
+    }
     SourceSpan::new(start.into(), end - start)
 }
 
@@ -217,17 +241,108 @@ impl miette::Diagnostic for Rendered<'_> {
         }
     }
     fn source_code(&self) -> Option<&dyn miette::SourceCode> {
-        Some(self.source)
+        (!self.unplaced()).then_some(self.source as &dyn miette::SourceCode)
     }
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
-        let len = self.source.inner().len();
+        if self.unplaced() {
+            return None;
+        }
+        let text = self.source.inner().as_str();
         let primary = LabeledSpan::new_primary_with_span(
             (!self.error.label.is_empty()).then(|| self.error.label.clone()),
-            clamp(self.error.span, len),
+            clamp(self.error.span, text),
         );
         let rest =
-            self.error.related.iter().map(move |(s, l)| LabeledSpan::new_with_span(Some(l.clone()), clamp(*s, len)));
+            self.error.related.iter().map(move |(s, l)| LabeledSpan::new_with_span(Some(l.clone()), clamp(*s, text)));
         Some(Box::new(std::iter::once(primary).chain(rest)))
+    }
+}
+
+/// Every source text of one run — the spec, the files it imports, the text of each `-D` — each
+/// at its own range of byte offsets, so a [`Span`] alone says which source it points into. The
+/// spec starts at 0 (its spans are plain offsets into it); each later source starts one byte
+/// past the end of the one before.
+#[derive(Debug, Clone, Default)]
+pub struct SourceMap {
+    sources: Vec<(String, String, usize)>,
+}
+
+impl SourceMap {
+    /// Add a source; returns the offset its spans start at.
+    pub fn add(&mut self, name: impl Into<String>, text: impl Into<String>) -> usize {
+        let base = self.sources.last().map_or(0, |(_, t, b)| b + t.len() + 1);
+        self.sources.push((name.into(), text.into(), base));
+        base
+    }
+
+    /// The source `offset` points into: (name, text, base).
+    fn find(&self, offset: usize) -> Option<&(String, String, usize)> {
+        self.sources.iter().rev().find(|(_, _, b)| *b <= offset)
+    }
+
+    /// `file:line:column` of an offset, for a label that points into another source.
+    pub fn locate(&self, offset: usize) -> String {
+        match self.find(offset) {
+            Some((name, text, base)) => {
+                let local = (offset - base).min(text.len());
+                let before = &text[..text.floor_char_boundary_compat(local)];
+                let line = before.matches('\n').count() + 1;
+                let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+                format!("{name}:{line}:{column}")
+            }
+            None => "?".to_string(),
+        }
+    }
+
+    /// Pair each error with the source it points into, spans made local to that source; a
+    /// secondary label in another source becomes a help line naming its place.
+    pub fn diagnostics(&self, errors: Vec<Error>) -> Vec<Diagnostics> {
+        let mut groups: Vec<(usize, Vec<Error>)> = Vec::new();
+        for mut e in errors {
+            let index = self.sources.iter().rposition(|(_, _, b)| *b <= e.span.start).unwrap_or(0);
+            let base = self.sources.get(index).map_or(0, |s| s.2);
+            let end = self.sources.get(index + 1).map_or(usize::MAX, |s| s.2);
+            e.span = Span::new(e.span.start - base, e.span.end.saturating_sub(base));
+            let related = std::mem::take(&mut e.related);
+            for (span, label) in related {
+                if span.start >= base && span.start < end {
+                    e.related.push((Span::new(span.start - base, span.end.saturating_sub(base)), label));
+                } else {
+                    e.hints.push(format!("{label}: {}", self.locate(span.start)));
+                }
+            }
+            match groups.iter_mut().find(|(i, _)| *i == index) {
+                Some((_, g)) => g.push(e),
+                None => groups.push((index, vec![e])),
+            }
+        }
+        groups
+            .into_iter()
+            .map(|(i, errors)| match self.sources.get(i) {
+                Some((name, text, _)) => Diagnostics::new(name, text.clone(), errors),
+                None => Diagnostics::new("softbot", String::new(), errors),
+            })
+            .collect()
+    }
+
+    /// Render errors that point into these sources.
+    pub fn render(&self, errors: Vec<Error>, color: bool) -> String {
+        self.diagnostics(errors).iter().map(|d| d.render(color)).collect()
+    }
+}
+
+/// `str::floor_char_boundary` is unstable; the same for our use.
+trait FloorCharBoundary {
+    fn floor_char_boundary_compat(&self, index: usize) -> usize;
+}
+
+impl FloorCharBoundary for str {
+    fn floor_char_boundary_compat(&self, index: usize) -> usize {
+        let mut i = index.min(self.len());
+        while !self.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
     }
 }
 
@@ -243,20 +358,29 @@ pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str
         .map(|(_, c)| c)
 }
 
-/// Levenshtein distance over chars.
+/// Edit distance over chars: insertions, deletions, substitutions and swaps of two neighbours
+/// (`prsim` is one edit from `prism`), each counting one (optimal string alignment).
 pub fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
-    let mut row: Vec<usize> = (0..=b.len()).collect();
-    for (i, ca) in a.chars().enumerate() {
-        let mut prev = row[0];
-        row[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let cur = row[j + 1];
-            row[j + 1] = if ca == *cb { prev } else { 1 + prev.min(row[j]).min(row[j + 1]) };
-            prev = cur;
+    let mut d = vec![vec![0usize; b.len() + 1]; a.len() + 1];
+    for (i, row) in d.iter_mut().enumerate() {
+        row[0] = i;
+    }
+    for (j, cell) in d[0].iter_mut().enumerate() {
+        *cell = j;
+    }
+    for i in 1..=a.len() {
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            let mut best = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                best = best.min(d[i - 2][j - 2] + 1);
+            }
+            d[i][j] = best;
         }
     }
-    row[b.len()]
+    d[a.len()][b.len()]
 }
 
 #[cfg(test)]
@@ -268,6 +392,7 @@ mod tests {
         assert_eq!(edit_distance("kitten", "sitting"), 3);
         assert_eq!(edit_distance("", "abc"), 3);
         assert_eq!(edit_distance("body", "body"), 0);
+        assert_eq!(edit_distance("prsim", "prism"), 1);
     }
 
     #[test]

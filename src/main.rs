@@ -4,7 +4,8 @@
 //! (diagnostics on stderr), 2 usage error or unreadable file, 3 targets not met or constraints
 //! unsatisfiable (the best design is still written; for `--fea-loop` also: the FEA stiffness
 //! did not converge to its target), 4 the FEA could not run (gmsh or ccx missing or failing),
-//! 130 interrupted by Ctrl-C.
+//! 5 `verify` (or `compile --fea`): every target met, but k_axial by FEA misses its target by
+//! more than the target's tolerance, 130 interrupted by Ctrl-C.
 
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -48,9 +49,12 @@ enum Command {
         out: PathBuf,
         #[command(flatten)]
         solve: SolveArgs,
-        /// Outputs to write, comma-separated: stl, glb, scad, py, json (default: all).
-        #[arg(long, value_delimiter = ',', default_value = "stl,glb,scad,py,json")]
+        /// Outputs to write, comma-separated: stl, glb, scad, py, json, html, mjcf (MuJoCo; default:
+        /// all but mjcf).
+        #[arg(long, value_delimiter = ',', default_value = "stl,glb,scad,py,json,html")]
         format: Vec<String>,
+        #[command(flatten)]
+        simulation: SimulationArgs,
         /// Write ASCII STL instead of binary.
         #[arg(long)]
         stl_ascii: bool,
@@ -118,6 +122,17 @@ enum Command {
         #[arg(short = 'D', value_name = "NAME=VALUE")]
         define: Vec<String>,
     },
+    /// List the built-in materials (`material = NAME;` with no definition) and their sources.
+    Materials,
+    /// Draw report.html from a report.json (of `compile`, `verify` or `mold`): drawings,
+    /// tables and plots in one self-contained file.
+    Report {
+        /// The report.json to draw.
+        report: PathBuf,
+        /// The page to write (default: report.html beside the report).
+        #[arg(short = 'o', long = "out", value_name = "HTML")]
+        out: Option<PathBuf>,
+    },
     /// Print a spec in canonical form (comments kept).
     Fmt {
         spec: PathBuf,
@@ -151,6 +166,26 @@ impl SolveArgs {
     fn options(&self) -> softbot::solve::Options {
         softbot::solve::Options { starts: self.starts as usize, seed: self.seed, ..Default::default() }
     }
+
+    /// The flags as report.json's `run` records them.
+    fn flags(&self) -> Vec<String> {
+        let mut flags = Vec::new();
+        for d in &self.define {
+            flags.extend(["-D".to_string(), d.clone()]);
+        }
+        for t in &self.targets {
+            flags.extend(["--target".to_string(), t.clone()]);
+        }
+        flags.extend(["--seed".to_string(), self.seed.to_string(), "--starts".to_string(), self.starts.to_string()]);
+        flags
+    }
+}
+
+/// What report.json's `run` says besides the spec and the solve flags: the command and the
+/// flags particular to it.
+struct Run {
+    command: &'static str,
+    flags: Vec<String>,
 }
 
 /// Settings of the FEA (`verify`, `compile --fea`, `--fea-loop`).
@@ -180,6 +215,27 @@ struct FeaArgs {
 }
 
 impl FeaArgs {
+    /// The flags as report.json's `run` records them (all, defaults included; the loop's
+    /// only with `fea_loop`).
+    fn flags(&self, fea_loop: bool) -> Vec<String> {
+        let mut flags =
+            vec![format!("--fea-min-level={}", self.fea_min_level), format!("--fea-max-level={}", self.fea_max_level)];
+        if self.fea_bending {
+            flags.push("--fea-bending".to_string());
+        }
+        if self.fea_whole {
+            flags.push("--fea-whole".to_string());
+        }
+        if let Some(n) = self.fea_max_nodes {
+            flags.push(format!("--fea-max-nodes={n}"));
+        }
+        if fea_loop {
+            flags.push(format!("--fea-loop-tolerance={}", self.fea_loop_tolerance));
+            flags.push(format!("--fea-loop-iterations={}", self.fea_loop_iterations));
+        }
+        flags
+    }
+
     fn options(&self) -> softbot::fea::Options {
         let mut o = softbot::fea::Options {
             min_level: self.fea_min_level,
@@ -192,6 +248,40 @@ impl FeaArgs {
             o.max_nodes = n;
         }
         o
+    }
+}
+
+/// The MuJoCo model's settings (`--format mjcf`; docs/simulation.md), values with units.
+#[derive(Args)]
+struct SimulationArgs {
+    /// MJCF: friction coefficient of the feet on the floor (default 0.8).
+    #[arg(long, value_name = "MU")]
+    friction: Option<String>,
+    /// MJCF: pull of one SMA spring when on, e.g. 0.1N (default).
+    #[arg(long, value_name = "FORCE")]
+    sma_force: Option<String>,
+    /// MJCF: time constant of an SMA spring's heating and cooling, e.g. 0.05s (default).
+    #[arg(long, value_name = "TIME")]
+    sma_tau: Option<String>,
+    /// MJCF: damping ratio of every joint (default 0.5).
+    #[arg(long, value_name = "ZETA")]
+    damping_ratio: Option<String>,
+}
+
+impl SimulationArgs {
+    fn settings(&self) -> Result<softbot::emit::mjcf::Simulation, String> {
+        let mut s = softbot::emit::mjcf::Simulation::default();
+        for (flag, value) in [
+            ("friction", &self.friction),
+            ("sma-force", &self.sma_force),
+            ("sma-tau", &self.sma_tau),
+            ("damping-ratio", &self.damping_ratio),
+        ] {
+            if let Some(v) = value {
+                s.set(flag, v)?;
+            }
+        }
+        Ok(s)
     }
 }
 
@@ -214,7 +304,15 @@ fn main() -> ExitCode {
             fea,
             fea_loop,
             fea_args,
+            simulation,
         } => {
+            let simulation = match simulation.settings() {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
             let method = match method {
                 MethodArg::GaussNewton => softbot::solve::Method::GaussNewton,
                 MethodArg::Slsqp => softbot::solve::Method::Slsqp,
@@ -223,7 +321,7 @@ fn main() -> ExitCode {
             let formats = match format.iter().map(|f| softbot::emit::outputs::Format::from_name(f).ok_or(f)).collect() {
                 Ok(formats) => formats,
                 Err(f) => {
-                    eprintln!("error: unknown output format `{f}` (available: stl, glb, scad, py, json)");
+                    eprintln!("error: unknown output format `{f}` (available: stl, glb, scad, py, json, html, mjcf)");
                     return ExitCode::from(2);
                 }
             };
@@ -234,6 +332,23 @@ fn main() -> ExitCode {
                 anchor_holes,
                 molds: mold,
                 mold_only: Vec::new(),
+                simulation,
+            };
+            let run = Run {
+                command: "compile",
+                flags: [
+                    (method == softbot::solve::Method::Slsqp)
+                        .then(|| vec!["--method".to_string(), "slsqp".to_string()]),
+                    mold.then(|| vec!["--mold".to_string()]),
+                    anchor_holes.then(|| vec!["--anchor-holes".to_string()]),
+                    fea.then(|| vec!["--fea".to_string()]),
+                    fea_loop.then(|| vec!["--fea-loop".to_string()]),
+                ]
+                .into_iter()
+                .flatten()
+                .flatten()
+                .chain(if fea || fea_loop { fea_args.flags(fea_loop) } else { Vec::new() })
+                .collect(),
             };
             let mode = if fea_loop {
                 Fea::Loop(fea_args)
@@ -242,14 +357,15 @@ fn main() -> ExitCode {
             } else {
                 Fea::Off
             };
-            compile(&spec, &out, &solve_args, solve, &outputs, timings, mode)
+            compile(&spec, &out, &solve_args, solve, &outputs, timings, mode, run)
         }
         Command::Verify { spec, out, solve, timings, fea_args } => {
             let outputs = softbot::emit::outputs::OutputOptions {
                 formats: vec![softbot::emit::outputs::Format::Json],
                 ..Default::default()
             };
-            compile(&spec, &out, &solve, solve.options(), &outputs, timings, Fea::Verify(fea_args))
+            let run = Run { command: "verify", flags: fea_args.flags(false) };
+            compile(&spec, &out, &solve, solve.options(), &outputs, timings, Fea::Verify(fea_args), run)
         }
         Command::Mold { spec, out, solve, stl_ascii, only } => {
             let outputs = softbot::emit::outputs::OutputOptions {
@@ -259,19 +375,58 @@ fn main() -> ExitCode {
                 mold_only: only,
                 ..Default::default()
             };
-            compile(&spec, &out, &solve, solve.options(), &outputs, false, Fea::Off)
+            let flags = if outputs.mold_only.is_empty() {
+                Vec::new()
+            } else {
+                vec!["--only".to_string(), outputs.mold_only.join(",")]
+            };
+            compile(&spec, &out, &solve, solve.options(), &outputs, false, Fea::Off, Run { command: "mold", flags })
         }
         Command::Eval { spec, define } => eval(&spec, &define),
+        Command::Materials => {
+            print!("{}", softbot::semantic::materials::table());
+            ExitCode::SUCCESS
+        }
+        Command::Report { report, out } => report_html(&report, out.as_deref()),
     }
 }
 
+/// `softbot report REPORT.json [-o PAGE.html]`.
+fn report_html(path: &Path, out: Option<&Path>) -> ExitCode {
+    let text = match std::fs::read(path).map(String::from_utf8) {
+        Ok(Ok(t)) => t,
+        Ok(Err(_)) => {
+            eprintln!("error: {} is not UTF-8 text, so not a report.json", path.display());
+            return ExitCode::from(1);
+        }
+        Err(e) => {
+            eprintln!("error: cannot read {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    };
+    let page = match softbot::emit::html::page_from_file(&path.display().to_string(), &text) {
+        Ok(p) => p,
+        Err(d) => {
+            eprint!("{}", d.render(color()));
+            return ExitCode::from(1);
+        }
+    };
+    let out = out.map_or_else(|| path.with_file_name("report.html"), Path::to_path_buf);
+    if let Err(e) = softbot::emit::write_atomic(&out, page.as_bytes()) {
+        eprintln!("error: cannot write {}: {e}", out.display());
+        return ExitCode::from(2);
+    }
+    println!("wrote {}", out.display());
+    ExitCode::SUCCESS
+}
+
 /// Read, decode and check a spec; on failure print the diagnostics and return the exit code.
-fn load(path: &Path, define: &[String]) -> Result<(softbot::model::Model, String), ExitCode> {
+fn load(path: &Path, define: &[String]) -> Result<(softbot::model::Model, softbot::diagnostic::SourceMap), ExitCode> {
     let text = read(path)?;
     let checked = frontend::check(&path.display().to_string(), &text, define);
     eprint!("{}", checked.render(color()));
     match checked.model {
-        Some(model) if !checked.has_errors() => Ok((model, text)),
+        Some(model) if !checked.has_errors() => Ok((model, checked.sources)),
         _ => Err(ExitCode::from(1)),
     }
 }
@@ -285,7 +440,7 @@ enum Fea {
 
 /// Print FEA errors (a missing tool, a failed run, Ctrl-C) and return the exit code.
 fn fea_failed(errors: &[softbot::diagnostic::Error]) -> ExitCode {
-    let d = softbot::diagnostic::Diagnostics::new("softbot", String::new(), errors.to_vec());
+    let d = softbot::diagnostic::Diagnostics::unplaced(errors.to_vec());
     eprint!("{}", d.render(color()));
     if errors.iter().any(|e| e.kind == softbot::diagnostic::ErrorKind::Interrupted) {
         ExitCode::from(130)
@@ -303,8 +458,21 @@ fn compile(
     outputs: &softbot::emit::outputs::OutputOptions,
     timings: bool,
     fea: Fea,
+    run: Run,
 ) -> ExitCode {
-    let (model, text) = match load(path, &args.define) {
+    match frontend::sweep::grid(&args.define) {
+        Ok(Some(_)) if !matches!(fea, Fea::Off) || outputs.molds => {
+            eprintln!("error: a sweep (-D NAME=LO..HI:N) runs with `compile` (no --fea, --mold) and `eval` only");
+            return ExitCode::from(2);
+        }
+        Ok(Some(grid)) => return sweep(path, &grid, Some((args, &solve))),
+        Ok(None) => {}
+        Err(d) => {
+            eprint!("{}", d.render(color()));
+            return ExitCode::from(1);
+        }
+    }
+    let (model, sources) = match load(path, &args.define) {
         Ok(m) => m,
         Err(code) => return code,
     };
@@ -401,6 +569,19 @@ fn compile(
             return fea_failed(&e);
         }
     }
+    let spec_bytes = std::fs::read(path).unwrap_or_default();
+    let spec_file = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
+    compiled.report.run = Some(softbot::emit::report::RunReport {
+        command: run.command.to_string(),
+        spec_file: spec_file.clone(),
+        spec_sha256: softbot::emit::report::sha256_hex(&spec_bytes),
+        softbot_version: env!("CARGO_PKG_VERSION").to_string(),
+        flags: args.flags().into_iter().chain(run.flags).collect(),
+        seed: args.seed,
+        starts: args.starts as usize,
+    });
+    // Later stages read a free segment length at its solved value.
+    let model = model.at_solution(&softbot::emit::outputs::designs(&model, &compiled));
     print!("{}", softbot::emit::table::table(&compiled.report, &compiled.seconds));
     if !matches!(fea, Fea::Off) {
         print!("\n{}", softbot::fea::report::table(&compiled.report.segments));
@@ -409,16 +590,15 @@ fn compile(
         eprintln!("error: cannot create {}: {e}", out.display());
         return ExitCode::from(2);
     }
-    let spec_file = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
     match softbot::emit::outputs::write(&model, &compiled, &spec_file, out, outputs) {
         Ok(written) => {
             if !written.molds.is_empty() {
                 print!("\n{}", softbot::emit::mold::table(&written.molds));
             }
             if !written.warnings.is_empty() {
-                let d =
-                    softbot::diagnostic::Diagnostics::new(path.display().to_string(), text.clone(), written.warnings);
-                eprint!("{}", d.render(color()));
+                for d in sources.diagnostics(written.warnings) {
+                    eprint!("{}", d.render(color()));
+                }
             }
             for file in written.files {
                 println!("wrote {}", file.display());
@@ -432,8 +612,7 @@ fn compile(
             for file in written {
                 println!("wrote {}", file.display());
             }
-            let d = softbot::diagnostic::Diagnostics::new(path.display().to_string(), text, errors);
-            eprint!("{}", d.render(color()));
+            eprint!("{}", sources.render(errors, color()));
             return ExitCode::from(1);
         }
     }
@@ -441,15 +620,110 @@ fn compile(
         eprintln!("softbot: the FEA stiffness did not converge to its target (see the FEA loop above)");
         return ExitCode::from(3);
     }
-    if compiled.all_met() {
-        ExitCode::SUCCESS
-    } else {
+    if !compiled.all_met() {
         eprintln!("softbot: not every target was met within its tolerance (see the notes above)");
+        return ExitCode::from(3);
+    }
+    if matches!(fea, Fea::Verify(_)) {
+        let off = fea_off_target(&model, &compiled.report);
+        if !off.is_empty() {
+            for line in &off {
+                eprintln!("softbot: {line}");
+            }
+            return ExitCode::from(5);
+        }
+    }
+    ExitCode::SUCCESS
+}
+
+/// Segments whose k_axial by FEA misses the k_axial target by more than its tolerance (the
+/// closed form met it, the part as FEA sees it does not): exit code 5 of `verify` and
+/// `compile --fea`.
+fn fea_off_target(model: &softbot::model::Model, report: &softbot::emit::report::Report) -> Vec<String> {
+    use softbot::model::{Quantity, Tolerance};
+    let mut out = Vec::new();
+    for (seg, r) in model.segments.iter().zip(&report.segments) {
+        let (Some(fea), Some(target)) = (&r.fea, seg.targets.iter().find(|t| t.quantity == Quantity::KAxial)) else {
+            continue;
+        };
+        let (allowed, shown) = match target.tolerance {
+            Tolerance::Relative(rel) => (rel * target.value.abs(), format!("{} %", rel * 100.0)),
+            Tolerance::Absolute(abs) => (abs, format!("{abs} N/m")),
+        };
+        if (fea.k_axial - target.value).abs() > allowed {
+            out.push(format!(
+                "segment {}: k_axial by FEA is {:.4} N/m, {:+.2} % off the target {} N/m (tolerance {shown}); `compile --fea-loop` matches it",
+                seg.name,
+                fea.k_axial,
+                100.0 * (fea.k_axial - target.value) / target.value,
+                target.value
+            ));
+        }
+    }
+    out
+}
+
+/// `-D NAME=LO..HI:N`: check (and with `solve`, solve) every point of the grid in turn and print
+/// one row per point; no files are written (compile one point with plain `-D`s for its files).
+/// Exit 1 when a point's spec is invalid, 3 when a point misses a target, else 0.
+fn sweep(path: &Path, grid: &frontend::sweep::Grid, solve: Option<(&SolveArgs, &softbot::solve::Options)>) -> ExitCode {
+    let text = match read(path) {
+        Ok(t) => t,
+        Err(code) => return code,
+    };
+    let mut targets = Vec::new();
+    if let Some((args, _)) = solve {
+        for t in &args.targets {
+            match softbot::compile::parse_target(t) {
+                Ok(o) => targets.push(o),
+                Err(e) => {
+                    let d = softbot::diagnostic::Diagnostics::new(format!("--target {t}"), t.clone(), vec![e]);
+                    eprint!("{}", d.render(color()));
+                    return ExitCode::from(1);
+                }
+            }
+        }
+    }
+    let name = path.display().to_string();
+    let mut rows = Vec::new();
+    for (_, defines) in &grid.points {
+        let checked = frontend::check(&name, &text, defines);
+        eprint!("{}", checked.render(color()));
+        let row = match checked.model {
+            Some(model) if !checked.has_errors() => Some(match solve {
+                Some((_, options)) => {
+                    let options =
+                        softbot::compile::CompileOptions { solve: *options, targets: targets.clone(), timings: false };
+                    softbot::compile::compile(&model, &name, &options, &mut |_, _, _| {}).report
+                }
+                None => softbot::compile::evaluate(&model, &name),
+            }),
+            _ => None,
+        };
+        rows.push(row);
+    }
+    print!("{}", frontend::sweep::table(grid, &rows));
+    if rows.iter().any(Option::is_none) {
+        ExitCode::from(1)
+    } else if solve.is_some()
+        && !rows.iter().flatten().all(|r| r.segments.iter().all(|s| s.met) && r.body.iter().all(|b| b.joints_ok))
+    {
+        eprintln!("softbot: some points of the sweep miss a target (the rows marked `no`)");
         ExitCode::from(3)
+    } else {
+        ExitCode::SUCCESS
     }
 }
 
 fn eval(path: &Path, define: &[String]) -> ExitCode {
+    match frontend::sweep::grid(define) {
+        Ok(Some(grid)) => return sweep(path, &grid, None),
+        Ok(None) => {}
+        Err(d) => {
+            eprint!("{}", d.render(color()));
+            return ExitCode::from(1);
+        }
+    }
     let (model, _) = match load(path, define) {
         Ok(m) => m,
         Err(code) => return code,
@@ -559,6 +833,12 @@ fn read(path: &Path) -> Result<String, ExitCode> {
 }
 
 fn check(path: &Path, define: &[String], json: bool) -> ExitCode {
+    if define.iter().any(|d| frontend::sweep::is_sweep(d)) {
+        eprintln!(
+            "error: a sweep (-D NAME=LO..HI:N) runs with `compile` and `eval`; `check` takes plain -D NAME=VALUE"
+        );
+        return ExitCode::from(2);
+    }
     let text = match read(path) {
         Ok(t) => t,
         Err(code) => return code,

@@ -14,8 +14,9 @@ fn model(name: &str, text: &str) -> Model {
 
 fn spec(name: &str) -> (String, Model) {
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs").join(name);
-    let text = std::fs::read_to_string(path).unwrap();
-    let m = model(name, &text);
+    let text = std::fs::read_to_string(&path).unwrap();
+    // Named by its path, so an import (the caterpillar's) resolves.
+    let m = model(&path.display().to_string(), &text);
     (text, m)
 }
 

@@ -99,8 +99,13 @@ fn compile_warns_of_what_mold_would_reject() {
     assert!(out.join("pair.stl").exists());
     std::fs::remove_dir_all(&out).unwrap();
     // A moldable spec draws no warning.
-    let model =
-        frontend::check("spec", &std::fs::read_to_string("specs/caterpillar.softbot").unwrap(), &[]).model.unwrap();
+    let model = frontend::check(
+        "specs/caterpillar.softbot",
+        &std::fs::read_to_string("specs/caterpillar.softbot").unwrap(),
+        &[],
+    )
+    .model
+    .unwrap();
     let compiled = compile::compile(&model, "spec", &CompileOptions::default(), &mut |_, _, _| {});
     assert!(softbot::emit::outputs::moldability_warnings(&model, &softbot::emit::outputs::designs(&model, &compiled))
         .is_empty());

@@ -91,6 +91,7 @@ fn compile_writes_every_format_named_after_the_segments_and_bodies_and_reruns_by
         "hitch_segment.py",
         "hitch_segment.scad",
         "hitch_segment.stl",
+        "report.html",
         "report.json",
     ];
     assert_eq!(files(&a), expected);
@@ -216,6 +217,7 @@ fn a_design_with_overlapping_prisms_fails_with_exit_1_and_no_mesh() {
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     let e = text(&out.stderr);
     assert!(e.contains("softbot::geometry") && e.contains("prisms `base` and `hump`"), "{e}");
-    assert_eq!(files(&dir), ["report.json"]);
+    // The report, and report.html drawing the design that cannot be built; no mesh.
+    assert_eq!(files(&dir), ["report.html", "report.json"]);
     let _ = std::fs::remove_dir_all(dir);
 }

@@ -3,6 +3,8 @@
 pub mod advice;
 pub mod cadquery;
 pub mod glb;
+pub mod html;
+pub mod mjcf;
 pub mod mold;
 pub mod outputs;
 pub mod report;

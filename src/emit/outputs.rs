@@ -20,10 +20,17 @@ pub enum Format {
     Scad,
     Py,
     Json,
+    /// report.html, drawn from report.json (see [`super::html`]).
+    Html,
+    /// MuJoCo's MJCF, with the half meshes it shows (see [`super::mjcf`]); not in the default set.
+    Mjcf,
 }
 
 impl Format {
-    pub const ALL: [Format; 5] = [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json];
+    pub const ALL: [Format; 7] =
+        [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json, Format::Html, Format::Mjcf];
+    /// What `compile` writes when `--format` is not given.
+    pub const DEFAULT: [Format; 6] = [Format::Stl, Format::Glb, Format::Scad, Format::Py, Format::Json, Format::Html];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -32,6 +39,8 @@ impl Format {
             Format::Scad => "scad",
             Format::Py => "py",
             Format::Json => "json",
+            Format::Html => "html",
+            Format::Mjcf => "mjcf",
         }
     }
 
@@ -39,14 +48,14 @@ impl Format {
         Format::ALL.into_iter().find(|f| f.name() == name.trim())
     }
 
-    /// Whether the format needs the meshes (everything but report.json).
+    /// Whether the format needs the meshes (everything but report.json and report.html).
     pub fn needs_geometry(self) -> bool {
-        self != Format::Json
+        !matches!(self, Format::Json | Format::Html)
     }
 }
 
 /// What to write.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct OutputOptions {
     pub formats: Vec<Format>,
     /// ASCII STL instead of binary.
@@ -59,17 +68,20 @@ pub struct OutputOptions {
     pub anchor_holes: bool,
     /// Mold only these segments and bodies (all when empty).
     pub mold_only: Vec<String>,
+    /// Friction, SMA force and damping written into the MJCF files.
+    pub simulation: super::mjcf::Simulation,
 }
 
 impl Default for OutputOptions {
     fn default() -> OutputOptions {
         OutputOptions {
-            formats: Format::ALL.to_vec(),
+            formats: Format::DEFAULT.to_vec(),
             stl_ascii: false,
             debug_voids: false,
             anchor_holes: false,
             molds: false,
             mold_only: Vec::new(),
+            simulation: super::mjcf::Simulation::default(),
         }
     }
 }
@@ -106,7 +118,8 @@ pub struct Output {
     pub bytes: Vec<u8>,
 }
 
-/// Every requested output but report.json, in memory: per segment then per body, in spec
+/// Every requested output but report.json and the MJCF files (which need the report, see
+/// [`super::mjcf::files`]), in memory: per segment then per body, in spec
 /// order, the formats in [`Format::ALL`] order.
 pub fn render(
     model: &Model,
@@ -147,6 +160,31 @@ pub fn render(
             continue;
         };
         let s = stem(&body.name);
+        if !body.copies.is_empty() {
+            let order: Vec<&str> = body.copies.iter().map(|&c| model.segments[c].name.as_str()).collect();
+            let parts: Vec<(&crate::model::Segment, &[f64], Anchors)> = body
+                .distinct_segments()
+                .into_iter()
+                .map(|i| {
+                    let anchors = geometry.segments.get(i).map(Anchors::of).unwrap_or_default();
+                    (&model.segments[i], designs[i].as_slice(), anchors)
+                })
+                .collect();
+            let offsets = body.offsets(&model.segments);
+            if wants(Format::Stl) {
+                push(&s, "stl", stl_bytes(&solid.mesh, &s, options.stl_ascii));
+            }
+            if wants(Format::Glb) {
+                push(&s, "glb", glb::glb(solid, options.debug_voids));
+            }
+            if wants(Format::Scad) {
+                push(&s, "scad", scad::mixed_body(body, &parts, &offsets, &order, spec).into_bytes());
+            }
+            if wants(Format::Py) {
+                push(&s, "py", cadquery::mixed_body(body, &parts, &offsets, &order, spec).into_bytes());
+            }
+            continue;
+        }
         let anchors = geometry.segments.get(body.segment).map(Anchors::of).unwrap_or_default();
         if wants(Format::Stl) {
             push(&s, "stl", stl_bytes(&solid.mesh, &s, options.stl_ascii));
@@ -182,9 +220,18 @@ pub fn molds(
         }
     }
     for body in model.bodies.iter().filter(|b| wanted(&b.name)) {
-        let (Some(seg), Some(x)) = (model.segments.get(body.segment), designs.get(body.segment)) else { continue };
-        match geometry::mold::mold(&body.name, body.span, seg, x, body.count, &body.mold) {
-            Ok(m) => out.push((m, seg.material.density, holes(seg) * body.count as usize)),
+        let order = body.copy_segments();
+        if order.iter().any(|&s| s >= model.segments.len() || s >= designs.len()) {
+            continue;
+        }
+        let copies: Vec<(&crate::model::Segment, &[f64], f64)> = order
+            .iter()
+            .zip(body.offsets(&model.segments))
+            .map(|(&s, dx)| (&model.segments[s], designs[s].as_slice(), dx))
+            .collect();
+        let density = model.segments[body.segment].material.density;
+        match geometry::mold::mold_copies(&body.name, body.span, &copies, &body.mold) {
+            Ok(m) => out.push((m, density, order.iter().map(|&s| holes(&model.segments[s])).sum())),
             Err(mut e) => errors.append(&mut e),
         }
     }
@@ -222,8 +269,23 @@ pub fn write(
             (serde_json::to_string_pretty(report).expect("the report serializes") + "\n").into_bytes(),
         )
     };
+    // report.html is drawn from report.json's text, as `softbot report` draws it.
+    let html = |report: &crate::emit::report::Report| {
+        let text = serde_json::to_string_pretty(report).expect("the report serializes");
+        // A report always reads back; should it not, report.html says so instead of a panic.
+        let page = super::html::page_from_json(&text).unwrap_or_else(|e| {
+            format!(
+                "<!DOCTYPE html>\n<p>report.json could not be drawn: {}</p>\n",
+                super::html::svg::esc(&e.to_string())
+            )
+        });
+        (out.join("report.html"), page.into_bytes())
+    };
     if options.formats.contains(&Format::Json) {
         files.push(json(&compiled.report));
+    }
+    if options.formats.contains(&Format::Html) {
+        files.push(html(&compiled.report));
     }
     if options.formats.iter().any(|f| f.needs_geometry()) || options.molds {
         let designs = designs(model, compiled);
@@ -231,16 +293,22 @@ pub fn write(
             geometry::build_with(model, &designs, geometry::BuildOptions { anchor_holes: options.anchor_holes })
                 .and_then(|geometry| {
                     let molds = if options.molds { molds(model, &designs, &options.mold_only)? } else { Vec::new() };
-                    Ok((geometry, molds))
+                    let mjcf = if options.formats.contains(&Format::Mjcf) {
+                        super::mjcf::files(model, &designs, &compiled.report, spec, &options.simulation)?
+                    } else {
+                        Vec::new()
+                    };
+                    Ok((geometry, molds, mjcf))
                 });
         match built {
-            Ok((geometry, molds)) => {
+            Ok((geometry, molds, mjcf)) => {
                 if !options.molds {
                     warnings = moldability_warnings(model, &designs);
                 }
                 files.extend(
                     render(model, &designs, &geometry, spec, options).into_iter().map(|o| (out.join(o.file), o.bytes)),
                 );
+                files.extend(mjcf.into_iter().map(|(f, b)| (out.join(f), b)));
                 if !molds.is_empty() {
                     let mut report = compiled.report.clone();
                     for (m, density, holes) in &molds {
@@ -252,6 +320,9 @@ pub fn write(
                     }
                     if let Some(slot) = files.iter_mut().find(|(p, _)| p.ends_with("report.json")) {
                         *slot = json(&report);
+                    }
+                    if let Some(slot) = files.iter_mut().find(|(p, _)| p.ends_with("report.html")) {
+                        *slot = html(&report);
                     }
                 }
             }

@@ -32,23 +32,43 @@ pub struct Piece {
 /// them; `per_copy` prisms to each copy: a void cuts only its own copy), counting only positive prisms `keep` accepts; the
 /// largest first, then in the order of their first prism.
 pub fn pieces(prisms: &[PrismValues<f64>], per_copy: usize, keep: impl Fn(&PrismValues<f64>) -> bool) -> Vec<Piece> {
-    pieces_by(prisms, per_copy, keep, false)
+    pieces_by(prisms, &equal_copies(prisms.len(), per_copy), keep, false)
+}
+
+/// [`pieces`] of a body whose copies differ: `copies` holds the number of prisms of each copy,
+/// in order.
+pub fn pieces_of_copies(
+    prisms: &[PrismValues<f64>],
+    copies: &[usize],
+    keep: impl Fn(&PrismValues<f64>) -> bool,
+) -> Vec<Piece> {
+    pieces_by(prisms, copies, keep, false)
+}
+
+/// The sizes of `n` prisms cut into copies of `per_copy` each (the last may be short).
+fn equal_copies(n: usize, per_copy: usize) -> Vec<usize> {
+    let per_copy = per_copy.max(1);
+    (0..n.div_ceil(per_copy)).map(|i| per_copy.min(n - i * per_copy)).collect()
 }
 
 /// [`pieces`], counting cells that touch along an edge or at a corner as joined too when
 /// `touching` (where such pieces meet the mesh pinches, which the mesh check reports).
 fn pieces_by(
     prisms: &[PrismValues<f64>],
-    per_copy: usize,
+    copies: &[usize],
     keep: impl Fn(&PrismValues<f64>) -> bool,
     touching: bool,
 ) -> Vec<Piece> {
-    let per_copy = per_copy.max(1);
     let mut boxes: Vec<Aabb> = prisms.iter().map(Aabb::of_prism).collect();
     boolean::snap(&mut boxes);
-    let parts: Vec<Part> = prisms
-        .chunks(per_copy)
-        .zip(boxes.chunks(per_copy))
+    let mut start = 0;
+    let parts: Vec<Part> = copies
+        .iter()
+        .map(|&n| {
+            let range = start.min(prisms.len())..(start + n).min(prisms.len());
+            start += n;
+            (&prisms[range.clone()], &boxes[range])
+        })
         .map(|(copy, b)| Part {
             positive: copy.iter().zip(b).filter(|(p, _)| p.sign > 0.0 && keep(p)).map(|(_, b)| *b).collect(),
             voids: copy.iter().zip(b).filter(|(p, _)| p.sign < 0.0).map(|(_, b)| *b).collect(),
@@ -128,7 +148,12 @@ pub struct Subject<'a> {
 /// The connectivity diagnostics of `prisms` (`per_copy` to a copy): the solid in
 /// pieces, or else a load path along x broken but for the feet.
 pub fn check(subject: &Subject, prisms: &[PrismValues<f64>], per_copy: usize) -> Option<Error> {
-    let all = pieces(prisms, per_copy, |_| true);
+    check_copies(subject, prisms, &equal_copies(prisms.len(), per_copy))
+}
+
+/// [`check`] of a body whose copies differ: `copies` holds the number of prisms of each copy.
+pub fn check_copies(subject: &Subject, prisms: &[PrismValues<f64>], copies: &[usize]) -> Option<Error> {
+    let all = pieces_of_copies(prisms, copies, |_| true);
     if all.len() > 1 {
         return Some(loose(
             subject,
@@ -140,7 +165,7 @@ pub fn check(subject: &Subject, prisms: &[PrismValues<f64>], per_copy: usize) ->
              Move or grow the loose prisms until they overlap their neighbours in y and z, or remove them",
         ));
     }
-    let carrying = pieces(prisms, per_copy, |p| !p.foot);
+    let carrying = pieces_of_copies(prisms, copies, |p| !p.foot);
     if carrying.len() > 1 {
         return Some(loose(
             subject,
@@ -243,7 +268,7 @@ pub fn decided_at_check(model: &Model) -> Vec<Error> {
         let what = format!("segment `{}`", seg.name);
         let subject = Subject { what: &what, span: seg.span, names: &names, spans: &spans, when: "" };
         // Pieces that touch along an edge or at a corner pinch the mesh: `compile` says so.
-        if pieces_by(&values, values.len(), |_| true, true).len() < pieces(&values, values.len(), |_| true).len() {
+        if pieces_by(&values, &[values.len()], |_| true, true).len() < pieces(&values, values.len(), |_| true).len() {
             continue;
         }
         out.extend(check(&subject, &values, values.len()));

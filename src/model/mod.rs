@@ -25,6 +25,21 @@ pub struct Model {
     pub bodies: Vec<Body>,
 }
 
+impl Model {
+    /// This model with each free segment length set to its value at the solved design `xs[i]`
+    /// of segment i, so every later stage (bodies, meshes, molds, scripts) reads the solved
+    /// length from [`Segment::length`]. Fixed lengths are untouched.
+    pub fn at_solution(&self, xs: &[Vec<f64>]) -> Model {
+        let mut m = self.clone();
+        for (seg, x) in m.segments.iter_mut().zip(xs) {
+            if seg.length_expr.is_some() {
+                seg.length = seg.length_at(x);
+            }
+        }
+        m
+    }
+}
+
 /// A cast material.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Material {
@@ -92,8 +107,14 @@ impl StiffnessModel {
 pub struct Segment {
     pub name: String,
     pub material: Material,
-    /// m, along x
+    /// m, along x; for a free length (`length = free ...;`) its start value, until
+    /// [`Model::at_solution`] sets the solved one.
     pub length: f64,
+    /// A free length: the expression of `length` over the free variables (a variable, for
+    /// `length = free ...;`). `None` for a fixed length (and then not serialized, so fixed
+    /// specs' outputs are unchanged).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_expr: Option<Expr>,
     pub symmetry: Symmetry,
     /// How the closed form computes `k_axial`.
     pub stiffness_model: StiffnessModel,
@@ -262,6 +283,10 @@ impl Prism {
 }
 
 impl Segment {
+    /// The segment's length at design `x` (its fixed length unless the length is free).
+    pub fn length_at(&self, x: &[f64]) -> f64 {
+        self.length_expr.as_ref().map_or(self.length, |e| e.eval(x))
+    }
     /// The start point of the free variables.
     pub fn start(&self) -> Vec<f64> {
         self.variables.iter().map(|v| v.start).collect()
@@ -445,14 +470,77 @@ pub struct Target {
     pub span: Span,
 }
 
-/// `count` copies of a segment joined end to end along x.
+/// Copies of segments joined end to end along x, centred on x = 0: `count` copies of one
+/// segment (`segment = NAME; count = N;`), or a mixed list (`segments = head, 4 * middle, tail;`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Body {
     pub name: String,
-    /// Index into [`Model::segments`].
+    /// Index into [`Model::segments`] of the first copy's segment (of every copy's when
+    /// `copies` is empty).
     pub segment: usize,
+    /// The number of copies.
     pub count: u32,
+    /// A mixed body: the segment of each copy, in order along +x (indices into
+    /// [`Model::segments`]); empty when every copy is `segment`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub copies: Vec<usize>,
+    /// Body-level targets, solved jointly over the body's segments.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub targets: Vec<Target>,
     /// How `softbot mold` casts this body.
     pub mold: MoldSettings,
     pub span: Span,
+}
+
+impl Body {
+    /// The segment of each copy, in order along +x.
+    pub fn copy_segments(&self) -> Vec<usize> {
+        if self.copies.is_empty() {
+            vec![self.segment; self.count as usize]
+        } else {
+            self.copies.clone()
+        }
+    }
+
+    /// The distinct segments of the body, in order of first appearance.
+    pub fn distinct_segments(&self) -> Vec<usize> {
+        let mut out: Vec<usize> = Vec::new();
+        for s in self.copy_segments() {
+            if !out.contains(&s) {
+                out.push(s);
+            }
+        }
+        out
+    }
+
+    /// The x of each copy's centre in the body frame (m): the copies laid end to end by their
+    /// own lengths, the whole centred on x = 0.
+    pub fn offsets(&self, segments: &[Segment]) -> Vec<f64> {
+        let lengths: Vec<f64> = self.copy_segments().iter().map(|&s| segments[s].length).collect();
+        copy_offsets(&lengths)
+    }
+
+    /// The body's length along x (m).
+    pub fn length(&self, segments: &[Segment]) -> f64 {
+        self.copy_segments().iter().map(|&s| segments[s].length).sum()
+    }
+}
+
+/// The centres of copies of lengths `lengths` laid end to end along x, centred on 0. Copies of
+/// one length are at `(i − (n − 1)/2) · length`, exactly.
+pub fn copy_offsets(lengths: &[f64]) -> Vec<f64> {
+    let n = lengths.len();
+    if lengths.iter().all(|l| l.to_bits() == lengths[0].to_bits()) {
+        return (0..n).map(|i| (i as f64 - (n as f64 - 1.0) / 2.0) * lengths[0]).collect();
+    }
+    let total: f64 = lengths.iter().sum();
+    let mut start = -0.5 * total;
+    lengths
+        .iter()
+        .map(|l| {
+            let c = start + 0.5 * l;
+            start += l;
+            c
+        })
+        .collect()
 }

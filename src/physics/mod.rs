@@ -23,7 +23,9 @@
 //! not overlap, that every void lies inside its parent and that voids do not overlap;
 //! [`check_assumptions`] says where a design breaks that.
 
+pub mod body;
 mod dual;
+pub mod split;
 
 pub use dual::{gradient, Dual};
 

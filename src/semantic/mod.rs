@@ -7,15 +7,17 @@
 //! file is reported; a model is produced only when there is none.
 
 mod attach;
+mod body;
 mod contact;
 mod expr;
+pub mod materials;
 mod segment;
 mod units;
 
 use std::collections::HashMap;
 
 use crate::diagnostic::{did_you_mean, Error, ErrorKind, Span};
-use crate::model::{Body, Dim, Material, Model, Parameter};
+use crate::model::{Dim, Material, Model, Parameter};
 use crate::syntax::ast;
 
 pub use units::UNITS;
@@ -123,6 +125,9 @@ struct Typed {
     dim: Dim,
     /// A number written without a unit (for the "add a unit" hint).
     bare: bool,
+    /// When the expression is one name: where that name is defined and the name, so an error
+    /// about its dimension can point at the definition too.
+    defined: Option<(Span, String)>,
 }
 
 /// Definitions may refer to definitions this deep, at most.
@@ -224,11 +229,12 @@ impl<'a> Checker<'a> {
         let mut bodies = Vec::new();
         for item in &file.items {
             if let ast::Item::Body(block) = item {
-                if let Some(b) = self.body(block, &segments) {
+                if let Some(b) = self.body(block, &mut segments) {
                     bodies.push(b);
                 }
             }
         }
+        self.check_joint_bodies(&bodies, &segments);
         if !file.complete {
             // Syntax errors dropped text: what seems missing may be in it.
         } else if file.items.is_empty() {
@@ -255,7 +261,12 @@ impl<'a> Checker<'a> {
                 ast::Item::Material(b) | ast::Item::Body(b) => &b.name,
                 ast::Item::Param(p) => &p.name,
                 ast::Item::Segment(s) => &s.name,
+                // Resolved by the front end before analysis (src/frontend/imports.rs).
+                ast::Item::Import(_) | ast::Item::Use(_) | ast::Item::Defaults(_) => continue,
             };
+            if let ast::Item::Param(p) = item {
+                self.not_a_unit(&p.name, "a parameter");
+            }
             if let Some(first) = self.top_names.get(name.name.as_str()) {
                 let first = *first;
                 self.err(
@@ -278,6 +289,25 @@ impl<'a> Checker<'a> {
                     }
                 }
             }
+        }
+    }
+
+    /// The rule for units and names: a unit may follow a number, so no value may be named like
+    /// a unit (`param m = 2;` would make `2 mm * m` ambiguous). Reported at the definition.
+    fn not_a_unit(&mut self, name: &ast::Ident, what: &str) {
+        if units::lookup(&name.name).is_some() {
+            self.err(
+                Error::new(
+                    ErrorKind::Name,
+                    name.span,
+                    format!("`{}` is a unit; {what} cannot be named like one", name.name),
+                )
+                .label("named like a unit")
+                .hint(format!(
+                    "after a number `{0}` reads as the unit (`2 mm * {0}`), so rename it, e.g. `{0}_1`",
+                    name.name
+                )),
+            );
         }
     }
 
@@ -475,110 +505,33 @@ impl<'a> Checker<'a> {
         if !ok {
             return None;
         }
+        // (With `-D` overrides the values are this run's choice: no warning, so a sweep over E
+        // of a spec with its own DragonSkin10 stays quiet.)
+        if let Some(lib) = materials::find(&block.name.name).filter(|_| self.overrides.is_empty()) {
+            let (rho, e) = (density.map_or(0.0, |d| d.0), youngs.map_or(0.0, |y| y.0));
+            let differs = |a: f64, b: f64| (a - b).abs() > 1e-9 * b.abs();
+            if differs(rho, lib.density) || differs(e, lib.youngs_modulus) {
+                self.err(
+                    Error::new(
+                        ErrorKind::Name,
+                        block.name.span,
+                        format!("this material shadows the built-in `{}`", block.name.name),
+                    )
+                    .label("defined here with other values")
+                    .hint(format!(
+                        "the built-in one has density {} kg/m^3 and E ≈ {} MPa; this spec's own values are used (rename it to keep both)",
+                        lib.density,
+                        lib.youngs_modulus * 1e-6
+                    ))
+                    .warning(),
+                );
+            }
+        }
         Some(Material {
             name: block.name.name.clone(),
             density: density?.0,
             youngs_modulus: youngs?.0,
             poisson: poisson.map_or(0.49, |p| p.0),
-            span: block.span,
-        })
-    }
-
-    fn body(&mut self, block: &'a ast::Block, segments: &[crate::model::Segment]) -> Option<Body> {
-        let mut segment = None;
-        let mut count = None;
-        let mut ok = true;
-        for s in &block.settings {
-            match s.key.name.as_str() {
-                "segment" => match &s.value.kind {
-                    ast::ExprKind::Path(parts) if parts.len() == 1 => {
-                        let name = &parts[0];
-                        match segments.iter().position(|g| g.name == name.name) {
-                            Some(i) => segment = Some(i),
-                            None => {
-                                let declared = self
-                                    .file
-                                    .items
-                                    .iter()
-                                    .any(|i| matches!(i, ast::Item::Segment(g) if g.name.name == name.name));
-                                if !declared {
-                                    let names: Vec<&str> = self
-                                        .file
-                                        .items
-                                        .iter()
-                                        .filter_map(|i| match i {
-                                            ast::Item::Segment(g) => Some(g.name.name.as_str()),
-                                            _ => None,
-                                        })
-                                        .collect();
-                                    let mut e = Error::new(
-                                        ErrorKind::Name,
-                                        name.span,
-                                        format!("no segment is named `{}`", name.name),
-                                    )
-                                    .label("unknown segment");
-                                    if let Some(m) = did_you_mean(&name.name, names) {
-                                        e = e.hint(format!("did you mean `{m}`?"));
-                                    }
-                                    self.err(e);
-                                }
-                                ok = false;
-                            }
-                        }
-                    }
-                    _ => {
-                        self.err(
-                            Error::new(ErrorKind::Name, s.value.span, "expected the name of a segment")
-                                .label("not a segment name")
-                                .hint("write `segment = NAME;`"),
-                        );
-                        ok = false;
-                    }
-                },
-                "count" => match self.lower_const(&s.value, Dim::NONE, "count") {
-                    Some(n) if n.fract() == 0.0 && (1.0..=1000.0).contains(&n) => count = Some(n as u32),
-                    Some(n) => {
-                        self.err(
-                            Error::new(
-                                ErrorKind::Value,
-                                s.value.span,
-                                "a body's `count` is a whole number from 1 to 1000",
-                            )
-                            .label(format!("{n}")),
-                        );
-                        ok = false;
-                    }
-                    None => ok = false,
-                },
-                key => {
-                    let mut e = Error::new(ErrorKind::Name, s.key.span, format!("a body has no setting `{key}`"))
-                        .label("unknown setting");
-                    e = match did_you_mean(key, ["segment", "count"]) {
-                        Some(m) => e.hint(format!("did you mean `{m}`?")),
-                        None => e.hint("a body has `segment = NAME;` and `count = N;`"),
-                    };
-                    self.err(e);
-                    ok = false;
-                }
-            }
-        }
-        if ok && segment.is_none() {
-            self.err(
-                Error::new(ErrorKind::Name, block.name.span, format!("body `{}` names no segment", block.name.name))
-                    .label("`segment` missing")
-                    .hint("add `segment = NAME;`"),
-            );
-        }
-        let molds: Vec<&ast::Mold> = block.molds.iter().collect();
-        let mold = self.mold_settings(&molds, &format!("body `{}`", block.name.name));
-        if !ok {
-            return None;
-        }
-        Some(Body {
-            name: block.name.name.clone(),
-            segment: segment?,
-            count: count.unwrap_or(1),
-            mold: mold?,
             span: block.span,
         })
     }
@@ -592,7 +545,7 @@ fn text_of(o: &Override) -> &str {
 /// in scope: for command-line values. Returns its SI value and dimension.
 pub fn eval_fixed(text: &str) -> Result<(f64, Dim), Error> {
     let expr = crate::syntax::parse_expr(text).map_err(|mut e| e.remove(0))?;
-    let file = ast::File { items: Vec::new(), comments: Vec::new(), complete: true };
+    let file = ast::File { items: Vec::new(), dropped_names: Vec::new(), comments: Vec::new(), complete: true };
     let mut ck = Checker::new(&file, &[]);
     let lowered = ck.lower(&expr);
     if let Some(e) = ck.errors.into_iter().next() {

@@ -9,6 +9,9 @@ use crate::diagnostic::Span;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct File {
     pub items: Vec<Item>,
+    /// The words in text that did not parse (after a syntax error): names defined there are
+    /// missing, so their uses are not reported as unknown.
+    pub dropped_names: Vec<String>,
     pub comments: Vec<Comment>,
     /// False when syntax errors dropped part of the text: later stages then do not report
     /// what is missing (it may be in the part that did not parse).
@@ -34,6 +37,51 @@ pub enum Item {
     Param(Param),
     Segment(Segment),
     Body(Block),
+    /// `import "file.softbot";`
+    Import(Import),
+    /// `use SEGMENT from "file.softbot" [with { ... }];`
+    Use(Use),
+    /// `defaults { tolerance = ...; weight = ...; }`
+    Defaults(Defaults),
+}
+
+/// A quoted file path as written (without the quotes); `span` covers the quotes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PathLit {
+    pub text: String,
+    pub span: Span,
+}
+
+/// `import "file.softbot";`: every item of another spec.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Import {
+    pub path: PathLit,
+    pub span: Span,
+}
+
+/// `use SEGMENT from "file.softbot" with { ... };`: one segment of another spec (with that
+/// spec's parameters and materials). `with` holds parameter overrides (`E = 0.3 MPa;`) and
+/// statements that refine the segment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Use {
+    pub name: Ident,
+    pub path: PathLit,
+    pub with: Option<With>,
+    pub span: Span,
+}
+
+/// The `with { ... }` block of a `use`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct With {
+    pub statements: Vec<Statement>,
+    pub span: Span,
+}
+
+/// `defaults { key = expr; ... }`: spec-wide target options.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Defaults {
+    pub settings: Vec<Setting>,
+    pub span: Span,
 }
 
 /// `mold { key = expr; ... }` inside a segment or a body.
@@ -57,6 +105,9 @@ impl Item {
             Item::Material(b) | Item::Body(b) => b.span,
             Item::Param(p) => p.span,
             Item::Segment(s) => s.span,
+            Item::Import(i) => i.span,
+            Item::Use(u) => u.span,
+            Item::Defaults(d) => d.span,
         }
     }
 }
@@ -68,6 +119,30 @@ pub struct Block {
     pub settings: Vec<Setting>,
     /// A body's `mold { }` blocks (at most one is valid; always empty for a material).
     pub molds: Vec<Mold>,
+    /// A body's `target` statements (always empty for a material).
+    pub targets: Vec<Target>,
+    /// A body's `segments = ...;` lists (at most one is valid; always empty for a material).
+    pub copies: Vec<CopyList>,
+    pub span: Span,
+}
+
+/// `segments = head, 4 * middle, tail with { Lga = 20 mm; };` in a body.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CopyList {
+    pub copies: Vec<Copy>,
+    pub span: Span,
+}
+
+/// One entry of a body's `segments` list: `[N *] SEGMENT [with { param = expr; ... }]`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Copy {
+    /// `N` of `N * SEGMENT`, as written, with its span.
+    pub count: Option<(String, Span)>,
+    pub segment: Ident,
+    /// Top-level parameters set for these copies only.
+    pub overrides: Vec<Setting>,
+    /// `as NAME`: the name of the segment the overrides make.
+    pub name: Option<Ident>,
     pub span: Span,
 }
 
@@ -112,6 +187,9 @@ pub enum Statement {
     Target(Target),
     Mold(Mold),
     Anchor(Anchor),
+    /// `length = free MIN .. MAX [start S];` (a segment setting given as a design variable;
+    /// `name` is the setting's key)
+    FreeSetting(Let),
 }
 
 impl Statement {
@@ -126,6 +204,7 @@ impl Statement {
             Statement::Target(t) => t.span,
             Statement::Mold(m) => m.span,
             Statement::Anchor(a) => a.span,
+            Statement::FreeSetting(l) => l.span,
         }
     }
 }

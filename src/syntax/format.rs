@@ -23,14 +23,22 @@ pub fn format(file: &File, source: &str) -> String {
             }
             Item::Segment(s) => {
                 p.open(0, &format!("segment {} {{", s.name.name));
-                let mut prev = None;
-                for st in &s.statements {
-                    p.leading(st.span(), 1, prev);
-                    p.statement(st, 1);
-                    prev = Some(st.span().end);
-                }
+                p.statements(&s.statements, 1);
                 p.close(0, s.span);
             }
+            Item::Import(i) => p.line(0, &format!("import \"{}\";", i.path.text), i.span),
+            Item::Use(u) => {
+                let head = format!("use {} from \"{}\"", u.name.name, u.path.text);
+                match &u.with {
+                    None => p.line(0, &format!("{head};"), u.span),
+                    Some(w) => {
+                        p.open(0, &format!("{head} with {{"));
+                        p.statements(&w.statements, 1);
+                        p.close_with(0, w.span, "};", u.span);
+                    }
+                }
+            }
+            Item::Defaults(d) => p.settings_block("defaults", &d.settings, d.span, 0),
         }
         prev_end = Some(item.span().end);
     }
@@ -174,8 +182,23 @@ impl Printer<'_> {
         self.out.push('\n');
     }
 
+    fn statements(&mut self, statements: &[Statement], level: usize) {
+        let mut prev = None;
+        for st in statements {
+            self.leading(st.span(), level, prev);
+            self.statement(st, level);
+            prev = Some(st.span().end);
+        }
+    }
+
     /// Comments left inside the block, then `}`.
     fn close(&mut self, level: usize, span: Span) {
+        self.close_with(level, span, "}", span);
+    }
+
+    /// Comments left inside the block `span`, then `closing`; a comment after `end` stays on
+    /// the closing line.
+    fn close_with(&mut self, level: usize, span: Span, closing: &str, end: Span) {
         let close_at = span.end.saturating_sub(1);
         while let Some(c) = self.comments.get(self.next) {
             if c.span.start >= close_at {
@@ -187,26 +210,33 @@ impl Printer<'_> {
             self.next += 1;
         }
         self.indent(level);
-        self.out.push('}');
-        self.trailing(span.end);
+        self.out.push_str(closing);
+        self.trailing(end.end);
         self.out.push('\n');
     }
 
     fn block(&mut self, keyword: &str, b: &Block, level: usize) {
         self.open(level, &format!("{keyword} {} {{", b.name.name));
-        // Settings and `mold { }` blocks, in source order.
-        let mut entries: Vec<(Span, Option<&Setting>, Option<&Mold>)> =
-            b.settings.iter().map(|s| (s.span, Some(s), None)).collect();
-        entries.extend(b.molds.iter().map(|m| (m.span, None, Some(m))));
+        // Settings, `segments = ...;`, targets and `mold { }` blocks, in source order.
+        enum Entry<'b> {
+            Setting(&'b Setting),
+            Mold(&'b Mold),
+            Target(&'b Target),
+            Copies(&'b CopyList),
+        }
+        let mut entries: Vec<(Span, Entry)> = b.settings.iter().map(|s| (s.span, Entry::Setting(s))).collect();
+        entries.extend(b.molds.iter().map(|m| (m.span, Entry::Mold(m))));
+        entries.extend(b.targets.iter().map(|t| (t.span, Entry::Target(t))));
+        entries.extend(b.copies.iter().map(|c| (c.span, Entry::Copies(c))));
         entries.sort_by_key(|e| e.0.start);
         let mut prev = None;
-        for (span, setting, mold) in entries {
+        for (span, entry) in entries {
             self.leading(span, level + 1, prev);
-            if let Some(s) = setting {
-                self.setting(s, level + 1);
-            }
-            if let Some(m) = mold {
-                self.settings_block("mold", &m.settings, m.span, level + 1);
+            match entry {
+                Entry::Setting(s) => self.setting(s, level + 1),
+                Entry::Mold(m) => self.settings_block("mold", &m.settings, m.span, level + 1),
+                Entry::Target(t) => self.target(t, level + 1),
+                Entry::Copies(c) => self.line(level + 1, &format_copies(c), c.span),
             }
             prev = Some(span.end);
         }
@@ -240,6 +270,9 @@ impl Printer<'_> {
             }
             Statement::Let(l) => {
                 self.line(level, &format!("let {} = {};", l.name.name, format_value(&l.value)), l.span)
+            }
+            Statement::FreeSetting(l) => {
+                self.line(level, &format!("{} = {};", l.name.name, format_value(&l.value)), l.span)
             }
             Statement::Prism(p) => {
                 let mut header = format!("prism {} {}", p.name.name, if p.sign == Sign::Plus { "+" } else { "-" });
@@ -275,19 +308,46 @@ impl Printer<'_> {
                 &format!("constraint {} {} {};", format_expr(&c.lhs), c.relation.symbol(), format_expr(&c.rhs)),
                 c.span,
             ),
-            Statement::Target(t) => {
-                let mut text = format!("target {} = {}", t.quantity.name, format_expr(&t.value));
-                if let Some(w) = &t.weight {
-                    text.push_str(&format!(" weight {}", format_expr(w)));
-                }
-                if let Some(tol) = &t.tolerance {
-                    text.push_str(&format!(" tolerance {}", format_expr(tol)));
-                }
-                text.push(';');
-                self.line(level, &text, t.span);
-            }
+            Statement::Target(t) => self.target(t, level),
         }
     }
+
+    fn target(&mut self, t: &Target, level: usize) {
+        let mut text = format!("target {} = {}", t.quantity.name, format_expr(&t.value));
+        if let Some(w) = &t.weight {
+            text.push_str(&format!(" weight {}", format_expr(w)));
+        }
+        if let Some(tol) = &t.tolerance {
+            text.push_str(&format!(" tolerance {}", format_expr(tol)));
+        }
+        text.push(';');
+        self.line(level, &text, t.span);
+    }
+}
+
+/// `segments = head, 4 * middle with { Lga = 20 mm; }, tail;` on one line.
+fn format_copies(c: &CopyList) -> String {
+    let copies: Vec<String> = c
+        .copies
+        .iter()
+        .map(|k| {
+            let mut s = String::new();
+            if let Some((n, _)) = &k.count {
+                s.push_str(&format!("{n} * "));
+            }
+            s.push_str(&k.segment.name);
+            if !k.overrides.is_empty() {
+                let sets: Vec<String> =
+                    k.overrides.iter().map(|o| format!("{} = {};", o.key.name, format_expr(&o.value))).collect();
+                s.push_str(&format!(" with {{ {} }}", sets.join(" ")));
+            }
+            if let Some(n) = &k.name {
+                s.push_str(&format!(" as {}", n.name));
+            }
+            s
+        })
+        .collect();
+    format!("segments = {};", copies.join(", "))
 }
 
 fn format_value(v: &Value) -> String {
