@@ -8,6 +8,7 @@
 
 mod attach;
 mod body;
+mod contact;
 mod expr;
 pub mod materials;
 mod segment;
