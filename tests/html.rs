@@ -189,10 +189,60 @@ fn every_segment_is_drawn_to_scale_in_three_views_with_its_centre_of_mass_and_an
                     p["name"]
                 );
             }
+            check_walls(svg(&html, &format!("{id}-views")), seg, s);
             check_variables(&html, &id, seg);
             check_targets(&html, seg);
         }
         let _ = std::fs::remove_dir_all(&dir);
+    }
+}
+
+/// Every declared void with a parent has its walls dimensioned (top, bottom and end in the
+/// front view, side in the side view, where they are not open): each labelled thickness is
+/// the distance from the void's face to its parent's in report.json, and its dimension line is
+/// that long at the drawing's scale `s` (px per m).
+fn check_walls(svg: &str, seg: &Value, s: f64) {
+    let doc = roxmltree::Document::parse(svg).unwrap();
+    let prisms = seg["prisms"].as_array().unwrap();
+    let by_name = |n: &str| prisms.iter().find(|p| p["name"] == n).unwrap();
+    let extent = |p: &Value, k: usize| {
+        let (c, size) = match k {
+            0 => (f(&p["xc"]), f(&p["l"])),
+            1 => (f(&p["yc"]), f(&p["h"])),
+            _ => (f(&p["zc"]), f(&p["w"])),
+        };
+        (c - size / 2.0, c + size / 2.0)
+    };
+    let mut expected = Vec::new();
+    for v in prisms.iter().filter(|p| p["sign"] == -1 && p["mirror_of"].is_null()) {
+        let Some(parent) = v["parent"].as_str() else { continue };
+        let parent = by_name(parent);
+        let name = v["name"].as_str().unwrap();
+        for (side, k, hi) in [("top", 1, true), ("bottom", 1, false), ("end", 0, true), ("side", 2, true)] {
+            let (vl, vh) = extent(v, k);
+            let (pl, ph) = extent(parent, k);
+            let t = if hi { ph - vh } else { vl - pl };
+            if t.abs() > 1e-9 {
+                expected.push((name.to_string(), side, t));
+            }
+        }
+    }
+    let drawn: Vec<roxmltree::Node> = doc.descendants().filter(|n| n.attribute("data-wall").is_some()).collect();
+    assert_eq!(drawn.len(), expected.len(), "walls drawn vs walls of the design in {}", seg["name"]);
+    for (void, side, t) in expected {
+        let g = drawn
+            .iter()
+            .find(|n| n.attribute("data-wall") == Some(void.as_str()) && n.attribute("data-side") == Some(side))
+            .unwrap_or_else(|| panic!("the {side} wall of {void} is not dimensioned"));
+        let mm = attr(g, "data-mm");
+        assert!(
+            (mm - t * 1e3).abs() <= 5e-4 * (t * 1e3).max(1.0),
+            "{void} {side}: drawn {mm} mm, design {} mm",
+            t * 1e3
+        );
+        let line = g.descendants().find(|n| n.has_tag_name("line")).expect("a dimension line");
+        let (dx, dy) = (attr(&line, "x2") - attr(&line, "x1"), attr(&line, "y2") - attr(&line, "y1"));
+        assert!(close((dx * dx + dy * dy).sqrt(), t.abs() * s), "{void} {side}: line length vs {} px", t * s);
     }
 }
 

@@ -5,7 +5,9 @@
 //! Every prism is a `<rect data-prism="NAME" data-view="VIEW">` whose size is the prism's
 //! extent times the drawing's scale (`data-px-per-mm` on the `<svg>`); voids are dashed; the
 //! centre of mass is a `<circle data-com="VIEW">` and each SMA anchor a `<circle
-//! data-anchor="NAME">` at their positions, so the tests can check a drawing against the design.
+//! data-anchor="NAME">` at their positions, and each void's walls are dimensioned in a `<g
+//! data-wall="VOID" data-side="SIDE" data-mm="T">`, so the tests can check a drawing against the
+//! design.
 
 use std::fmt::Write as _;
 
@@ -130,6 +132,13 @@ pub fn orthographic(d: &Design) -> String {
                 }
             }
         }
+        // The walls round each declared void (the paper's t, tt, te): top, bottom and end in
+        // the front view, side in the side view.
+        for (void, parent) in walled_voids(d.prisms) {
+            for wall in walls(void, parent, view) {
+                wall_dimension(&mut f, p, &void.name, &wall);
+            }
+        }
         // Overall dimensions: across under the view, down at its right.
         let (name_a, name_d) = (["l", "w", "l"][view], ["h", "h", "w"][view]);
         let across_len = p.hi[p.across] - p.lo[p.across];
@@ -185,6 +194,75 @@ pub fn orthographic(d: &Design) -> String {
         num(s / 1e3),
         if d.springs.is_empty() { "" } else { "; thin lines: the SMA springs" }
     ))
+}
+
+/// The declared voids (not mirror copies; in a body only the first copy's) with their parent.
+fn walled_voids(prisms: &[Prism]) -> Vec<(&Prism, &Prism)> {
+    prisms
+        .iter()
+        .filter(|v| v.sign < 0 && v.mirror_of.is_none() && v.finite())
+        .filter(|v| v.name.rsplit_once('/').map_or(true, |(copy, _)| copy.ends_with("_1")))
+        .filter_map(|v| {
+            let parent = v.parent.as_deref()?;
+            let (copy, _) = v.name.rsplit_once('/').unwrap_or(("", ""));
+            let full = if copy.is_empty() { parent.to_string() } else { format!("{copy}/{parent}") };
+            prisms.iter().find(|q| q.name == full || q.name == parent).map(|q| (v, q))
+        })
+        .collect()
+}
+
+/// One wall of a void: its side's name, the axis it is measured along, the void's face and
+/// the parent's face on that axis (m), and where across the other axis to draw it.
+struct Wall {
+    side: &'static str,
+    axis: usize,
+    from: f64,
+    to: f64,
+    at: [f64; 3],
+}
+
+/// The walls of `void` in `parent` that view `view` shows: top, bottom and the +x end in the
+/// front view, the +z side in the side view; a wall of no thickness (an open end) is left out.
+fn walls(void: &Prism, parent: &Prism, view: usize) -> Vec<Wall> {
+    let ((vl, vh), (pl, ph)) = (void.corners(), parent.corners());
+    let centre = [void.xc, void.yc, void.zc];
+    let at = |axis: usize, v: f64| {
+        let mut c = centre;
+        c[axis] = v;
+        c
+    };
+    // Dimensions sit a quarter of the way in from the void's edge, clear of its centroid.
+    let quarter = |k: usize| vl[k] + 0.75 * (vh[k] - vl[k]);
+    let candidates = match view {
+        0 => vec![
+            Wall { side: "top", axis: 1, from: vh[1], to: ph[1], at: at(0, quarter(0)) },
+            Wall { side: "bottom", axis: 1, from: vl[1], to: pl[1], at: at(0, quarter(0)) },
+            Wall { side: "end", axis: 0, from: vh[0], to: ph[0], at: at(1, quarter(1)) },
+        ],
+        1 => vec![Wall { side: "side", axis: 2, from: vh[2], to: ph[2], at: at(1, quarter(1)) }],
+        _ => Vec::new(),
+    };
+    candidates.into_iter().filter(|w| (w.to - w.from).abs() > 1e-9).collect()
+}
+
+/// A wall's dimension line, in a group that names the void, the side and the thickness.
+fn wall_dimension(f: &mut Figure, p: &Panel, void: &str, wall: &Wall) {
+    let mut a = wall.at;
+    let mut b = wall.at;
+    a[wall.axis] = wall.from;
+    b[wall.axis] = wall.to;
+    let thickness = (wall.to - wall.from).abs();
+    let _ = write!(
+        f.body,
+        "<g class=\"wall\" data-wall=\"{}\" data-side=\"{}\" data-mm=\"{}\">",
+        esc(void),
+        wall.side,
+        num(thickness * 1e3)
+    );
+    // Bottom labels on the other side of their line, clear of the walls above them.
+    let offset = if wall.side == "bottom" { -8.0 } else { 8.0 };
+    f.dimension(p.point(a), p.point(b), &format!("{} {:.2}", wall.side, thickness * 1e3), offset);
+    f.push("</g>");
 }
 
 /// Isometric projection, viewed from (+x, +y, +z): (right, up, towards the viewer).
