@@ -166,7 +166,7 @@ pub struct MoldSettings {
     /// Gap between a registration pin (and its boss) and its socket, m. Cores fit their sockets
     /// exactly.
     pub clearance: f64,
-    /// Side of a registration key's square boss, m (the cone on it is 0.7 key across at its base).
+    /// Side of a registration key's square boss, m (the cone on it is 0.8 key across at its base, 0.5 key at its tip).
     pub key: f64,
     /// Side of the square pour sprue, m.
     pub sprue: f64,
@@ -177,6 +177,14 @@ pub struct MoldSettings {
     /// Height of the parting plane above the bottom of the feet, m; `None`: through the
     /// widest section.
     pub parting: Option<f64>,
+    /// The thinnest wall a mold part may have (the printer's smallest reliable wall), m.
+    pub printed_wall: f64,
+    /// The printer's dimensional tolerance (±), m: the registration clearance must take it up
+    /// on both sides.
+    pub tolerance: f64,
+    /// The thinnest section of silicone the cast part may have (what the mix fills and
+    /// survives demolding), m.
+    pub silicone_feature: f64,
     /// Where each setting was written, for diagnostics (the block's span for defaults).
     pub spans: MoldSpans,
 }
@@ -192,18 +200,24 @@ pub struct MoldSpans {
     pub vent: Option<Span>,
     pub core_print: Option<Span>,
     pub parting: Option<Span>,
+    pub printed_wall: Option<Span>,
+    pub tolerance: Option<Span>,
+    pub silicone_feature: Option<Span>,
 }
 
 impl Default for MoldSettings {
     fn default() -> Self {
         MoldSettings {
-            wall: 5e-3,
+            wall: 6e-3,
             clearance: 0.2e-3,
             key: 3e-3,
             sprue: 6e-3,
             vent: 1.5e-3,
             core_print: 3e-3,
             parting: None,
+            printed_wall: 1.2e-3,
+            tolerance: 0.1e-3,
+            silicone_feature: 1.0e-3,
             spans: MoldSpans::default(),
         }
     }

@@ -10,7 +10,18 @@ use crate::model::{self, AnchorHole, Dim, Mirror, MoldSettings, Symmetry};
 use crate::syntax::ast;
 
 /// The settings of a `mold { }` block.
-pub(super) const MOLD_SETTINGS: [&str; 7] = ["wall", "clearance", "key", "sprue", "vent", "core_print", "parting"];
+pub(super) const MOLD_SETTINGS: [&str; 10] = [
+    "wall",
+    "clearance",
+    "key",
+    "sprue",
+    "vent",
+    "core_print",
+    "parting",
+    "printed_wall",
+    "tolerance",
+    "silicone_feature",
+];
 
 /// The settings of an `anchor NAME { }`.
 pub(super) const ANCHOR_SETTINGS: [&str; 6] = ["x", "y", "z", "hole", "depth", "wall"];
@@ -69,6 +80,9 @@ impl<'a> Checker<'a> {
                 "sprue" => (out.sprue, out.spans.sprue) = (v, span),
                 "vent" => (out.vent, out.spans.vent) = (v, span),
                 "core_print" => (out.core_print, out.spans.core_print) = (v, span),
+                "printed_wall" => (out.printed_wall, out.spans.printed_wall) = (v, span),
+                "tolerance" => (out.tolerance, out.spans.tolerance) = (v, span),
+                "silicone_feature" => (out.silicone_feature, out.spans.silicone_feature) = (v, span),
                 _ => (out.parting, out.spans.parting) = (Some(v), span),
             }
         }

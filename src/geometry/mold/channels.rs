@@ -156,21 +156,49 @@ impl Channel {
 
     /// The channel of side `setting` on `region` that is widest (up to the setting), nearest
     /// `target` among equals.
-    pub(super) fn best(region: &TopRegion, setting: f64, target: (f64, f64)) -> Option<Channel> {
-        let mut best: Option<(Channel, f64)> = None;
+    /// Channels that keep `clear` of every feature are preferred to those that do not.
+    pub(super) fn best(region: &TopRegion, setting: f64, target: (f64, f64), clear: &Clearance) -> Option<Channel> {
+        let mut best: Option<(Channel, bool, f64)> = None;
         for c in &region.cells {
             let centre = (0.5 * (c[0] + c[1]), 0.5 * (c[2] + c[3]));
             let ch = Channel::new(region, centre, setting);
+            let ok = clear.admits(&ch);
             let d = (centre.0 - target.0).powi(2) + (centre.1 - target.1).powi(2);
             let better = match &best {
                 None => true,
-                Some((b, bd)) => ch.side > b.side * (1.0 + 1e-9) || (ch.side >= b.side * (1.0 - 1e-9) && d < *bd),
+                Some((_, bok, _)) if ok != *bok => ok,
+                Some((b, _, bd)) => ch.side > b.side * (1.0 + 1e-9) || (ch.side >= b.side * (1.0 - 1e-9) && d < *bd),
             };
             if better {
-                best = Some((ch, d));
+                best = Some((ch, ok, d));
             }
         }
-        best.map(|(c, _)| c).filter(|c| c.side > 0.0)
+        best.map(|(c, ..)| c).filter(|c| c.side > 0.0)
+    }
+}
+
+/// The features of the upper half a sprue or vent must keep the printed-wall minimum from:
+/// the cavity above the channel's bottom, the cores' sockets, the key pockets, and the
+/// channels placed before it.
+pub(super) struct Clearance {
+    pub(super) features: Vec<Aabb>,
+    pub(super) gap: f64,
+}
+
+impl Clearance {
+    /// Whether `ch`'s column keeps `gap` from every feature that reaches above its bottom.
+    pub(super) fn admits(&self, ch: &Channel) -> bool {
+        let tol = 1e-12;
+        self.features.iter().filter(|f| f.hi[1] > ch.bottom + tol).all(|f| {
+            let dx = (f.lo[0] - ch.x[1]).max(ch.x[0] - f.hi[0]);
+            let dz = (f.lo[2] - ch.z[1]).max(ch.z[0] - f.hi[2]);
+            dx.max(dz) >= self.gap - tol
+        })
+    }
+
+    /// `ch`'s column joins the features kept clear of.
+    fn add(&mut self, ch: &Channel) {
+        self.features.push(ch.column(f64::INFINITY));
     }
 }
 
@@ -182,7 +210,11 @@ pub const SPRUE_AREA: f64 = 0.25;
 /// equals; the first returned) and on every trapped region of at least [`SPRUE_AREA`] of its
 /// area, each with a vent at the far end of its region when there is room; a vent on every
 /// other trapped region.
-pub(super) fn channels(regions: &[TopRegion], s: &MoldSettings) -> Option<(Vec<Channel>, Vec<Channel>)> {
+pub(super) fn channels(
+    regions: &[TopRegion],
+    s: &MoldSettings,
+    clear: &mut Clearance,
+) -> Option<(Vec<Channel>, Vec<Channel>)> {
     let trapped: Vec<&TopRegion> = regions.iter().filter(|r| r.trapped).collect();
     let middle = |r: &TopRegion| r.cells.iter().map(|c| (0.5 * (c[0] + c[1])).abs()).fold(f64::INFINITY, f64::min);
     let main = trapped
@@ -190,29 +222,40 @@ pub(super) fn channels(regions: &[TopRegion], s: &MoldSettings) -> Option<(Vec<C
         .copied()
         .max_by(|a, b| a.area.total_cmp(&b.area).then_with(|| middle(b).total_cmp(&middle(a))))?;
     let poured = |r: &TopRegion| std::ptr::eq(r, main) || r.area >= SPRUE_AREA * main.area;
-    let mut sprues = vec![Channel::best(main, s.sprue, centroid(main))?];
-    let mut vents: Vec<Channel> = far_vent(main, &sprues[0], s).into_iter().collect();
-    for r in trapped.iter().copied().filter(|r| !std::ptr::eq(*r, main)) {
-        if poured(r) {
-            if let Some(sprue) = Channel::best(r, s.sprue, centroid(r)) {
-                vents.extend(far_vent(r, &sprue, s));
-                sprues.push(sprue);
-            }
-        } else {
-            vents.extend(Channel::best(r, s.vent, centroid(r)));
+    let first = Channel::best(main, s.sprue, centroid(main), clear)?;
+    clear.add(&first);
+    let mut sprues = vec![first];
+    let mut vents = Vec::new();
+    let mut poured_regions = vec![(main, first)];
+    for r in trapped.iter().copied().filter(|r| !std::ptr::eq(*r, main) && poured(r)) {
+        if let Some(sprue) = Channel::best(r, s.sprue, centroid(r), clear) {
+            clear.add(&sprue);
+            sprues.push(sprue);
+            poured_regions.push((r, sprue));
+        }
+    }
+    for (r, sprue) in poured_regions {
+        if let Some(v) = far_vent(r, &sprue, s, clear) {
+            clear.add(&v);
+            vents.push(v);
+        }
+    }
+    for r in trapped.iter().copied().filter(|r| !poured(r)) {
+        if let Some(v) = Channel::best(r, s.vent, centroid(r), clear) {
+            clear.add(&v);
+            vents.push(v);
         }
     }
     Some((sprues, vents))
 }
 
-/// A vent at the far end of `region` from its `sprue`, if it stays clear of the sprue: air the
-/// silicone pushes across a flat top collects there.
-fn far_vent(region: &TopRegion, sprue: &Channel, s: &MoldSettings) -> Option<Channel> {
-    let far = region.cells.iter().map(|c| (0.5 * (c[0] + c[1]), 0.5 * (c[2] + c[3]))).max_by(|a, b| {
-        let d = |p: &(f64, f64)| (p.0 - sprue.centre[0]).powi(2) + (p.1 - sprue.centre[1]).powi(2);
-        d(a).total_cmp(&d(b))
-    })?;
-    let v = Channel::new(region, far, s.vent);
-    let apart = (v.centre[0] - sprue.centre[0]).abs().max((v.centre[1] - sprue.centre[1]).abs());
-    (v.side > 0.0 && apart >= 0.5 * (v.side + sprue.side) + s.vent).then_some(v)
+/// A vent at the far end of `region` from its `sprue` (the farthest place that keeps `clear`
+/// of every feature), if there is one: air the silicone pushes across a flat top collects
+/// there.
+fn far_vent(region: &TopRegion, sprue: &Channel, s: &MoldSettings, clear: &Clearance) -> Option<Channel> {
+    let d = |p: &(f64, f64)| (p.0 - sprue.centre[0]).powi(2) + (p.1 - sprue.centre[1]).powi(2);
+    let mut centres: Vec<(f64, f64)> =
+        region.cells.iter().map(|c| (0.5 * (c[0] + c[1]), 0.5 * (c[2] + c[3]))).collect();
+    centres.sort_by(|a, b| d(b).total_cmp(&d(a)));
+    centres.into_iter().map(|far| Channel::new(region, far, s.vent)).find(|v| v.side > 0.0 && clear.admits(v))
 }

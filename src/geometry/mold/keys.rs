@@ -22,6 +22,15 @@ impl Frustum {
         (self.y1 - self.y0) / 3.0 * (a0 + a1 + (a0 * a1).sqrt())
     }
 
+    /// Its bounding box.
+    pub fn bounds(&self) -> Aabb {
+        let r = self.r0.max(self.r1);
+        Aabb {
+            lo: [self.centre[0] - r, self.y0, self.centre[1] - r],
+            hi: [self.centre[0] + r, self.y1, self.centre[1] + r],
+        }
+    }
+
     pub(super) fn corner(&self, i: usize, top: bool) -> [f64; 3] {
         let a = std::f64::consts::TAU * i as f64 / CONE_SIDES as f64;
         let (r, y) = if top { (self.r1, self.y1) } else { (self.r0, self.y0) };
@@ -39,6 +48,15 @@ pub(super) struct Key {
     pub(super) socket: Frustum,
 }
 
+/// A pin's radius (to the corners) at its base and at its tip, per unit of key side.
+const PIN_BASE: f64 = 0.4;
+const PIN_TOP: f64 = 0.25;
+
+/// The diameter of the circle inscribed in a pin's tip, per unit of key side.
+pub(super) fn pin_tip() -> f64 {
+    2.0 * PIN_TOP * (std::f64::consts::PI / CONE_SIDES as f64).cos()
+}
+
 pub(super) fn keys(bounds: &Aabb, parting: f64, s: &MoldSettings) -> Vec<Key> {
     let (k, c) = (s.key, s.clearance);
     let xs = [bounds.lo[0] - 0.5 * s.wall, bounds.hi[0] + 0.5 * s.wall];
@@ -49,8 +67,13 @@ pub(super) fn keys(bounds: &Aabb, parting: f64, s: &MoldSettings) -> Vec<Key> {
             let square = |half: f64, y1: f64| Aabb { lo: [x - half, parting, z - half], hi: [x + half, y1, z + half] };
             let boss = square(0.5 * k, parting + 0.5 * k);
             let pocket = square(0.5 * k + c, parting + 0.5 * k + c);
-            let pin =
-                Frustum { centre: [x, z], y0: boss.hi[1], y1: boss.hi[1] + 0.75 * k, r0: 0.35 * k, r1: 0.175 * k };
+            let pin = Frustum {
+                centre: [x, z],
+                y0: boss.hi[1],
+                y1: boss.hi[1] + 0.75 * k,
+                r0: PIN_BASE * k,
+                r1: PIN_TOP * k,
+            };
             let socket = Frustum {
                 centre: [x, z],
                 y0: pocket.hi[1],
@@ -212,7 +235,7 @@ pub(super) fn compact(mesh: &mut Mesh) {
     mesh.vertices = vertices;
 }
 
-/// Whether the keys' sockets stay [`KEY_MARGIN`] under the upper half's top at `top`; a
+/// Whether the keys' sockets stay the printed-wall minimum under the upper half's top at `top`; a
 /// diagnostic on the `key` setting otherwise.
 pub(super) fn keys_fit(
     name: &str,
@@ -223,7 +246,7 @@ pub(super) fn keys_fit(
     s: &MoldSettings,
 ) -> Result<(), Error> {
     let key_top = keys.iter().map(|k| k.socket.y1).fold(f64::NEG_INFINITY, f64::max);
-    if key_top + KEY_MARGIN > top {
+    if key_top + s.printed_wall > top {
         return Err(mold_error(
             at(s.spans.key, s, span),
             format!(
@@ -232,7 +255,7 @@ pub(super) fn keys_fit(
                 top * 1e3
             ),
             "the key",
-            format!("use a smaller `key` or a thicker `wall` (the sockets need {:.3} mm)", (key_top - parting + KEY_MARGIN) * 1e3),
+            format!("use a smaller `key` or a thicker `wall` (the sockets need {:.3} mm)", (key_top - parting + s.printed_wall) * 1e3),
         ));
     }
     Ok(())

@@ -43,16 +43,19 @@ mod cores;
 mod keys;
 mod labels;
 mod plane;
+mod walls;
 
 pub use channels::Channel;
 pub use keys::Frustum;
+pub use walls::{Wall, OUTSIDE};
 
 use assembly::assembly_check;
-use channels::{channels, top_regions};
+use channels::{channels, top_regions, Clearance};
 use cores::{lost_cores, open_cores};
 use keys::{compact, keys, keys_fit, stitch};
 use labels::{region_has, Labels, CORE, EMPTY, SILICONE};
 use plane::parting_plane;
+use walls::{thin_wall_error, thinnest_wall, Feature};
 
 use super::boolean::{self, Aabb, Part};
 use super::mesh::Mesh;
@@ -62,9 +65,6 @@ use crate::model::{MoldSettings, PrismValues, Segment};
 
 /// Sides of the regular polygon that stands for a registration cone's circle.
 pub const CONE_SIDES: usize = 32;
-
-/// The smallest margin kept between a key's socket and the cavity or the block's edge, m.
-pub const KEY_MARGIN: f64 = 0.5e-3;
 
 /// Relative agreement required between a part's mesh volume and its exact volume.
 const AGREEMENT: f64 = 1e-9;
@@ -363,7 +363,16 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
 
     // Sprue and vents.
     let tops = top_regions(&envelope, &all_voids, &core_boxes);
-    let Some((mut sprue_channels, mut vent_channels)) = channels(&tops, s) else {
+    let mut clear = Clearance {
+        features: envelope
+            .iter()
+            .chain(&core_boxes)
+            .copied()
+            .chain(keys(&bounds, parting, s).iter().map(|k| k.pocket))
+            .collect(),
+        gap: s.printed_wall,
+    };
+    let Some((mut sprue_channels, mut vent_channels)) = channels(&tops, s, &mut clear) else {
         return Err(vec![mold_error(
             at(s.spans.sprue, s, span),
             format!("`{name}` has no top surface to pour into"),
@@ -428,6 +437,29 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     let channel_volume =
         cells::measures(&[Part { positive: sprues.iter().chain(&vents).copied().collect(), voids: envelope.clone() }])
             .volume;
+    // The halves' thinnest printed walls and the cast part's thinnest silicone, before
+    // anything is written.
+    let features = features(pieces, &open_cores, &lost, &sprues, &vents, &keys);
+    let mut thin: Vec<Error> = parts
+        .iter()
+        .filter(|p| matches!(p.role, Role::Lower | Role::Upper))
+        .filter_map(|p| {
+            let cones = p.sockets.iter().map(Frustum::bounds);
+            let cut: Vec<Aabb> = p.boxes.voids.iter().copied().chain(cones).collect();
+            let wall = thinnest_wall(&p.boxes.positive, &cut, &features)?;
+            (wall.thickness < s.printed_wall * (1.0 - 1e-9)).then(|| thin_wall_error(name, span, &p.name, &wall, s))
+        })
+        .collect();
+    let void_features: Vec<Feature> =
+        voids.iter().map(|v| Feature { name: format!("void `{}`", v.label), b: v.b }).collect();
+    if let Some(wall) = thinnest_wall(&envelope, &all_voids, &void_features) {
+        if wall.thickness < s.silicone_feature * (1.0 - 1e-9) {
+            thin.push(walls::thin_silicone_error(name, span, pieces, &wall, s));
+        }
+    }
+    if !thin.is_empty() {
+        return Err(thin);
+    }
     let mold = Mold {
         name: name.to_string(),
         settings: s.clone(),
@@ -453,6 +485,44 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
             .hint("this is a bug in softbot's mold stage; please report it with the spec")]
     })?;
     Ok(mold)
+}
+
+/// The features cut from the mold parts, named for the printed-wall diagnostics, the most
+/// specific first: the sprues, vents and key pockets, the cores (their sockets), then the
+/// cavity of each prism.
+fn features(
+    pieces: &[Piece],
+    open_cores: &[cores::OpenCore],
+    lost: &[cores::LostCore],
+    sprues: &[Aabb],
+    vents: &[Aabb],
+    keys: &[keys::Key],
+) -> Vec<Feature> {
+    let numbered = |what: &str, i: usize, n: usize| if n > 1 { format!("{what} {}", i + 1) } else { what.to_string() };
+    let mut out = Vec::new();
+    for (i, b) in sprues.iter().enumerate() {
+        out.push(Feature { name: numbered("the sprue", i, sprues.len()), b: *b });
+    }
+    for (i, b) in vents.iter().enumerate() {
+        out.push(Feature { name: numbered("the vent", i, vents.len()), b: *b });
+    }
+    for (i, k) in keys.iter().enumerate() {
+        out.push(Feature { name: format!("registration key {}", i + 1), b: k.pocket });
+        out.push(Feature { name: format!("registration key {}", i + 1), b: k.socket.bounds() });
+    }
+    for c in open_cores {
+        out.extend(c.boxes.iter().map(|b| Feature { name: format!("core `{}`", c.name), b: *b }));
+    }
+    for (core, boxes) in lost {
+        for (i, b) in boxes.iter().enumerate() {
+            let name = if i == 0 { format!("core `{core}`") } else { format!("the print of core `{core}`") };
+            out.push(Feature { name, b: *b });
+        }
+    }
+    for p in pieces.iter().filter(|p| p.positive) {
+        out.push(Feature { name: format!("the cavity of prism `{}`", p.label), b: p.b });
+    }
+    out
 }
 
 /// The axis of `b`'s smallest extent, pointing up: a core lies on its broadest side.
@@ -488,18 +558,49 @@ fn check_settings(name: &str, span: Span, s: &MoldSettings) -> Result<(), Error>
             "a key's socket is its pin grown by the clearance".into(),
         ));
     }
-    let needed = s.key + 2.0 * s.clearance + 2.0 * KEY_MARGIN;
+    if s.clearance < 2.0 * s.tolerance * (1.0 - 1e-9) {
+        return Err(mold_error(
+            at(s.spans.clearance.or(s.spans.tolerance), s, span),
+            format!(
+                "the {} mm registration clearance of `{name}` does not take up the printer's ±{} mm tolerance",
+                s.clearance * 1e3,
+                s.tolerance * 1e3
+            ),
+            "the clearance",
+            format!(
+                "a pin printed {t} mm oversize in a socket printed {t} mm undersize needs a clearance of at least {:.3} \
+                 mm: make `clearance` at least that",
+                2.0 * s.tolerance * 1e3,
+                t = s.tolerance * 1e3
+            ),
+        ));
+    }
+    let tip = keys::pin_tip() * s.key;
+    if tip < s.printed_wall * (1.0 - 1e-9) {
+        return Err(mold_error(
+            at(s.spans.key.or(s.spans.printed_wall), s, span),
+            format!(
+                "the {} mm registration keys of `{name}` end in {:.3} mm pins, thinner than the {} mm printed-wall minimum",
+                s.key * 1e3,
+                tip * 1e3,
+                s.printed_wall * 1e3
+            ),
+            "the key",
+            format!("make `key` at least {:.3} mm", s.printed_wall / keys::pin_tip() * 1e3),
+        ));
+    }
+    let needed = s.key + 2.0 * s.clearance + 2.0 * s.printed_wall;
     if needed > s.wall {
         return Err(mold_error(
             at(s.spans.wall.or(s.spans.key), s, span),
             format!("a {} mm mold wall cannot hold the {} mm registration keys of `{name}`", s.wall * 1e3, s.key * 1e3),
             "the mold wall",
             format!(
-                "the key, its clearance on both sides and a {} mm margin each side need {:.3} mm: make `wall` at least \
-                 that, or `key` at most {:.3} mm",
-                KEY_MARGIN * 1e3,
+                "the key, its clearance on both sides and a {} mm printed wall each side need {:.3} mm: make `wall` at \
+                 least that, or `key` at most {:.3} mm",
+                s.printed_wall * 1e3,
                 needed * 1e3,
-                (s.wall - 2.0 * s.clearance - 2.0 * KEY_MARGIN) * 1e3
+                (s.wall - 2.0 * s.clearance - 2.0 * s.printed_wall) * 1e3
             ),
         ));
     }
