@@ -230,7 +230,8 @@ fn the_spec_sets_the_wall_and_the_parting_plane() {
     assert!((m.parting - 0.0285).abs() < 1e-15, "{}", m.parting);
     for k in 0..3 {
         let grown = (m.block.hi[k] - m.block.lo[k]) - (default.block.hi[k] - default.block.lo[k]);
-        assert!((grown - 2.0 * 3e-3).abs() < 1e-12, "axis {k}: {grown}");
+        let thicker = 8e-3 - softbot::model::MoldSettings::default().wall;
+        assert!((grown - 2.0 * thicker).abs() < 1e-12, "axis {k}: {grown}");
     }
 }
 
@@ -290,4 +291,135 @@ body train {
     assert!(body.print_holes.is_empty(), "no closed void, no lost core");
     // The plane runs through the middle of the bore (the widest slab every open void crosses).
     assert!((body.parting - 0.008).abs() < 1e-12, "{}", body.parting);
+}
+
+/// The lengths of the material runs an axis-parallel ray along `axis` through (`u`, `v`) (the
+/// other two coordinates, in cyclic order) finds in `mesh`, from its crossings with the
+/// triangles; `None` when the ray meets a slanted triangle (a cone's, where a grazing chord is
+/// no wall) or passes too near an edge to tell.
+fn runs_along(mesh: &softbot::geometry::mesh::Mesh, axis: usize, u: f64, v: f64) -> Option<Vec<f64>> {
+    let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+    let mut hits = Vec::new();
+    for t in &mesh.triangles {
+        let p = t.map(|i| mesh.vertices[i as usize]);
+        let (pu, pv) = (p.map(|q| q[a]), p.map(|q| q[b]));
+        let area = (pu[1] - pu[0]) * (pv[2] - pv[0]) - (pu[2] - pu[0]) * (pv[1] - pv[0]);
+        if area.abs() < 1e-18 {
+            continue; // parallel to the ray
+        }
+        let w: Vec<f64> = (0..3)
+            .map(|i| {
+                let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+                ((pu[k] - pu[j]) * (v - pv[j]) - (pv[k] - pv[j]) * (u - pu[j])) / area
+            })
+            .collect();
+        if w.iter().any(|&x| x < -1e-12) {
+            continue;
+        }
+        if w.iter().any(|&x| x < 1e-9) {
+            return None; // on an edge: ambiguous
+        }
+        let n = {
+            let (e1, e2) = ([0, 1, 2].map(|k| p[1][k] - p[0][k]), [0, 1, 2].map(|k| p[2][k] - p[0][k]));
+            [e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]]
+        };
+        let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
+        if n[axis].abs() < len * (1.0 - 1e-9) {
+            return None; // slanted: a cone
+        }
+        hits.push(w[0] * p[0][axis] + w[1] * p[1][axis] + w[2] * p[2][axis]);
+    }
+    hits.sort_by(f64::total_cmp);
+    if hits.len() % 2 == 1 {
+        return None;
+    }
+    Some(hits.chunks(2).map(|c| c[1] - c[0]).collect())
+}
+
+/// Every bundled mold's halves have no wall thinner than the printed-wall minimum, by the
+/// mold stage's exact check on the box cells and by rays cast through the meshes (an
+/// independent measure): no ray finds a run of material thinner than the reported thinnest
+/// wall, and a ray through the reported wall measures it.
+#[test]
+fn every_half_keeps_the_printed_wall_minimum_by_rays_through_its_mesh() {
+    for name in SPECS {
+        for m in molds(&spec(name)) {
+            assert_eq!(m.printed_walls.len(), 2, "{}: both halves are checked", m.name);
+            for (part, wall) in &m.printed_walls {
+                assert!(
+                    wall.thickness >= m.settings.printed_wall * (1.0 - 1e-9),
+                    "{name} {} {part}: {} mm",
+                    m.name,
+                    wall.thickness * 1e3
+                );
+                let mesh = &m.parts.iter().find(|p| &p.name == part).unwrap().mesh;
+                let (lo, hi) = mesh.bounds().unwrap();
+                let (a, b) = ((wall.axis + 1) % 3, (wall.axis + 2) % 3);
+                // Through the reported wall, a little off its centre line (off any edge).
+                let at = |k: usize, f: f64| wall.at.lo[k] + f * (wall.at.hi[k] - wall.at.lo[k]);
+                let runs = runs_along(mesh, wall.axis, at(a, 0.4137), at(b, 0.5871)).expect("a clean ray");
+                assert!(
+                    runs.iter().any(|r| (r - wall.thickness).abs() < 1e-9),
+                    "{name} {} {part}: a ray through the thinnest wall finds {runs:?}, not {}",
+                    m.name,
+                    wall.thickness
+                );
+                // A deterministic scatter of rays along each axis.
+                let mut seed = 0x2545_f491_4f6c_dd1du64;
+                let mut next = || {
+                    seed ^= seed << 13;
+                    seed ^= seed >> 7;
+                    seed ^= seed << 17;
+                    (seed >> 11) as f64 / (1u64 << 53) as f64
+                };
+                let mut measured = 0;
+                for axis in 0..3 {
+                    let (a, b) = ((axis + 1) % 3, (axis + 2) % 3);
+                    for _ in 0..150 {
+                        let (u, v) = (lo[a] + next() * (hi[a] - lo[a]), lo[b] + next() * (hi[b] - lo[b]));
+                        let Some(runs) = runs_along(mesh, axis, u, v) else { continue };
+                        measured += 1;
+                        for r in runs {
+                            assert!(
+                                r >= wall.thickness * (1.0 - 1e-9),
+                                "{name} {} {part}: a ray along {axis} at ({u}, {v}) finds a {} mm wall, thinner than \
+                                 the reported {} mm",
+                                m.name,
+                                r * 1e3,
+                                wall.thickness * 1e3
+                            );
+                        }
+                    }
+                }
+                assert!(measured > 300, "{name} {} {part}: only {measured} clean rays", m.name);
+            }
+        }
+    }
+}
+
+/// Issue 13's flexible-hitch case: the sprue and the cavity core's print socket in the upper
+/// half were 0.118 mm apart; now at least the printed-wall minimum, measured between the
+/// boxes themselves.
+#[test]
+fn sprues_and_vents_keep_the_printed_wall_from_every_feature() {
+    for name in SPECS {
+        for m in molds(&spec(name)) {
+            let gap = m.settings.printed_wall;
+            let channels: Vec<Aabb> = m.sprues.iter().chain(&m.vents).copied().collect();
+            let cores = m.parts.iter().filter(|p| matches!(p.role, Role::Core | Role::LostCore));
+            let features: Vec<Aabb> = cores
+                .flat_map(|p| p.boxes.positive.iter().copied())
+                .chain(m.key_pockets.iter().copied())
+                .chain(m.envelope.iter().copied())
+                .collect();
+            for (i, c) in channels.iter().enumerate() {
+                let others = channels.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, b)| b);
+                for f in features.iter().chain(others).filter(|f| f.hi[1] > c.lo[1] + 1e-12) {
+                    let d =
+                        [0, 2].map(|k| (f.lo[k] - c.hi[k]).max(c.lo[k] - f.hi[k])).into_iter().fold(f64::MIN, f64::max);
+                    assert!(d >= gap - 1e-12, "{name} {}: a channel {:.3} mm from a feature", m.name, d * 1e3);
+                }
+            }
+        }
+    }
 }

@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use super::script::number;
 use super::{glb, stl};
-use crate::geometry::mold::{Mold, MoldPart, Role, CONE_SIDES};
+use crate::geometry::mold::{Mold, MoldPart, Role, Wall, CONE_SIDES};
 use crate::geometry::Aabb;
 
 /// Colours of the assembled mold's parts: halves grey (the upper translucent), cores blue.
@@ -39,6 +39,12 @@ pub struct MoldReport {
     pub sprue: f64,
     pub vent: f64,
     pub core_print: f64,
+    /// The manufacturing limits the mold was checked against, m.
+    pub printed_wall: f64,
+    pub tolerance: f64,
+    pub silicone_feature: f64,
+    /// The cast part's thinnest section of silicone.
+    pub thinnest_silicone: Option<WallReport>,
     pub parts: Vec<MoldPartReport>,
     /// Where each pour sprue meets the part (x, y, z) and its side, m; the main one first.
     pub sprues: Vec<ChannelReport>,
@@ -65,11 +71,34 @@ pub struct MoldPartReport {
     pub scad: String,
     /// m³ (of printing material)
     pub volume: f64,
+    /// The thinnest printed wall of a half (checked against `printed_wall`); none for a core.
+    pub thinnest_wall: Option<WallReport>,
     /// m, the part's bounding box in the part frame: lowest then highest (x, y, z).
     pub bounds: [[f64; 3]; 2],
     /// From the part's frame (m) to the print bed (m): a proper rotation and a shift,
     /// row-major 4×4.
     pub to_print_bed: [[f64; 4]; 4],
+}
+
+/// A part's thinnest wall: how thick, along which axis, between which features, and the
+/// material run it is (lowest then highest corner, m).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WallReport {
+    pub thickness: f64,
+    pub axis: &'static str,
+    pub between: [String; 2],
+    pub at: [[f64; 3]; 2],
+}
+
+impl From<&Wall> for WallReport {
+    fn from(w: &Wall) -> WallReport {
+        WallReport {
+            thickness: w.thickness,
+            axis: ["x", "y", "z"][w.axis],
+            between: w.between.clone(),
+            at: [w.at.lo, w.at.hi],
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -147,6 +176,10 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
         sprue: mold.settings.sprue,
         vent: mold.settings.vent,
         core_print: mold.settings.core_print,
+        printed_wall: mold.settings.printed_wall,
+        tolerance: mold.settings.tolerance,
+        silicone_feature: mold.settings.silicone_feature,
+        thinnest_silicone: mold.silicone_wall.as_ref().map(WallReport::from),
         parts: mold
             .parts
             .iter()
@@ -157,6 +190,7 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
                 glb: file(mold, p, "glb"),
                 scad: file(mold, p, "scad"),
                 volume: p.volume,
+                thinnest_wall: mold.printed_walls.iter().find(|(n, _)| *n == p.name).map(|(_, w)| w.into()),
                 bounds: p.mesh.bounds().map_or([[0.0; 3]; 2], |(lo, hi)| [lo, hi]),
                 // + 0.0 turns the rotation's -0.0 entries into 0.
                 to_print_bed: p.placement.matrix().map(|row| row.map(|v| v + 0.0)),
@@ -434,6 +468,33 @@ pub fn table(molds: &[MoldReport]) -> String {
             m.silicone.cast_volume * 1e6,
             m.silicone.channel_volume * 1e6
         );
+        let thinnest = m
+            .parts
+            .iter()
+            .filter_map(|p| p.thinnest_wall.as_ref().map(|w| (p, w)))
+            .min_by(|a, b| a.1.thickness.total_cmp(&b.1.thickness));
+        if let Some((p, w)) = thinnest {
+            let _ = writeln!(
+                o,
+                "  thinnest printed wall {:.3} mm ({}: between {} and {}; minimum {:.3} mm), printer tolerance ±{:.3} mm",
+                w.thickness * 1e3,
+                p.name,
+                w.between[0],
+                w.between[1],
+                m.printed_wall * 1e3,
+                m.tolerance * 1e3
+            );
+        }
+        if let Some(w) = &m.thinnest_silicone {
+            let _ = writeln!(
+                o,
+                "  thinnest silicone {:.3} mm (between {} and {}; minimum {:.3} mm)",
+                w.thickness * 1e3,
+                w.between[0],
+                w.between[1],
+                m.silicone_feature * 1e3
+            );
+        }
         for note in &m.notes {
             let _ = writeln!(o, "  note: {note}");
         }

@@ -203,6 +203,10 @@ pub struct Mold {
     /// The registration keys' pockets in the upper half (each holds a boss and its gap).
     pub key_pockets: Vec<Aabb>,
     pub print_holes: Vec<PrintHole>,
+    /// The thinnest wall of each half (by part name), checked against `printed_wall`.
+    pub printed_walls: Vec<(String, Wall)>,
+    /// The cast part's thinnest section of silicone, checked against `silicone_feature`.
+    pub silicone_wall: Option<Wall>,
     /// The designed part's volume (voids cut), m³.
     pub part_volume: f64,
     /// The part as cast: the design minus the print holes, m³.
@@ -440,22 +444,25 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     // The halves' thinnest printed walls and the cast part's thinnest silicone, before
     // anything is written.
     let features = features(pieces, &open_cores, &lost, &sprues, &vents, &keys);
-    let mut thin: Vec<Error> = parts
+    let printed_walls: Vec<(String, Wall)> = parts
         .iter()
         .filter(|p| matches!(p.role, Role::Lower | Role::Upper))
         .filter_map(|p| {
             let cones = p.sockets.iter().map(Frustum::bounds);
             let cut: Vec<Aabb> = p.boxes.voids.iter().copied().chain(cones).collect();
-            let wall = thinnest_wall(&p.boxes.positive, &cut, &features)?;
-            (wall.thickness < s.printed_wall * (1.0 - 1e-9)).then(|| thin_wall_error(name, span, &p.name, &wall, s))
+            Some((p.name.clone(), thinnest_wall(&p.boxes.positive, &cut, &features)?))
         })
+        .collect();
+    let mut thin: Vec<Error> = printed_walls
+        .iter()
+        .filter(|(_, wall)| wall.thickness < s.printed_wall * (1.0 - 1e-9))
+        .map(|(part, wall)| thin_wall_error(name, span, part, wall, s))
         .collect();
     let void_features: Vec<Feature> =
         voids.iter().map(|v| Feature { name: format!("void `{}`", v.label), b: v.b }).collect();
-    if let Some(wall) = thinnest_wall(&envelope, &all_voids, &void_features) {
-        if wall.thickness < s.silicone_feature * (1.0 - 1e-9) {
-            thin.push(walls::thin_silicone_error(name, span, pieces, &wall, s));
-        }
+    let silicone_wall = thinnest_wall(&envelope, &all_voids, &void_features);
+    if let Some(wall) = silicone_wall.as_ref().filter(|w| w.thickness < s.silicone_feature * (1.0 - 1e-9)) {
+        thin.push(walls::thin_silicone_error(name, span, pieces, wall, s));
     }
     if !thin.is_empty() {
         return Err(thin);
@@ -475,6 +482,8 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         vent_channels,
         key_pockets: keys.iter().map(|k| k.pocket).collect(),
         print_holes: holes,
+        printed_walls,
+        silicone_wall,
         part_volume,
         cast_volume,
         channel_volume,
