@@ -103,6 +103,6 @@ fn fmt_round_trips_mold_blocks_and_anchors() {
     assert_eq!(model.segments[0].mold.parting, Some(20e-3));
     assert!(model.segments[0].mold.spans.block.is_some() && model.segments[0].mold.spans.key.is_none());
     assert_eq!(model.bodies[0].mold.clearance, 0.3e-3);
-    assert_eq!(model.bodies[0].mold.wall, 5e-3, "default");
+    assert_eq!(model.bodies[0].mold.wall, softbot::model::MoldSettings::default().wall, "default");
     assert_eq!(model.segments[0].anchors.len(), 1, "no symmetry, no mirror copies");
 }

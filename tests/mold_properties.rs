@@ -144,7 +144,13 @@ fn the_worm_of_issue_10_molds_at_every_count() {
     for count in 1..=8 {
         let text = original.replace("count = 6;", &format!("count = {count};"));
         let checked = frontend::check("issue10_worm.softbot", &text, &[]);
-        let model = checked.model.clone().unwrap_or_else(|| panic!("{}", checked.render(false)));
+        let mut model = checked.model.clone().unwrap_or_else(|| panic!("{}", checked.render(false)));
+        // The worm's feet stand 0.136 mm apart at seed 0 and 0.008 mm at seed 1: the
+        // printed-wall check (issue 13) rejects the fin of mold between them at the default
+        // 1.2 mm; this test is about the meshes, so it lets every wall through.
+        for mold in model.segments.iter_mut().map(|s| &mut s.mold).chain(model.bodies.iter_mut().map(|b| &mut b.mold)) {
+            mold.printed_wall = 1e-9;
+        }
         for seed in [0, 1] {
             let options = CompileOptions::from(solve::Options { seed, ..solve::Options::default() });
             let compiled = compile::compile(&model, "issue10_worm.softbot", &options, &mut |_, _, _| {});

@@ -151,7 +151,7 @@ fn the_cavity_holds_the_cast_part_sprues_and_vents() {
             let gaps: f64 = m.key_pockets.iter().map(|b| volume(b) - boss).sum::<f64>()
                 + m.parts.iter().flat_map(|p| p.sockets.iter()).map(|f| f.volume()).sum::<f64>()
                 - m.parts.iter().flat_map(|p| p.pins.iter()).map(|f| f.volume()).sum::<f64>();
-            let empty = volume(&m.block) - parts;
+            let empty = volume(&m.block) - parts - m.bolt_holes.iter().map(volume).sum::<f64>();
             let cavity = m.silicone_volume();
             assert!(
                 (empty - gaps - cavity).abs() <= 1e-9 * volume(&m.block),
@@ -419,6 +419,54 @@ fn sprues_and_vents_keep_the_printed_wall_from_every_feature() {
                         [0, 2].map(|k| (f.lo[k] - c.hi[k]).max(c.lo[k] - f.hi[k])).into_iter().fold(f64::MIN, f64::max);
                     assert!(d >= gap - 1e-12, "{name} {}: a channel {:.3} mm from a feature", m.name, d * 1e3);
                 }
+            }
+        }
+    }
+}
+
+/// The halves clamp: every mold has bolt holes on both long sides, at most `BOLT_PITCH` apart
+/// and from the ends, each a clear column through both halves' meshes (a ray down its axis
+/// meets no face), with the printed-wall minimum of material around it in both halves (a ray
+/// half a printed wall beyond the hole's side meets material in both); and it has keys beyond
+/// the four corners when it is longer than one pitch.
+#[test]
+fn the_halves_clamp_with_bolts_through_both() {
+    for name in SPECS {
+        for m in molds(&spec(name)) {
+            let holes = &m.bolt_holes;
+            let length = m.bounds.hi[0] - m.bounds.lo[0];
+            assert!(holes.len() >= 2, "{name} {}: {} bolt holes", m.name, holes.len());
+            for side in [m.bounds.lo[2], m.bounds.hi[2]] {
+                let mut xs: Vec<f64> = holes
+                    .iter()
+                    .filter(|h| (0.5 * (h.lo[2] + h.hi[2]) - side).abs() <= 0.5 * m.settings.wall + 1e-12)
+                    .map(|h| 0.5 * (h.lo[0] + h.hi[0]))
+                    .collect();
+                xs.sort_by(f64::total_cmp);
+                assert!(!xs.is_empty(), "{name} {}: no bolt on the side z = {side}", m.name);
+                let mut stations = vec![m.bounds.lo[0]];
+                stations.extend(&xs);
+                stations.push(m.bounds.hi[0]);
+                assert!(
+                    stations.windows(2).all(|w| w[1] - w[0] <= mold::BOLT_PITCH + 1e-12),
+                    "{name} {}: bolts at {xs:?} on a {length} m part",
+                    m.name
+                );
+            }
+            let halves: Vec<_> = m.parts.iter().filter(|p| matches!(p.role, Role::Lower | Role::Upper)).collect();
+            for h in holes {
+                assert!(h.lo[1] <= m.block.lo[1] && h.hi[1] >= m.block.hi[1], "{name}: a bolt hole through the block");
+                let (cx, cz) = (0.5 * (h.lo[0] + h.hi[0]) + 1.1e-5, 0.5 * (h.lo[2] + h.hi[2]) + 1.3e-5);
+                let beside = h.hi[0] + 0.5 * m.settings.printed_wall;
+                for p in &halves {
+                    let down = runs_along(&p.mesh, 1, cz, cx).expect("a clean ray down the bolt hole");
+                    assert!(down.is_empty(), "{name} {} {}: material {down:?} in a bolt hole", m.name, p.name);
+                    let wall = runs_along(&p.mesh, 1, cz, beside).expect("a clean ray beside the bolt hole");
+                    assert!(!wall.is_empty(), "{name} {} {}: no material beside a bolt hole", m.name, p.name);
+                }
+            }
+            if length > mold::BOLT_PITCH {
+                assert!(m.key_pockets.len() > 4, "{name} {}: keys at the corners only", m.name);
             }
         }
     }

@@ -153,6 +153,7 @@ fn meaning(model: &Model) -> serde_json::Value {
         match v {
             serde_json::Value::Object(map) => {
                 map.remove("span");
+                map.remove("spans"); // a mold block's settings' spans
                 map.values_mut().for_each(strip);
             }
             serde_json::Value::Array(a) => a.iter_mut().for_each(strip),

@@ -52,6 +52,10 @@ pub struct MoldReport {
     /// The registration keys' pockets in the upper half (x, y, z centre and size, m): each
     /// holds a pin and its boss with `clearance` around them, a small closed gap in the mold.
     pub key_pockets: Vec<KeyReport>,
+    /// The clamping bolts' square holes straight through both halves (centre and size, m),
+    /// for bolts of diameter `bolt`.
+    pub bolt: f64,
+    pub bolt_holes: Vec<KeyReport>,
     /// Holes the lost cores' prints leave in the part's walls: seal them with silicone after
     /// removing the cores.
     pub print_holes: Vec<PrintHoleReport>,
@@ -199,6 +203,8 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
         sprues: mold.sprue_channels.iter().map(channel).collect(),
         vents: mold.vent_channels.iter().map(channel).collect(),
         key_pockets: mold.key_pockets.iter().map(|b| KeyReport { at: centre(b), size: size(b) }).collect(),
+        bolt: mold.settings.bolt,
+        bolt_holes: mold.bolt_holes.iter().map(|b| KeyReport { at: centre(b), size: size(b) }).collect(),
         print_holes: mold
             .print_holes
             .iter()
@@ -459,6 +465,13 @@ pub fn table(molds: &[MoldReport]) -> String {
             m.sprues.len(),
             m.sprues.first().map_or(0.0, |s| s.side) * 1e3,
             m.vents.len()
+        );
+        let _ = writeln!(
+            o,
+            "  {} registration keys; clamp with {} M{} bolts through both halves",
+            m.key_pockets.len(),
+            m.bolt_holes.len(),
+            m.bolt * 1e3
         );
         let _ = writeln!(
             o,

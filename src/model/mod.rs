@@ -177,6 +177,9 @@ pub struct MoldSettings {
     /// Height of the parting plane above the bottom of the feet, m; `None`: through the
     /// widest section.
     pub parting: Option<f64>,
+    /// Diameter of the clamping bolts through both halves (M3: 3 mm); their square holes are
+    /// `clearance` larger on every side, m.
+    pub bolt: f64,
     /// The thinnest wall a mold part may have (the printer's smallest reliable wall), m.
     pub printed_wall: f64,
     /// The printer's dimensional tolerance (±), m: the registration clearance must take it up
@@ -200,6 +203,7 @@ pub struct MoldSpans {
     pub vent: Option<Span>,
     pub core_print: Option<Span>,
     pub parting: Option<Span>,
+    pub bolt: Option<Span>,
     pub printed_wall: Option<Span>,
     pub tolerance: Option<Span>,
     pub silicone_feature: Option<Span>,
@@ -215,6 +219,7 @@ impl Default for MoldSettings {
             vent: 1.5e-3,
             core_print: 3e-3,
             parting: None,
+            bolt: 3e-3,
             printed_wall: 1.2e-3,
             tolerance: 0.1e-3,
             silicone_feature: 1.0e-3,

@@ -10,7 +10,7 @@ use crate::model::{self, AnchorHole, Dim, Mirror, MoldSettings, Symmetry};
 use crate::syntax::ast;
 
 /// The settings of a `mold { }` block.
-pub(super) const MOLD_SETTINGS: [&str; 10] = [
+pub(super) const MOLD_SETTINGS: [&str; 11] = [
     "wall",
     "clearance",
     "key",
@@ -18,6 +18,7 @@ pub(super) const MOLD_SETTINGS: [&str; 10] = [
     "vent",
     "core_print",
     "parting",
+    "bolt",
     "printed_wall",
     "tolerance",
     "silicone_feature",
@@ -80,6 +81,7 @@ impl<'a> Checker<'a> {
                 "sprue" => (out.sprue, out.spans.sprue) = (v, span),
                 "vent" => (out.vent, out.spans.vent) = (v, span),
                 "core_print" => (out.core_print, out.spans.core_print) = (v, span),
+                "bolt" => (out.bolt, out.spans.bolt) = (v, span),
                 "printed_wall" => (out.printed_wall, out.spans.printed_wall) = (v, span),
                 "tolerance" => (out.tolerance, out.spans.tolerance) = (v, span),
                 "silicone_feature" => (out.silicone_feature, out.spans.silicone_feature) = (v, span),

@@ -9,7 +9,13 @@ For every mold in OUTDIR/report.json:
     same f32 numbers) has no two parts sharing volume (pairwise intersections by manifold3d);
   * the cavity, the block less every part, has the volume of the silicone to mix (the cast part
     plus sprues and vents) and is one connected region that reaches the top of the block (the
-    sprues' mouths).
+    sprues' mouths);
+  * the clamping bolts' holes each run clear through both halves, from the block's top to its
+    bottom, as report.json places them;
+  * each half keeps the printed-wall minimum (issue 13), measured independently of softbot's
+    check: rays cast along the three axes through the half (trimesh) find no run of material
+    thinner than the wall report.json gives as the half's thinnest (nor than `printed_wall`),
+    and a ray through that reported wall measures its thickness.
 Prints an ok/FAIL line per check; exits 1 if any failed.
 """
 
@@ -82,6 +88,7 @@ def check_assembly(label, glb, mold):
         parts[node] = mesh
     names = [p["name"] for p in mold["parts"]]
     report(sorted(parts) == sorted(names), f"{label}: the assembly holds the {len(names)} parts")
+    check_walls(label, parts, mold)
     solids = {n: solid(parts[n]) for n in names if n in parts}
     for n, s in solids.items():
         report(s.status() == manifold3d.Error.NoError and s.volume() > 0, f"{label}: {n} is a manifold solid")
@@ -113,7 +120,20 @@ def check_assembly(label, glb, mold):
             for at, size in pockets
         )
 
-    gaps = [p for p in pieces if p not in open_top]
+    bolts = [(np.array(b["at"]) * 1e3, np.array(b["size"]) * 1e3) for b in mold["bolt_holes"]]
+
+    def a_bolt_hole(p):
+        b = np.array(p.bounding_box())
+        return any(np.abs(b[:3] - (at - size / 2)).max() < 1e-3 and np.abs(b[3:] - (at + size / 2)).max() < 1e-3
+                   for at, size in bolts)
+
+    through = [p for p in open_top if a_bolt_hole(p)]
+    report(
+        len(bolts) >= 2 and len(through) == len(bolts) and all(abs(p.bounding_box()[1] - lo[1]) < 1e-6 for p in through),
+        f"{label}: the {len(bolts)} clamping bolt holes each run clear through both halves ({len(through)} found)",
+    )
+    open_top = [p for p in open_top if not a_bolt_hole(p)]
+    gaps = [p for p in pieces if p not in open_top and p not in through]
     report(
         len(open_top) == 1 and all(in_a_pocket(p) for p in gaps),
         f"{label}: the cavity is one region open at the sprues ({len(open_top)}), "
@@ -122,6 +142,75 @@ def check_assembly(label, glb, mold):
     if len(open_top) == 1:
         v = open_top[0].volume()
         report(rel(v, silicone) < 1e-6, f"{label}: the cavity holds {v:.4f} mm^3, the silicone to mix {silicone:.4f} mm^3")
+
+
+def runs(mesh, origins, axis):
+    """Per ray from `origins` along +axis: the lengths of the material runs it crosses, or None
+    where it meets a slanted face (a cone's, where a grazing chord is no wall) or passes too near
+    an edge to tell. The crossings are found directly (barycentric coordinates of the ray's point
+    in each triangle projected along the axis), with numpy."""
+    a, b = (axis + 1) % 3, (axis + 2) % 3
+    tri = mesh.triangles
+    pu, pv = tri[:, :, a], tri[:, :, b]
+    area = (pu[:, 1] - pu[:, 0]) * (pv[:, 2] - pv[:, 0]) - (pu[:, 2] - pu[:, 0]) * (pv[:, 1] - pv[:, 0])
+    keep = np.abs(area) > 1e-12
+    pu, pv, area, along = pu[keep], pv[keep], area[keep], tri[keep][:, :, axis]
+    normal = mesh.face_normals[keep]
+    out = []
+    for o in origins:
+        u, v = o[a], o[b]
+        w = np.stack(
+            [
+                ((pu[:, k] - pu[:, j]) * (v - pv[:, j]) - (pv[:, k] - pv[:, j]) * (u - pu[:, j])) / area
+                for j, k in ((1, 2), (2, 0), (0, 1))
+            ],
+            axis=1,
+        )
+        hit = np.all(w >= -1e-12, axis=1)
+        if np.any(w[hit] < 1e-7) or np.any(np.abs(normal[hit, axis]) < 1 - 1e-6):
+            out.append(None)
+            continue
+        t = np.sort((w[hit] * along[hit]).sum(axis=1))
+        out.append(None if len(t) % 2 else list(t[1::2] - t[0::2]))
+    return out
+
+
+def check_walls(label, parts, mold):
+    limit = mold["printed_wall"] * 1e3
+    rng = np.random.default_rng(13)
+    for p in mold["parts"]:
+        wall = p.get("thinnest_wall")
+        if p["role"] not in ("lower", "upper"):
+            continue
+        if wall is None or p["name"] not in parts:
+            report(False, f"{label} {p['name']}: report.json gives its thinnest wall")
+            continue
+        mesh = parts[p["name"]]
+        reported = wall["thickness"] * 1e3
+        axis = "xyz".index(wall["axis"])
+        lo, hi = mesh.bounds
+        at_lo, at_hi = np.array(wall["at"][0]) * 1e3, np.array(wall["at"][1]) * 1e3
+        origin = at_lo + np.array([0.4137, 0.4137, 0.4137]) * (at_hi - at_lo)
+        origin[axis] = lo[axis] - 1.0
+        through = runs(mesh, origin[None, :], axis)[0]
+        report(
+            through is not None and any(abs(r - reported) < 1e-3 for r in through),
+            f"{label} {p['name']}: a ray through the reported thinnest wall ({reported:.3f} mm, between "
+            f"{wall['between'][0]} and {wall['between'][1]}) measures it ({None if through is None else [round(float(r), 3) for r in through]})",
+        )
+        thinnest, clean = np.inf, 0
+        for ax in range(3):
+            origins = lo + rng.random((400, 3)) * (hi - lo)
+            origins[:, ax] = lo[ax] - 1.0
+            for r in runs(mesh, origins, ax):
+                if r is not None:
+                    clean += 1
+                    thinnest = min([thinnest] + r)
+        report(
+            clean > 600 and thinnest >= reported - 1e-3 and reported >= limit - 1e-6,
+            f"{label} {p['name']}: {clean} rays find no wall thinner than {reported:.3f} mm (thinnest they find "
+            f"{thinnest:.3f} mm), the printed-wall minimum {limit:.3f} mm",
+        )
 
 
 def main():

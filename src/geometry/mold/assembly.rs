@@ -3,7 +3,8 @@
 use super::*;
 
 /// The assembly's checks on the cell decomposition of every box: no two parts share a cell
-/// (the cones stay within their pockets); the block's cells that no part holds are exactly
+/// (the cones stay within their pockets); the block's cells that no part holds (beside the key
+/// pockets and the bolt holes) are exactly
 /// the cast part's cells plus the sprue's and vents'; and they form one region reached from
 /// the sprue.
 pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb]) -> Result<(), String> {
@@ -11,6 +12,7 @@ pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb]) -> 
     extra.extend(mold.sprues.iter().copied());
     extra.extend(mold.vents.iter().copied());
     extra.extend(mold.print_holes.iter().map(|h| h.hole));
+    extra.extend(mold.bolt_holes.iter().copied());
     for p in &mold.parts {
         extra.extend(p.boxes.positive.iter().chain(&p.boxes.voids).copied());
     }
@@ -45,7 +47,8 @@ pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb]) -> 
                 if cast {
                     expected += v;
                 }
-                if holders == 0 && inside(&mold.block, &c) && !pockets.iter().any(|b| inside(b, &c)) {
+                let clamp = mold.bolt_holes.iter().any(|b| inside(b, &c));
+                if holders == 0 && inside(&mold.block, &c) && !clamp && !pockets.iter().any(|b| inside(b, &c)) {
                     if !cast {
                         return Err(format!(
                             "an empty cell at ({:.4}, {:.4}, {:.4}) mm is not the part's",

@@ -59,8 +59,11 @@ pub(super) fn pin_tip() -> f64 {
 
 pub(super) fn keys(bounds: &Aabb, parting: f64, s: &MoldSettings) -> Vec<Key> {
     let (k, c) = (s.key, s.clearance);
-    let xs = [bounds.lo[0] - 0.5 * s.wall, bounds.hi[0] + 0.5 * s.wall];
+    let corners = [bounds.lo[0] - 0.5 * s.wall, bounds.hi[0] + 0.5 * s.wall];
     let zs = [bounds.lo[2] - 0.5 * s.wall, bounds.hi[2] + 0.5 * s.wall];
+    // The corners, then the stations between the bolts along the long sides.
+    let (_, between) = super::clamps::side_stations(bounds);
+    let xs: Vec<f64> = corners.into_iter().chain(between).collect();
     let mut out = Vec::new();
     for &x in &xs {
         for &z in &zs {

@@ -39,6 +39,7 @@
 
 mod assembly;
 mod channels;
+mod clamps;
 mod cores;
 mod keys;
 mod labels;
@@ -46,6 +47,7 @@ mod plane;
 mod walls;
 
 pub use channels::Channel;
+pub use clamps::BOLT_PITCH;
 pub use keys::Frustum;
 pub use walls::{Wall, OUTSIDE};
 
@@ -202,6 +204,8 @@ pub struct Mold {
     pub vent_channels: Vec<Channel>,
     /// The registration keys' pockets in the upper half (each holds a boss and its gap).
     pub key_pockets: Vec<Aabb>,
+    /// The clamping bolts' square holes, straight through both halves.
+    pub bolt_holes: Vec<Aabb>,
     pub print_holes: Vec<PrintHole>,
     /// The thinnest wall of each half (by part name), checked against `printed_wall`.
     pub printed_walls: Vec<(String, Wall)>,
@@ -373,6 +377,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
             .chain(&core_boxes)
             .copied()
             .chain(keys(&bounds, parting, s).iter().map(|k| k.pocket))
+            .chain(clamps::bolt_holes(&bounds, &block, s))
             .collect(),
         gap: s.printed_wall,
     };
@@ -401,7 +406,9 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     let keys = keys(&bounds, parting, s);
     keys_fit(name, span, &keys, parting, block.hi[1], s).map_err(|e| vec![e])?;
 
-    let cut: Vec<Aabb> = envelope.iter().copied().chain(core_boxes.iter().copied()).collect();
+    let bolts = clamps::bolt_holes(&bounds, &block, s);
+    let cut: Vec<Aabb> =
+        envelope.iter().copied().chain(core_boxes.iter().copied()).chain(bolts.iter().copied()).collect();
     let lower =
         Part { positive: std::iter::once(lower_box).chain(keys.iter().map(|k| k.boss)).collect(), voids: cut.clone() };
     let upper = Part {
@@ -443,7 +450,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
             .volume;
     // The halves' thinnest printed walls and the cast part's thinnest silicone, before
     // anything is written.
-    let features = features(pieces, &open_cores, &lost, &sprues, &vents, &keys);
+    let features = features(pieces, &open_cores, &lost, &sprues, &vents, &keys, &bolts);
     let printed_walls: Vec<(String, Wall)> = parts
         .iter()
         .filter(|p| matches!(p.role, Role::Lower | Role::Upper))
@@ -481,6 +488,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         sprue_channels,
         vent_channels,
         key_pockets: keys.iter().map(|k| k.pocket).collect(),
+        bolt_holes: bolts.clone(),
         print_holes: holes,
         printed_walls,
         silicone_wall,
@@ -506,6 +514,7 @@ fn features(
     sprues: &[Aabb],
     vents: &[Aabb],
     keys: &[keys::Key],
+    bolts: &[Aabb],
 ) -> Vec<Feature> {
     let numbered = |what: &str, i: usize, n: usize| if n > 1 { format!("{what} {}", i + 1) } else { what.to_string() };
     let mut out = Vec::new();
@@ -518,6 +527,9 @@ fn features(
     for (i, k) in keys.iter().enumerate() {
         out.push(Feature { name: format!("registration key {}", i + 1), b: k.pocket });
         out.push(Feature { name: format!("registration key {}", i + 1), b: k.socket.bounds() });
+    }
+    for (i, b) in bolts.iter().enumerate() {
+        out.push(Feature { name: format!("bolt hole {}", i + 1), b: *b });
     }
     for c in open_cores {
         out.extend(c.boxes.iter().map(|b| Feature { name: format!("core `{}`", c.name), b: *b }));
@@ -548,6 +560,7 @@ fn check_settings(name: &str, span: Span, s: &MoldSettings) -> Result<(), Error>
         ("sprue", s.sprue, s.spans.sprue),
         ("vent", s.vent, s.spans.vent),
         ("core_print", s.core_print, s.spans.core_print),
+        ("bolt", s.bolt, s.spans.bolt),
     ];
     for (setting, v, sp) in positive {
         if !(v.is_finite() && v > 0.0) {
@@ -609,6 +622,22 @@ fn check_settings(name: &str, span: Span, s: &MoldSettings) -> Result<(), Error>
                  least that, or `key` at most {:.3} mm",
                 s.printed_wall * 1e3,
                 needed * 1e3,
+                (s.wall - 2.0 * s.clearance - 2.0 * s.printed_wall) * 1e3
+            ),
+        ));
+    }
+    let bolt_needs = s.bolt + 2.0 * s.clearance + 2.0 * s.printed_wall;
+    if bolt_needs > s.wall * (1.0 + 1e-9) {
+        return Err(mold_error(
+            at(s.spans.bolt.or(s.spans.wall), s, span),
+            format!("a {} mm mold wall cannot hold the {} mm clamping bolts of `{name}`", s.wall * 1e3, s.bolt * 1e3),
+            if s.spans.bolt.is_some() { "the bolt" } else { "the mold wall" },
+            format!(
+                "a bolt's hole ({} mm clearance on each side) and a {} mm printed wall each side need {:.3} mm: make \
+                 `wall` at least that, or `bolt` at most {:.3} mm",
+                s.clearance * 1e3,
+                s.printed_wall * 1e3,
+                bolt_needs * 1e3,
                 (s.wall - 2.0 * s.clearance - 2.0 * s.printed_wall) * 1e3
             ),
         ));
