@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use super::script::number;
 use super::{glb, stl};
-use crate::geometry::mold::{Mold, MoldPart, Role, Wall, CONE_SIDES};
+use crate::geometry::mold::{Mold, MoldPart, Role, Wall, CONE_SIDES, PIN_BASE, PIN_TOP};
 use crate::geometry::Aabb;
 
 /// Colours of the assembled mold's parts: halves grey (the upper translucent), cores blue.
@@ -302,6 +302,11 @@ pub fn scad(mold: &Mold, part: &MoldPart, spec: &str) -> String {
     );
     let _ = writeln!(o, "// Vent side\nvent = {}; // [0.2:0.1:5]", mm(s.vent));
     let _ = writeln!(o, "// Side of a lost core's print\ncore_print = {}; // [0.2:0.1:10]", mm(s.core_print));
+    let _ = writeln!(
+        o,
+        "// Clamping bolt diameter (its square hole is clearance larger on every side)\nbolt = {}; // [1:0.5:10]",
+        mm(s.bolt)
+    );
     o.push_str("\n/* [Hidden] */\n");
     let _ = writeln!(
         o,
@@ -309,6 +314,21 @@ pub fn scad(mold: &Mold, part: &MoldPart, spec: &str) -> String {
         mm(mold.parting)
     );
     let _ = writeln!(o, "sides = {CONE_SIDES}; // of a registration cone");
+    let _ = writeln!(
+        o,
+        "pin_base = {}; pin_tip = {}; // a pin's radii at its base and tip, per key",
+        number(PIN_BASE),
+        number(PIN_TOP)
+    );
+    let centres = |boxes: &[Aabb]| {
+        boxes.iter().map(|b| format!("[{}, {}]", mm(centre(b)[0]), mm(centre(b)[2]))).collect::<Vec<_>>().join(", ")
+    };
+    let _ = writeln!(
+        o,
+        "// The registration keys' and the clamping bolts' axes: [x, z].\nkeys_at = [{}];",
+        centres(&mold.key_pockets)
+    );
+    let _ = writeln!(o, "bolts_at = [{}];", centres(&mold.bolt_holes));
     o.push_str("// The part's positive prisms: [[x0, y0, z0], [x1, y1, z1]].\nenvelope = [\n");
     for b in &mold.envelope {
         let _ = writeln!(o, "    {},", boxed(b));
@@ -395,8 +415,10 @@ module cut() {
 }
 function lower_block() = [block[0], [block[1][0], parting, block[1][2]]];
 function upper_block() = [[block[0][0], parting, block[0][2]], block[1]];
-corners = [for (x = [bounds[0][0] - wall / 2, bounds[1][0] + wall / 2])
-           for (z = [bounds[0][2] - wall / 2, bounds[1][2] + wall / 2]) [x, z]];
+module bolt_hole(c) {
+    h = bolt / 2 + clearance;
+    box([[c[0] - h, block[0][1], c[1] - h], [c[0] + h, block[1][1], c[1] + h]]);
+}
 function square_box(c, half, top) = [[c[0] - half, parting, c[1] - half], [c[0] + half, top, c[1] + half]];
 module cone(c, y, r0, r1) { translate([c[0], y, c[1]]) rotate([-90, 0, 0]) cylinder(h = 0.75 * key, r1 = r0, r2 = r1, $fn = sides); }
 module channel(ch, side) {
@@ -408,11 +430,12 @@ module lower_half() {
         difference() {
             union() {
                 box(lower_block());
-                for (c = corners) box(square_box(c, key / 2, parting + key / 2));
+                for (c = keys_at) box(square_box(c, key / 2, parting + key / 2));
             }
             cut();
+            for (c = bolts_at) bolt_hole(c);
         }
-        for (c = corners) cone(c, parting + key / 2, 0.35 * key, 0.175 * key);
+        for (c = keys_at) cone(c, parting + key / 2, pin_base * key, pin_tip * key);
     }
 }
 module upper_half() {
@@ -421,9 +444,10 @@ module upper_half() {
         cut();
         for (s = sprues_at) channel(s, sprue);
         for (v = vents_at) channel(v, vent);
-        for (c = corners) {
+        for (c = bolts_at) bolt_hole(c);
+        for (c = keys_at) {
             box(square_box(c, key / 2 + clearance, parting + key / 2 + clearance));
-            cone(c, parting + key / 2 + clearance, 0.35 * key + clearance, 0.175 * key + clearance);
+            cone(c, parting + key / 2 + clearance, pin_base * key + clearance, pin_tip * key + clearance);
         }
     }
 }

@@ -49,8 +49,8 @@ pub(super) struct Key {
 }
 
 /// A pin's radius (to the corners) at its base and at its tip, per unit of key side.
-const PIN_BASE: f64 = 0.4;
-const PIN_TOP: f64 = 0.25;
+pub const PIN_BASE: f64 = 0.4;
+pub const PIN_TOP: f64 = 0.25;
 
 /// The diameter of the circle inscribed in a pin's tip, per unit of key side.
 pub(super) fn pin_tip() -> f64 {

@@ -48,7 +48,7 @@ mod walls;
 
 pub use channels::Channel;
 pub use clamps::BOLT_PITCH;
-pub use keys::Frustum;
+pub use keys::{Frustum, PIN_BASE, PIN_TOP};
 pub use walls::{Wall, OUTSIDE};
 
 use assembly::assembly_check;
