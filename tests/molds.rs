@@ -397,6 +397,28 @@ fn every_half_keeps_the_printed_wall_minimum_by_rays_through_its_mesh() {
     }
 }
 
+/// Every core's thinnest section is reported, and a ray through it in the core's mesh
+/// measures it; a core under the printed-wall minimum gets a note in the report.
+#[test]
+fn every_core_s_thinnest_section_is_reported_and_measured() {
+    for name in SPECS {
+        for m in molds(&spec(name)) {
+            let cores: Vec<_> = m.parts.iter().filter(|p| matches!(p.role, Role::Core | Role::LostCore)).collect();
+            assert_eq!(m.core_sections.len(), cores.len(), "{name} {}", m.name);
+            for (core, wall) in &m.core_sections {
+                let mesh = &cores.iter().find(|p| &p.name == core).unwrap().mesh;
+                let (a, b) = ((wall.axis + 1) % 3, (wall.axis + 2) % 3);
+                let at = |k: usize, f: f64| wall.at.lo[k] + f * (wall.at.hi[k] - wall.at.lo[k]);
+                let runs = runs_along(mesh, wall.axis, at(a, 0.4137), at(b, 0.5871)).expect("a clean ray");
+                assert!(runs.iter().any(|r| (r - wall.thickness).abs() < 1e-9), "{name} {core}: {runs:?}");
+            }
+            let thin = m.core_sections.iter().any(|(_, w)| w.thickness < m.settings.printed_wall * (1.0 - 1e-9));
+            let noted = softbot::emit::mold::report(&m, 1070.0, 0).notes.iter().any(|n| n.contains("printed-wall"));
+            assert_eq!(thin, noted, "{name} {}: a note exactly when a core is too thin", m.name);
+        }
+    }
+}
+
 /// Issue 13's flexible-hitch case: the sprue and the cavity core's print socket in the upper
 /// half were 0.118 mm apart; now at least the printed-wall minimum, measured between the
 /// boxes themselves.

@@ -75,7 +75,8 @@ pub struct MoldPartReport {
     pub scad: String,
     /// m³ (of printing material)
     pub volume: f64,
-    /// The thinnest printed wall of a half (checked against `printed_wall`); none for a core.
+    /// The thinnest printed wall of a half (checked against `printed_wall`), or a core's
+    /// thinnest section (reported, and noted when under `printed_wall`).
     pub thinnest_wall: Option<WallReport>,
     /// m, the part's bounding box in the part frame: lowest then highest (x, y, z).
     pub bounds: [[f64; 3]; 2],
@@ -166,6 +167,19 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
              lists them under the segment's anchors)"
         ));
     }
+    let limit = mold.settings.printed_wall;
+    let thin_cores: Vec<&(String, Wall)> =
+        mold.core_sections.iter().filter(|(_, w)| w.thickness < limit * (1.0 - 1e-9)).collect();
+    if let Some((_, thinnest)) = thin_cores.iter().min_by(|a, b| a.1.thickness.total_cmp(&b.1.thickness)) {
+        notes.push(format!(
+            "{} core(s) thinner than the {:.3} mm printed-wall minimum (down to {:.3} mm: {}): print them solid and \
+             slowly (a rigid rod of that section can stand in for a tube core)",
+            thin_cores.len(),
+            limit * 1e3,
+            thinnest.thickness * 1e3,
+            thin_cores.iter().map(|(n, _)| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+        ));
+    }
     let channel =
         |c: &crate::geometry::mold::Channel| ChannelReport { at: [c.centre[0], c.bottom, c.centre[1]], side: c.side };
     let total = mold.silicone_volume();
@@ -194,7 +208,12 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
                 glb: file(mold, p, "glb"),
                 scad: file(mold, p, "scad"),
                 volume: p.volume,
-                thinnest_wall: mold.printed_walls.iter().find(|(n, _)| *n == p.name).map(|(_, w)| w.into()),
+                thinnest_wall: mold
+                    .printed_walls
+                    .iter()
+                    .chain(&mold.core_sections)
+                    .find(|(n, _)| *n == p.name)
+                    .map(|(_, w)| w.into()),
                 bounds: p.mesh.bounds().map_or([[0.0; 3]; 2], |(lo, hi)| [lo, hi]),
                 // + 0.0 turns the rotation's -0.0 entries into 0.
                 to_print_bed: p.placement.matrix().map(|row| row.map(|v| v + 0.0)),

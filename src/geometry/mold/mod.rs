@@ -209,6 +209,9 @@ pub struct Mold {
     pub print_holes: Vec<PrintHole>,
     /// The thinnest wall of each half (by part name), checked against `printed_wall`.
     pub printed_walls: Vec<(String, Wall)>,
+    /// The thinnest section of each core (by part name): reported, and noted where it is under
+    /// `printed_wall`, not rejected (a core is as thick as its void).
+    pub core_sections: Vec<(String, Wall)>,
     /// The cast part's thinnest section of silicone, checked against `silicone_feature`.
     pub silicone_wall: Option<Wall>,
     /// The designed part's volume (voids cut), m³.
@@ -460,6 +463,13 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
             Some((p.name.clone(), thinnest_wall(&p.boxes.positive, &cut, &features)?))
         })
         .collect();
+    // The cores' thinnest sections (bars the size of their voids: reported, not held to the
+    // printed-wall minimum).
+    let core_sections: Vec<(String, Wall)> = parts
+        .iter()
+        .filter(|p| matches!(p.role, Role::Core | Role::LostCore))
+        .filter_map(|p| Some((p.name.clone(), thinnest_wall(&p.boxes.positive, &[], &[])?)))
+        .collect();
     let mut thin: Vec<Error> = printed_walls
         .iter()
         .filter(|(_, wall)| wall.thickness < s.printed_wall * (1.0 - 1e-9))
@@ -491,6 +501,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         bolt_holes: bolts.clone(),
         print_holes: holes,
         printed_walls,
+        core_sections,
         silicone_wall,
         part_volume,
         cast_volume,
