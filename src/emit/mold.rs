@@ -14,7 +14,7 @@ use serde::Serialize;
 
 use super::script::number;
 use super::{glb, stl};
-use crate::geometry::mold::{Mold, MoldPart, Role, CONE_SIDES};
+use crate::geometry::mold::{Mold, MoldPart, Role, Wall, CONE_SIDES, PIN_BASE, PIN_TOP};
 use crate::geometry::Aabb;
 
 /// Colours of the assembled mold's parts: halves grey (the upper translucent), cores blue.
@@ -39,6 +39,12 @@ pub struct MoldReport {
     pub sprue: f64,
     pub vent: f64,
     pub core_print: f64,
+    /// The manufacturing limits the mold was checked against, m.
+    pub printed_wall: f64,
+    pub tolerance: f64,
+    pub silicone_feature: f64,
+    /// The cast part's thinnest section of silicone.
+    pub thinnest_silicone: Option<WallReport>,
     pub parts: Vec<MoldPartReport>,
     /// Where each pour sprue meets the part (x, y, z) and its side, m; the main one first.
     pub sprues: Vec<ChannelReport>,
@@ -46,6 +52,10 @@ pub struct MoldReport {
     /// The registration keys' pockets in the upper half (x, y, z centre and size, m): each
     /// holds a pin and its boss with `clearance` around them, a small closed gap in the mold.
     pub key_pockets: Vec<KeyReport>,
+    /// The clamping bolts' square holes straight through both halves (centre and size, m),
+    /// for bolts of diameter `bolt`.
+    pub bolt: f64,
+    pub bolt_holes: Vec<KeyReport>,
     /// Holes the lost cores' prints leave in the part's walls: seal them with silicone after
     /// removing the cores.
     pub print_holes: Vec<PrintHoleReport>,
@@ -65,11 +75,35 @@ pub struct MoldPartReport {
     pub scad: String,
     /// m³ (of printing material)
     pub volume: f64,
+    /// The thinnest printed wall of a half (checked against `printed_wall`), or a core's
+    /// thinnest section (reported, and noted when under `printed_wall`).
+    pub thinnest_wall: Option<WallReport>,
     /// m, the part's bounding box in the part frame: lowest then highest (x, y, z).
     pub bounds: [[f64; 3]; 2],
     /// From the part's frame (m) to the print bed (m): a proper rotation and a shift,
     /// row-major 4×4.
     pub to_print_bed: [[f64; 4]; 4],
+}
+
+/// A part's thinnest wall: how thick, along which axis, between which features, and the
+/// material run it is (lowest then highest corner, m).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WallReport {
+    pub thickness: f64,
+    pub axis: &'static str,
+    pub between: [String; 2],
+    pub at: [[f64; 3]; 2],
+}
+
+impl From<&Wall> for WallReport {
+    fn from(w: &Wall) -> WallReport {
+        WallReport {
+            thickness: w.thickness,
+            axis: ["x", "y", "z"][w.axis],
+            between: w.between.clone(),
+            at: [w.at.lo, w.at.hi],
+        }
+    }
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -133,6 +167,19 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
              lists them under the segment's anchors)"
         ));
     }
+    let limit = mold.settings.printed_wall;
+    let thin_cores: Vec<&(String, Wall)> =
+        mold.core_sections.iter().filter(|(_, w)| w.thickness < limit * (1.0 - 1e-9)).collect();
+    if let Some((_, thinnest)) = thin_cores.iter().min_by(|a, b| a.1.thickness.total_cmp(&b.1.thickness)) {
+        notes.push(format!(
+            "{} core(s) thinner than the {:.3} mm printed-wall minimum (down to {:.3} mm: {}): print them solid and \
+             slowly (a rigid rod of that section can stand in for a tube core)",
+            thin_cores.len(),
+            limit * 1e3,
+            thinnest.thickness * 1e3,
+            thin_cores.iter().map(|(n, _)| format!("`{n}`")).collect::<Vec<_>>().join(", ")
+        ));
+    }
     let channel =
         |c: &crate::geometry::mold::Channel| ChannelReport { at: [c.centre[0], c.bottom, c.centre[1]], side: c.side };
     let total = mold.silicone_volume();
@@ -147,6 +194,10 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
         sprue: mold.settings.sprue,
         vent: mold.settings.vent,
         core_print: mold.settings.core_print,
+        printed_wall: mold.settings.printed_wall,
+        tolerance: mold.settings.tolerance,
+        silicone_feature: mold.settings.silicone_feature,
+        thinnest_silicone: mold.silicone_wall.as_ref().map(WallReport::from),
         parts: mold
             .parts
             .iter()
@@ -157,6 +208,12 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
                 glb: file(mold, p, "glb"),
                 scad: file(mold, p, "scad"),
                 volume: p.volume,
+                thinnest_wall: mold
+                    .printed_walls
+                    .iter()
+                    .chain(&mold.core_sections)
+                    .find(|(n, _)| *n == p.name)
+                    .map(|(_, w)| w.into()),
                 bounds: p.mesh.bounds().map_or([[0.0; 3]; 2], |(lo, hi)| [lo, hi]),
                 // + 0.0 turns the rotation's -0.0 entries into 0.
                 to_print_bed: p.placement.matrix().map(|row| row.map(|v| v + 0.0)),
@@ -165,6 +222,8 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
         sprues: mold.sprue_channels.iter().map(channel).collect(),
         vents: mold.vent_channels.iter().map(channel).collect(),
         key_pockets: mold.key_pockets.iter().map(|b| KeyReport { at: centre(b), size: size(b) }).collect(),
+        bolt: mold.settings.bolt,
+        bolt_holes: mold.bolt_holes.iter().map(|b| KeyReport { at: centre(b), size: size(b) }).collect(),
         print_holes: mold
             .print_holes
             .iter()
@@ -262,6 +321,11 @@ pub fn scad(mold: &Mold, part: &MoldPart, spec: &str) -> String {
     );
     let _ = writeln!(o, "// Vent side\nvent = {}; // [0.2:0.1:5]", mm(s.vent));
     let _ = writeln!(o, "// Side of a lost core's print\ncore_print = {}; // [0.2:0.1:10]", mm(s.core_print));
+    let _ = writeln!(
+        o,
+        "// Clamping bolt diameter (its square hole is clearance larger on every side)\nbolt = {}; // [1:0.5:10]",
+        mm(s.bolt)
+    );
     o.push_str("\n/* [Hidden] */\n");
     let _ = writeln!(
         o,
@@ -269,6 +333,21 @@ pub fn scad(mold: &Mold, part: &MoldPart, spec: &str) -> String {
         mm(mold.parting)
     );
     let _ = writeln!(o, "sides = {CONE_SIDES}; // of a registration cone");
+    let _ = writeln!(
+        o,
+        "pin_base = {}; pin_tip = {}; // a pin's radii at its base and tip, per key",
+        number(PIN_BASE),
+        number(PIN_TOP)
+    );
+    let centres = |boxes: &[Aabb]| {
+        boxes.iter().map(|b| format!("[{}, {}]", mm(centre(b)[0]), mm(centre(b)[2]))).collect::<Vec<_>>().join(", ")
+    };
+    let _ = writeln!(
+        o,
+        "// The registration keys' and the clamping bolts' axes: [x, z].\nkeys_at = [{}];",
+        centres(&mold.key_pockets)
+    );
+    let _ = writeln!(o, "bolts_at = [{}];", centres(&mold.bolt_holes));
     o.push_str("// The part's positive prisms: [[x0, y0, z0], [x1, y1, z1]].\nenvelope = [\n");
     for b in &mold.envelope {
         let _ = writeln!(o, "    {},", boxed(b));
@@ -355,8 +434,10 @@ module cut() {
 }
 function lower_block() = [block[0], [block[1][0], parting, block[1][2]]];
 function upper_block() = [[block[0][0], parting, block[0][2]], block[1]];
-corners = [for (x = [bounds[0][0] - wall / 2, bounds[1][0] + wall / 2])
-           for (z = [bounds[0][2] - wall / 2, bounds[1][2] + wall / 2]) [x, z]];
+module bolt_hole(c) {
+    h = bolt / 2 + clearance;
+    box([[c[0] - h, block[0][1], c[1] - h], [c[0] + h, block[1][1], c[1] + h]]);
+}
 function square_box(c, half, top) = [[c[0] - half, parting, c[1] - half], [c[0] + half, top, c[1] + half]];
 module cone(c, y, r0, r1) { translate([c[0], y, c[1]]) rotate([-90, 0, 0]) cylinder(h = 0.75 * key, r1 = r0, r2 = r1, $fn = sides); }
 module channel(ch, side) {
@@ -368,11 +449,12 @@ module lower_half() {
         difference() {
             union() {
                 box(lower_block());
-                for (c = corners) box(square_box(c, key / 2, parting + key / 2));
+                for (c = keys_at) box(square_box(c, key / 2, parting + key / 2));
             }
             cut();
+            for (c = bolts_at) bolt_hole(c);
         }
-        for (c = corners) cone(c, parting + key / 2, 0.35 * key, 0.175 * key);
+        for (c = keys_at) cone(c, parting + key / 2, pin_base * key, pin_tip * key);
     }
 }
 module upper_half() {
@@ -381,9 +463,10 @@ module upper_half() {
         cut();
         for (s = sprues_at) channel(s, sprue);
         for (v = vents_at) channel(v, vent);
-        for (c = corners) {
+        for (c = bolts_at) bolt_hole(c);
+        for (c = keys_at) {
             box(square_box(c, key / 2 + clearance, parting + key / 2 + clearance));
-            cone(c, parting + key / 2 + clearance, 0.35 * key + clearance, 0.175 * key + clearance);
+            cone(c, parting + key / 2 + clearance, pin_base * key + clearance, pin_tip * key + clearance);
         }
     }
 }
@@ -428,12 +511,46 @@ pub fn table(molds: &[MoldReport]) -> String {
         );
         let _ = writeln!(
             o,
+            "  {} registration keys; clamp with {} M{} bolts through both halves",
+            m.key_pockets.len(),
+            m.bolt_holes.len(),
+            m.bolt * 1e3
+        );
+        let _ = writeln!(
+            o,
             "  silicone to mix: {:.2} ml = {:.2} g (part as cast {:.2} ml + sprue and vents {:.2} ml)",
             m.silicone.total_ml,
             m.silicone.total_g,
             m.silicone.cast_volume * 1e6,
             m.silicone.channel_volume * 1e6
         );
+        let thinnest = m
+            .parts
+            .iter()
+            .filter_map(|p| p.thinnest_wall.as_ref().map(|w| (p, w)))
+            .min_by(|a, b| a.1.thickness.total_cmp(&b.1.thickness));
+        if let Some((p, w)) = thinnest {
+            let _ = writeln!(
+                o,
+                "  thinnest printed wall {:.3} mm ({}: between {} and {}; minimum {:.3} mm), printer tolerance ±{:.3} mm",
+                w.thickness * 1e3,
+                p.name,
+                w.between[0],
+                w.between[1],
+                m.printed_wall * 1e3,
+                m.tolerance * 1e3
+            );
+        }
+        if let Some(w) = &m.thinnest_silicone {
+            let _ = writeln!(
+                o,
+                "  thinnest silicone {:.3} mm (between {} and {}; minimum {:.3} mm)",
+                w.thickness * 1e3,
+                w.between[0],
+                w.between[1],
+                m.silicone_feature * 1e3
+            );
+        }
         for note in &m.notes {
             let _ = writeln!(o, "  note: {note}");
         }

@@ -39,20 +39,25 @@
 
 mod assembly;
 mod channels;
+mod clamps;
 mod cores;
 mod keys;
 mod labels;
 mod plane;
+mod walls;
 
 pub use channels::Channel;
-pub use keys::Frustum;
+pub use clamps::BOLT_PITCH;
+pub use keys::{Frustum, PIN_BASE, PIN_TOP};
+pub use walls::{Wall, OUTSIDE};
 
 use assembly::assembly_check;
-use channels::{channels, top_regions};
+use channels::{channels, top_regions, Clearance};
 use cores::{lost_cores, open_cores};
 use keys::{compact, keys, keys_fit, stitch};
 use labels::{region_has, Labels, CORE, EMPTY, SILICONE};
 use plane::parting_plane;
+use walls::{thin_wall_error, thinnest_wall, Feature};
 
 use super::boolean::{self, Aabb, Part};
 use super::mesh::Mesh;
@@ -62,9 +67,6 @@ use crate::model::{MoldSettings, PrismValues, Segment};
 
 /// Sides of the regular polygon that stands for a registration cone's circle.
 pub const CONE_SIDES: usize = 32;
-
-/// The smallest margin kept between a key's socket and the cavity or the block's edge, m.
-pub const KEY_MARGIN: f64 = 0.5e-3;
 
 /// Relative agreement required between a part's mesh volume and its exact volume.
 const AGREEMENT: f64 = 1e-9;
@@ -202,7 +204,16 @@ pub struct Mold {
     pub vent_channels: Vec<Channel>,
     /// The registration keys' pockets in the upper half (each holds a boss and its gap).
     pub key_pockets: Vec<Aabb>,
+    /// The clamping bolts' square holes, straight through both halves.
+    pub bolt_holes: Vec<Aabb>,
     pub print_holes: Vec<PrintHole>,
+    /// The thinnest wall of each half (by part name), checked against `printed_wall`.
+    pub printed_walls: Vec<(String, Wall)>,
+    /// The thinnest section of each core (by part name): reported, and noted where it is under
+    /// `printed_wall`, not rejected (a core is as thick as its void).
+    pub core_sections: Vec<(String, Wall)>,
+    /// The cast part's thinnest section of silicone, checked against `silicone_feature`.
+    pub silicone_wall: Option<Wall>,
     /// The designed part's volume (voids cut), m³.
     pub part_volume: f64,
     /// The part as cast: the design minus the print holes, m³.
@@ -363,7 +374,17 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
 
     // Sprue and vents.
     let tops = top_regions(&envelope, &all_voids, &core_boxes);
-    let Some((mut sprue_channels, mut vent_channels)) = channels(&tops, s) else {
+    let mut clear = Clearance {
+        features: envelope
+            .iter()
+            .chain(&core_boxes)
+            .copied()
+            .chain(keys(&bounds, parting, s).iter().map(|k| k.pocket))
+            .chain(clamps::bolt_holes(&bounds, &block, s))
+            .collect(),
+        gap: s.printed_wall,
+    };
+    let Some((mut sprue_channels, mut vent_channels)) = channels(&tops, s, &mut clear) else {
         return Err(vec![mold_error(
             at(s.spans.sprue, s, span),
             format!("`{name}` has no top surface to pour into"),
@@ -388,7 +409,9 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     let keys = keys(&bounds, parting, s);
     keys_fit(name, span, &keys, parting, block.hi[1], s).map_err(|e| vec![e])?;
 
-    let cut: Vec<Aabb> = envelope.iter().copied().chain(core_boxes.iter().copied()).collect();
+    let bolts = clamps::bolt_holes(&bounds, &block, s);
+    let cut: Vec<Aabb> =
+        envelope.iter().copied().chain(core_boxes.iter().copied()).chain(bolts.iter().copied()).collect();
     let lower =
         Part { positive: std::iter::once(lower_box).chain(keys.iter().map(|k| k.boss)).collect(), voids: cut.clone() };
     let upper = Part {
@@ -428,6 +451,39 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     let channel_volume =
         cells::measures(&[Part { positive: sprues.iter().chain(&vents).copied().collect(), voids: envelope.clone() }])
             .volume;
+    // The halves' thinnest printed walls and the cast part's thinnest silicone, before
+    // anything is written.
+    let features = features(pieces, &open_cores, &lost, &sprues, &vents, &keys, &bolts);
+    let printed_walls: Vec<(String, Wall)> = parts
+        .iter()
+        .filter(|p| matches!(p.role, Role::Lower | Role::Upper))
+        .filter_map(|p| {
+            let cones = p.sockets.iter().map(Frustum::bounds);
+            let cut: Vec<Aabb> = p.boxes.voids.iter().copied().chain(cones).collect();
+            Some((p.name.clone(), thinnest_wall(&p.boxes.positive, &cut, &features)?))
+        })
+        .collect();
+    // The cores' thinnest sections (bars the size of their voids: reported, not held to the
+    // printed-wall minimum).
+    let core_sections: Vec<(String, Wall)> = parts
+        .iter()
+        .filter(|p| matches!(p.role, Role::Core | Role::LostCore))
+        .filter_map(|p| Some((p.name.clone(), thinnest_wall(&p.boxes.positive, &[], &[])?)))
+        .collect();
+    let mut thin: Vec<Error> = printed_walls
+        .iter()
+        .filter(|(_, wall)| wall.thickness < s.printed_wall * (1.0 - 1e-9))
+        .map(|(part, wall)| thin_wall_error(name, span, part, wall, s))
+        .collect();
+    let void_features: Vec<Feature> =
+        voids.iter().map(|v| Feature { name: format!("void `{}`", v.label), b: v.b }).collect();
+    let silicone_wall = thinnest_wall(&envelope, &all_voids, &void_features);
+    if let Some(wall) = silicone_wall.as_ref().filter(|w| w.thickness < s.silicone_feature * (1.0 - 1e-9)) {
+        thin.push(walls::thin_silicone_error(name, span, pieces, wall, s));
+    }
+    if !thin.is_empty() {
+        return Err(thin);
+    }
     let mold = Mold {
         name: name.to_string(),
         settings: s.clone(),
@@ -442,7 +498,11 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         sprue_channels,
         vent_channels,
         key_pockets: keys.iter().map(|k| k.pocket).collect(),
+        bolt_holes: bolts.clone(),
         print_holes: holes,
+        printed_walls,
+        core_sections,
+        silicone_wall,
         part_volume,
         cast_volume,
         channel_volume,
@@ -453,6 +513,48 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
             .hint("this is a bug in softbot's mold stage; please report it with the spec")]
     })?;
     Ok(mold)
+}
+
+/// The features cut from the mold parts, named for the printed-wall diagnostics, the most
+/// specific first: the sprues, vents and key pockets, the cores (their sockets), then the
+/// cavity of each prism.
+fn features(
+    pieces: &[Piece],
+    open_cores: &[cores::OpenCore],
+    lost: &[cores::LostCore],
+    sprues: &[Aabb],
+    vents: &[Aabb],
+    keys: &[keys::Key],
+    bolts: &[Aabb],
+) -> Vec<Feature> {
+    let numbered = |what: &str, i: usize, n: usize| if n > 1 { format!("{what} {}", i + 1) } else { what.to_string() };
+    let mut out = Vec::new();
+    for (i, b) in sprues.iter().enumerate() {
+        out.push(Feature { name: numbered("the sprue", i, sprues.len()), b: *b });
+    }
+    for (i, b) in vents.iter().enumerate() {
+        out.push(Feature { name: numbered("the vent", i, vents.len()), b: *b });
+    }
+    for (i, k) in keys.iter().enumerate() {
+        out.push(Feature { name: format!("registration key {}", i + 1), b: k.pocket });
+        out.push(Feature { name: format!("registration key {}", i + 1), b: k.socket.bounds() });
+    }
+    for (i, b) in bolts.iter().enumerate() {
+        out.push(Feature { name: format!("bolt hole {}", i + 1), b: *b });
+    }
+    for c in open_cores {
+        out.extend(c.boxes.iter().map(|b| Feature { name: format!("core `{}`", c.name), b: *b }));
+    }
+    for (core, boxes) in lost {
+        for (i, b) in boxes.iter().enumerate() {
+            let name = if i == 0 { format!("core `{core}`") } else { format!("the print of core `{core}`") };
+            out.push(Feature { name, b: *b });
+        }
+    }
+    for p in pieces.iter().filter(|p| p.positive) {
+        out.push(Feature { name: format!("the cavity of prism `{}`", p.label), b: p.b });
+    }
+    out
 }
 
 /// The axis of `b`'s smallest extent, pointing up: a core lies on its broadest side.
@@ -469,6 +571,7 @@ fn check_settings(name: &str, span: Span, s: &MoldSettings) -> Result<(), Error>
         ("sprue", s.sprue, s.spans.sprue),
         ("vent", s.vent, s.spans.vent),
         ("core_print", s.core_print, s.spans.core_print),
+        ("bolt", s.bolt, s.spans.bolt),
     ];
     for (setting, v, sp) in positive {
         if !(v.is_finite() && v > 0.0) {
@@ -488,18 +591,65 @@ fn check_settings(name: &str, span: Span, s: &MoldSettings) -> Result<(), Error>
             "a key's socket is its pin grown by the clearance".into(),
         ));
     }
-    let needed = s.key + 2.0 * s.clearance + 2.0 * KEY_MARGIN;
+    if s.clearance < 2.0 * s.tolerance * (1.0 - 1e-9) {
+        return Err(mold_error(
+            at(s.spans.clearance.or(s.spans.tolerance), s, span),
+            format!(
+                "the {} mm registration clearance of `{name}` does not take up the printer's ±{} mm tolerance",
+                s.clearance * 1e3,
+                s.tolerance * 1e3
+            ),
+            "the clearance",
+            format!(
+                "a pin printed {t} mm oversize in a socket printed {t} mm undersize needs a clearance of at least {:.3} \
+                 mm: make `clearance` at least that",
+                2.0 * s.tolerance * 1e3,
+                t = s.tolerance * 1e3
+            ),
+        ));
+    }
+    let tip = keys::pin_tip() * s.key;
+    if tip < s.printed_wall * (1.0 - 1e-9) {
+        return Err(mold_error(
+            at(s.spans.key.or(s.spans.printed_wall), s, span),
+            format!(
+                "the {} mm registration keys of `{name}` end in {:.3} mm pins, thinner than the {} mm printed-wall minimum",
+                s.key * 1e3,
+                tip * 1e3,
+                s.printed_wall * 1e3
+            ),
+            "the key",
+            format!("make `key` at least {:.3} mm", s.printed_wall / keys::pin_tip() * 1e3),
+        ));
+    }
+    let needed = s.key + 2.0 * s.clearance + 2.0 * s.printed_wall;
     if needed > s.wall {
         return Err(mold_error(
             at(s.spans.wall.or(s.spans.key), s, span),
             format!("a {} mm mold wall cannot hold the {} mm registration keys of `{name}`", s.wall * 1e3, s.key * 1e3),
             "the mold wall",
             format!(
-                "the key, its clearance on both sides and a {} mm margin each side need {:.3} mm: make `wall` at least \
-                 that, or `key` at most {:.3} mm",
-                KEY_MARGIN * 1e3,
+                "the key, its clearance on both sides and a {} mm printed wall each side need {:.3} mm: make `wall` at \
+                 least that, or `key` at most {:.3} mm",
+                s.printed_wall * 1e3,
                 needed * 1e3,
-                (s.wall - 2.0 * s.clearance - 2.0 * KEY_MARGIN) * 1e3
+                (s.wall - 2.0 * s.clearance - 2.0 * s.printed_wall) * 1e3
+            ),
+        ));
+    }
+    let bolt_needs = s.bolt + 2.0 * s.clearance + 2.0 * s.printed_wall;
+    if bolt_needs > s.wall * (1.0 + 1e-9) {
+        return Err(mold_error(
+            at(s.spans.bolt.or(s.spans.wall), s, span),
+            format!("a {} mm mold wall cannot hold the {} mm clamping bolts of `{name}`", s.wall * 1e3, s.bolt * 1e3),
+            if s.spans.bolt.is_some() { "the bolt" } else { "the mold wall" },
+            format!(
+                "a bolt's hole ({} mm clearance on each side) and a {} mm printed wall each side need {:.3} mm: make \
+                 `wall` at least that, or `bolt` at most {:.3} mm",
+                s.clearance * 1e3,
+                s.printed_wall * 1e3,
+                bolt_needs * 1e3,
+                (s.wall - 2.0 * s.clearance - 2.0 * s.printed_wall) * 1e3
             ),
         ));
     }
