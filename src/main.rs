@@ -206,6 +206,10 @@ struct FeaArgs {
     /// The largest mesh to solve, in nodes (default: what the free memory allows).
     #[arg(long)]
     fea_max_nodes: Option<usize>,
+    /// Mesh the whole solid even when it is mirror-symmetric (default: only the part the mirror
+    /// planes x = 0 and z = 0 leave, a quarter of a symmetric segment, for the same stiffness).
+    #[arg(long)]
+    fea_no_symmetry: bool,
     /// --fea-loop: the relative tolerance on the FEA stiffness.
     #[arg(long, default_value_t = 0.02)]
     fea_loop_tolerance: f64,
@@ -229,6 +233,9 @@ impl FeaArgs {
         if let Some(n) = self.fea_max_nodes {
             flags.push(format!("--fea-max-nodes={n}"));
         }
+        if self.fea_no_symmetry {
+            flags.push("--fea-no-symmetry".to_string());
+        }
         if fea_loop {
             flags.push(format!("--fea-loop-tolerance={}", self.fea_loop_tolerance));
             flags.push(format!("--fea-loop-iterations={}", self.fea_loop_iterations));
@@ -242,6 +249,7 @@ impl FeaArgs {
             max_level: self.fea_max_level.max(self.fea_min_level),
             bending: self.fea_bending,
             solid: if self.fea_whole { softbot::fea::Solid::Whole } else { softbot::fea::Solid::Body },
+            symmetry: !self.fea_no_symmetry,
             ..Default::default()
         };
         if let Some(n) = self.fea_max_nodes {

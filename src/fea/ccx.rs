@@ -17,6 +17,7 @@
 
 use std::fmt::Write;
 
+use super::geo::Symmetry;
 use super::mesh::Mesh;
 
 /// The prescribed end-face displacement of the axial case, as a fraction of the length.
@@ -71,9 +72,23 @@ fn bc(out: &mut String, id: u64, dof: usize, value: f64) {
 }
 
 /// The deck of `mesh` with Young's modulus `e_mpa` (MPa) and Poisson's ratio `nu`.
-pub fn deck(title: &str, mesh: &Mesh, e_mpa: f64, nu: f64, cases: &[Case]) -> Result<Deck, DeckError> {
+///
+/// `mesh` is the part of the solid that `symmetry` says ([`Symmetry`]): with `x`, its x_min
+/// face is the plane `x = 0`, held at `u_x = 0` as every x_min face is; with `z`, the plane
+/// `z = 0` (set ZSYM) has `u_z = 0` for the cases even in z (axial, bending about z) and
+/// `u_x = u_y = 0` for the odd one (bending about y, which then turns about `z₀ = 0`), and the
+/// rigid-body constraints shrink to the one motion the plane leaves free.
+pub fn deck(
+    title: &str,
+    mesh: &Mesh,
+    e_mpa: f64,
+    nu: f64,
+    cases: &[Case],
+    symmetry: Symmetry,
+) -> Result<Deck, DeckError> {
     let (lo, hi) = mesh.bounds();
     let xmin = mesh.nodes_at_x(lo[0]);
+    let zsym = if symmetry.z { mesh.nodes_at(2, 0.0) } else { Vec::new() };
     let xmax_ids = mesh.nodes_at_x(hi[0]);
     if xmin.len() < 3 || xmax_ids.len() < 3 {
         return Err(DeckError::NoEndFace);
@@ -121,6 +136,9 @@ pub fn deck(title: &str, mesh: &Mesh, e_mpa: f64, nu: f64, cases: &[Case]) -> Re
     };
     set(&mut t, "XMIN", &xmin);
     set(&mut t, "XMAX", &xmax_ids);
+    if symmetry.z {
+        set(&mut t, "ZSYM", &zsym);
+    }
     let _ = writeln!(t, "*MATERIAL, NAME=SILICONE\n*ELASTIC\n{}, {}", num(e_mpa), num(nu));
     let _ = writeln!(t, "*SOLID SECTION, ELSET=EALL, MATERIAL=SILICONE");
     for (i, case) in cases.iter().enumerate() {
@@ -133,9 +151,21 @@ pub fn deck(title: &str, mesh: &Mesh, e_mpa: f64, nu: f64, cases: &[Case]) -> Re
         let _ = writeln!(t, "*STEP\n*STATIC");
         let _ = writeln!(t, "{}", if i == 0 { "*BOUNDARY" } else { "*BOUNDARY, OP=NEW" });
         let _ = writeln!(t, "XMIN, 1, 1, 0.0");
-        bc(&mut t, a, 2, 0.0);
-        bc(&mut t, a, 3, 0.0);
-        bc(&mut t, b, b_dof, 0.0);
+        match (symmetry.z, case) {
+            (false, _) => {
+                bc(&mut t, a, 2, 0.0);
+                bc(&mut t, a, 3, 0.0);
+                bc(&mut t, b, b_dof, 0.0);
+            }
+            (true, Case::BendY { .. }) => {
+                let _ = writeln!(t, "ZSYM, 1, 2, 0.0");
+                bc(&mut t, a, 3, 0.0);
+            }
+            (true, _) => {
+                let _ = writeln!(t, "ZSYM, 3, 3, 0.0");
+                bc(&mut t, a, 2, 0.0);
+            }
+        }
         match case {
             Case::Axial => {
                 let _ = writeln!(t, "XMAX, 1, 1, {}", num(delta));

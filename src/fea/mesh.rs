@@ -168,9 +168,14 @@ impl Mesh {
 
     /// Ids of the nodes on the plane `x = value` (within `1e-7` of the x extent).
     pub fn nodes_at_x(&self, value: f64) -> Vec<u64> {
+        self.nodes_at(0, value)
+    }
+
+    /// Ids of the nodes on the plane `x_axis = value` (within `1e-7` of the extent along it).
+    pub fn nodes_at(&self, axis: usize, value: f64) -> Vec<u64> {
         let (lo, hi) = self.bounds();
-        let tol = 1e-7 * (hi[0] - lo[0]).abs().max(1e-300);
-        self.nodes.iter().filter(|(_, p)| (p[0] - value).abs() <= tol).map(|(id, _)| *id).collect()
+        let tol = 1e-7 * (hi[axis] - lo[axis]).abs().max(1e-300);
+        self.nodes.iter().filter(|(_, p)| (p[axis] - value).abs() <= tol).map(|(id, _)| *id).collect()
     }
 
     pub fn position(&self, id: u64) -> Option<[f64; 3]> {

@@ -32,7 +32,7 @@ use serde::Serialize;
 use crate::diagnostic::{Error, ErrorKind, Span};
 use crate::emit::report::Report;
 use crate::model::{Model, Segment};
-use geo::{Level, SolidBox};
+use geo::{Level, SolidBox, Symmetry};
 use tools::Tool;
 
 /// A solid to analyse: signed boxes (mm) and an isotropic linear-elastic material.
@@ -134,6 +134,9 @@ pub struct Options {
     /// Cores for the FEA: jobs run in parallel up to this, each ccx gets the rest as threads.
     pub cores: usize,
     pub solid: Solid,
+    /// Mesh only the part of a mirror-symmetric solid that [`Symmetry`] allows (a quarter of
+    /// every bundled design): the same stiffness from a quarter of the nodes.
+    pub symmetry: bool,
 }
 
 /// Bytes of memory ccx needs per mesh node, measured (150k nodes, ~6 GB), with a margin.
@@ -164,6 +167,7 @@ impl Default for Options {
             max_nodes: node_cap(memory, 1),
             cores,
             solid: Solid::Body,
+            symmetry: true,
         }
     }
 }
@@ -271,7 +275,8 @@ pub fn run_level(
     std::fs::create_dir_all(dir).map_err(|e| io_error("create", dir, e))?;
     let name = &job.name;
     let sizes = geo::sizes(&job.boxes, level);
-    let script = geo::script(name, &job.boxes, &sizes, level);
+    let symmetry = if options.symmetry { Symmetry::of(&job.boxes) } else { Symmetry::default() };
+    let script = geo::script(name, &job.boxes, &sizes, level, symmetry);
     let geo_path = dir.join(format!("{name}.geo"));
     std::fs::write(&geo_path, script).map_err(|e| io_error("write", &geo_path, e))?;
     progress(&format!("level {} meshing", level.index));
@@ -304,11 +309,11 @@ pub fn run_level(
         let face: Vec<[f64; 3]> = mesh.nodes_at_x(hi[0]).iter().filter_map(|&id| mesh.position(id)).collect();
         let n = face.len().max(1) as f64;
         let y0 = face.iter().map(|p| p[1]).sum::<f64>() / n;
-        let z0 = face.iter().map(|p| p[2]).sum::<f64>() / n;
+        let z0 = if symmetry.z { 0.0 } else { face.iter().map(|p| p[2]).sum::<f64>() / n };
         cases.push(ccx::Case::BendZ { y0 });
         cases.push(ccx::Case::BendY { z0 });
     }
-    let deck = ccx::deck(name, &mesh, job.youngs * 1e-6, job.poisson, &cases)
+    let deck = ccx::deck(name, &mesh, job.youngs * 1e-6, job.poisson, &cases, symmetry)
         .map_err(|_| tool_error(format!("the mesh of {name} has no end faces at x_min and x_max to hold")))?;
     let deck_path = dir.join(format!("{name}.inp"));
     std::fs::write(&deck_path, &deck.text).map_err(|e| io_error("write", &deck_path, e))?;
