@@ -127,6 +127,64 @@ fn mesh_refinement_converges_and_the_junction_model_is_closer_than_the_series_mo
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+#[test]
+fn the_quarter_model_gives_the_whole_solids_stiffness_and_bending_needs_the_junction() {
+    // The hitch block is its own mirror image about x = 0 and z = 0: the FEA meshes a quarter
+    // of it with symmetry-plane conditions. The same level on the whole solid agrees to within
+    // the scatter of two different meshes, axially and in both bending cases.
+    let Some(tools) = tools() else { return };
+    let job = hitch_block();
+    assert_eq!(fea::geo::Symmetry::of(&job.boxes), fea::geo::Symmetry { x: true, z: true });
+    let dir = scratch("quarter");
+    let mut o = options(2, 2);
+    o.bending = true;
+    let quarter = fea::analyse(&job, &tools, &o, 2, &dir.join("q"), &|_| {}).unwrap();
+    o.symmetry = false;
+    let whole = fea::analyse(&job, &tools, &o, 2, &dir.join("w"), &|_| {}).unwrap();
+    let (q, w) = (quarter.last(), whole.last());
+    eprintln!("quarter {} nodes {:?}", q.nodes, (q.k_axial, q.k_bend_y, q.k_bend_z));
+    eprintln!("whole   {} nodes {:?}", w.nodes, (w.k_axial, w.k_bend_y, w.k_bend_z));
+    assert!(q.nodes * 3 < w.nodes, "{} vs {} nodes", q.nodes, w.nodes);
+    let pairs = [
+        (q.k_axial, w.k_axial),
+        (q.k_bend_y.unwrap(), w.k_bend_y.unwrap()),
+        (q.k_bend_z.unwrap(), w.k_bend_z.unwrap()),
+    ];
+    for (a, b) in pairs {
+        assert!((a / b - 1.0).abs() < 0.02, "quarter {a} vs whole {b}");
+    }
+    // Bending closed forms of the same solid: in series, and with the junctions' rocking.
+    use softbot::physics::{bending_stiffness_model, BendAxis};
+    let prisms: Vec<softbot::model::PrismValues<f64>> = job.boxes.iter().map(prism_of).collect();
+    for (axis, k_fea) in [(BendAxis::Y, q.k_bend_y.unwrap()), (BendAxis::Z, q.k_bend_z.unwrap())] {
+        let k = |m| bending_stiffness_model(&prisms, job.youngs, job.poisson, axis, m).unwrap();
+        let (series, junction) =
+            (k(softbot::model::StiffnessModel::Series), k(softbot::model::StiffnessModel::SeriesJunction));
+        eprintln!(
+            "{axis:?}: FEA {k_fea}, series {series} ({}), series+junction {junction} ({})",
+            k_fea / series,
+            k_fea / junction
+        );
+        assert!((k_fea / junction - 1.0).abs() < (k_fea / series - 1.0).abs(), "{axis:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The prism of a box (mm → m).
+fn prism_of(b: &softbot::fea::geo::SolidBox) -> softbot::model::PrismValues<f64> {
+    let c = |k: usize| 0.5 * (b.lo[k] + b.hi[k]) * 1e-3;
+    softbot::model::PrismValues {
+        sign: b.sign,
+        xc: c(0),
+        yc: c(1),
+        zc: c(2),
+        l: b.size(0) * 1e-3,
+        h: b.size(1) * 1e-3,
+        w: b.size(2) * 1e-3,
+        foot: false,
+    }
+}
+
 fn softbot(args: &[&str]) -> std::process::Output {
     std::process::Command::new(env!("CARGO_BIN_EXE_softbot"))
         .args(args)

@@ -537,6 +537,8 @@ pub fn segment(
         ));
     }
 
+    notes.extend(stiffness_validity_notes(seg, &prism_values));
+
     let solver = solution.map(|s| SolverReport {
         method: s.method.describe(),
         starts: s.starts,
@@ -670,4 +672,41 @@ fn anchor_reports(
         }
     });
     (reports, effect, notes)
+}
+
+/// Warnings, before any FEA, where the solved design leaves the stiffness closed forms'
+/// validity (src/physics/validity.rs), naming the prisms.
+fn stiffness_validity_notes(seg: &Segment, prisms: &[crate::model::PrismValues<f64>]) -> Vec<String> {
+    use physics::validity::{OutsideKind, MAX_SECTION_RATIO, MAX_SPAN_RATIO};
+    let names = |ids: &[usize]| ids.iter().map(|&i| format!("`{}`", seg.prisms[i].name)).collect::<Vec<_>>().join(" ");
+    physics::validity::check(prisms)
+        .into_iter()
+        .map(|v| {
+            let at = format!(
+                "between x = {:.2}..{:.2} mm ({}) and {:.2}..{:.2} mm ({})",
+                v.x[0] * 1e3,
+                v.x[1] * 1e3,
+                names(&v.first),
+                v.x[1] * 1e3,
+                v.x[2] * 1e3,
+                names(&v.second)
+            );
+            match v.kind {
+                OutsideKind::NoOverlap { overlap } => format!(
+                    "warning: the stiffness closed forms do not hold here: {at} the material shares {:.0} % of the smaller section, so the load does not pass straight on and the part is softer than k_axial says; check it with `softbot verify` or line the walls up",
+                    overlap * 100.0
+                ),
+                OutsideKind::Plate { span, ratio } => format!(
+                    "warning: the stiffness closed forms do not hold here: the load crosses a plate in bending: the slice at x = {:.2}..{:.2} mm ({}) carries it {:.2} mm sideways between the sections on either side, {ratio:.1} times its thickness (validated up to {MAX_SPAN_RATIO}), so the part is softer than k_axial and k_bend say; check it with `softbot verify` or line the walls up",
+                    v.x[1] * 1e3,
+                    v.x[2] * 1e3,
+                    names(&v.second),
+                    span * 1e3
+                ),
+                OutsideKind::Jump { ratio } => format!(
+                    "warning: the stiffness closed forms are not validated here: {at} the section grows {ratio:.0}-fold (validated up to {MAX_SECTION_RATIO:.0}); check it with `softbot verify`"
+                ),
+            }
+        })
+        .collect()
 }

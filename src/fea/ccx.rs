@@ -49,6 +49,9 @@ pub struct Deck {
     /// δ of the axial case, mm.
     pub delta: f64,
     pub xmin_nodes: usize,
+    /// Only `z ≥ 0` is meshed ([`Symmetry`]): bending about y is odd in z, so it has no
+    /// coupling to the axial motion to condense (the part's own net force is not the solid's).
+    pub z_symmetric: bool,
 }
 
 /// Why no deck can be made.
@@ -177,7 +180,7 @@ pub fn deck(
         let _ = writeln!(t, "*NODE FILE\nU, RF\n*EL FILE\nS");
         let _ = writeln!(t, "*END STEP");
     }
-    Ok(Deck { text: t, cases: cases.to_vec(), xmax, delta, xmin_nodes: xmin.len() })
+    Ok(Deck { text: t, cases: cases.to_vec(), xmax, delta, xmin_nodes: xmin.len(), z_symmetric: symmetry.z })
 }
 
 /// The node-wise forces of one step: (node, [fx, fy, fz]).
@@ -253,7 +256,8 @@ pub fn stiffness(deck: &Deck, blocks: &[NodeForces]) -> Result<Stiffness, String
             Case::Axial => k_dd = Some(force / deck.delta),
             Case::BendZ { .. } | Case::BendY { .. } => {
                 let kdd = k_dd.ok_or("the axial step must come first")?;
-                let (k_tt, k_td) = (moment / THETA, force / THETA);
+                let odd = deck.z_symmetric && matches!(case, Case::BendY { .. });
+                let (k_tt, k_td) = (moment / THETA, if odd { 0.0 } else { force / THETA });
                 let k = (k_tt - k_td * k_td / kdd) * 1e-3; // N mm → N m
                 if matches!(case, Case::BendZ { .. }) {
                     k_z = Some(k);
@@ -302,6 +306,7 @@ mod tests {
             xmax: vec![(13, [10.0, -1.0, 0.0]), (14, [10.0, 1.0, 0.0])],
             delta: 0.1,
             xmin_nodes: 3,
+            z_symmetric: false,
         };
         let k = stiffness(&deck, &blocks).unwrap();
         assert!((k.k_axial - 3.0 / 0.1 * 1e3).abs() < 1e-9);
@@ -314,7 +319,14 @@ mod tests {
     #[test]
     fn a_truncated_dat_is_an_error() {
         assert!(stiffness(
-            &Deck { text: String::new(), cases: vec![Case::Axial], xmax: vec![], delta: 1.0, xmin_nodes: 0 },
+            &Deck {
+                text: String::new(),
+                cases: vec![Case::Axial],
+                xmax: vec![],
+                delta: 1.0,
+                xmin_nodes: 0,
+                z_symmetric: false
+            },
             &[]
         )
         .is_err());

@@ -17,6 +17,7 @@
 //! neither stray processes nor partial files.
 
 pub mod ccx;
+pub mod extrapolate;
 pub mod geo;
 pub mod matching;
 pub mod mesh;
@@ -210,6 +211,9 @@ pub struct FeaResult {
     pub stop: String,
     /// The files of the final level, relative to the staging folder.
     pub files: Vec<String>,
+    /// An estimate of k_axial at a zero element size from the last three levels, when defined
+    /// (informative: the answer stays the finest level's, see [`extrapolate`]).
+    pub extrapolation: Option<extrapolate::Extrapolation>,
 }
 
 impl FeaResult {
@@ -418,7 +422,8 @@ pub fn analyse(
         }
         let _ = std::fs::remove_dir_all(&d);
     }
-    Ok(FeaResult { job: job.name.clone(), levels, converged, change, stop, files })
+    let extrapolation = extrapolate::richardson(&levels);
+    Ok(FeaResult { job: job.name.clone(), levels, converged, change, stop, files, extrapolation })
 }
 
 /// Analyse every job, up to `options.cores` at a time (each ccx gets the cores left over as

@@ -38,6 +38,11 @@ pub struct ClosedForms {
     pub series_junction: Option<f64>,
     pub k_bend_y: Option<f64>,
     pub k_bend_z: Option<f64>,
+    /// Bending in series plus the junctions' rotational compliance (N·m/rad).
+    #[serde(rename = "k_bend_y series+junction")]
+    pub k_bend_y_junction: Option<f64>,
+    #[serde(rename = "k_bend_z series+junction")]
+    pub k_bend_z_junction: Option<f64>,
 }
 
 /// One step of `--fea-loop`.
@@ -82,6 +87,9 @@ pub struct FeaReport {
     pub k_axial: f64,
     /// The mesh level of `k_axial`.
     pub level: u32,
+    /// An estimate of k_axial at a zero element size from the last three levels
+    /// (src/fea/extrapolate.rs), when defined.
+    pub extrapolation: Option<super::extrapolate::Extrapolation>,
     pub k_axial_target: Option<f64>,
     /// (k_FEA − target) / target.
     pub target_rel_error: Option<f64>,
@@ -130,14 +138,20 @@ pub fn fea_report(seg: &Segment, x: &[f64], target: Option<f64>, result: &FeaRes
     let prisms = seg.prism_values(x);
     let m = &seg.material;
     let k_of = |model| physics::axial_stiffness_model(&prisms, m.youngs_modulus, m.poisson, model).ok();
+    let bend_of = |axis| {
+        physics::bending_stiffness_model(&prisms, m.youngs_modulus, m.poisson, axis, StiffnessModel::SeriesJunction)
+            .ok()
+    };
     let closed_form = ClosedForms {
         series: k_of(StiffnessModel::Series),
         series_junction: k_of(StiffnessModel::SeriesJunction),
         k_bend_y: physics::bending_stiffness(&prisms, m.youngs_modulus, BendAxis::Y).ok(),
         k_bend_z: physics::bending_stiffness(&prisms, m.youngs_modulus, BendAxis::Z).ok(),
+        k_bend_y_junction: bend_of(BendAxis::Y),
+        k_bend_z_junction: bend_of(BendAxis::Z),
     };
     let last = result.last();
-    let k = last.k_axial;
+    let k = result.k_axial();
     FeaReport {
         solid,
         tools: tools.to_string(),
@@ -147,6 +161,7 @@ pub fn fea_report(seg: &Segment, x: &[f64], target: Option<f64>, result: &FeaRes
         poisson: m.poisson,
         k_axial: k,
         level: last.level,
+        extrapolation: result.extrapolation.clone(),
         k_axial_target: target,
         target_rel_error: target.filter(|t| *t != 0.0).map(|t| (k - t) / t),
         stiffness_model: seg.stiffness_model,
@@ -182,6 +197,10 @@ pub fn k_target(s: &SegmentReport) -> Option<f64> {
 
 fn n(v: Option<f64>, digits: usize) -> String {
     v.map_or("-".into(), |v| format!("{v:.digits$}"))
+}
+
+fn e4(v: Option<f64>) -> String {
+    v.map_or("-".into(), |v| format!("{v:.4e}"))
 }
 
 /// The FEA table of every segment that has an `fea` entry.
@@ -230,11 +249,13 @@ pub fn table(segments: &[SegmentReport]) -> String {
         if f.k_bend_y.is_some() {
             let _ = writeln!(
                 out,
-                "  bending FEA: k_bend_y {} N m (closed form {}), k_bend_z {} N m (closed form {})",
-                f.k_bend_y.map_or("-".into(), |v| format!("{v:.4e}")),
-                f.closed_form.k_bend_y.map_or("-".into(), |v| format!("{v:.4e}")),
-                f.k_bend_z.map_or("-".into(), |v| format!("{v:.4e}")),
-                f.closed_form.k_bend_z.map_or("-".into(), |v| format!("{v:.4e}")),
+                "  bending FEA: k_bend_y {} N m (closed forms: series {}, series+junction {}), k_bend_z {} N m (series {}, series+junction {})",
+                e4(f.k_bend_y),
+                e4(f.closed_form.k_bend_y),
+                e4(f.closed_form.k_bend_y_junction),
+                e4(f.k_bend_z),
+                e4(f.closed_form.k_bend_z),
+                e4(f.closed_form.k_bend_z_junction),
             );
         }
         let timed = f.levels.iter().any(|l| l.solve_seconds.is_some());

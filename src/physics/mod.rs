@@ -26,6 +26,7 @@
 pub mod body;
 mod dual;
 pub mod split;
+pub mod validity;
 
 pub use dual::{gradient, Dual};
 
@@ -366,6 +367,72 @@ pub fn junction_compliance<T: Scalar>(sections: &[SliceSection<T>], poisson: f64
         c = c + punch * (one - (small.area / large.area).sqrt());
     }
     c
+}
+
+/// The extra rotational compliance, times E (1/m³), of the junctions between consecutive
+/// slices `sections` for bending about `axis`: the rotational analogue of
+/// [`junction_compliance`]. A rigid rectangular punch of the small section's footprint, turned
+/// on an elastic half-space, has the rocking stiffness (Gazetas 1991, with `G = E / (2 (1 + ν))`,
+/// `I` the footprint's second moment of area about the rotation axis, `L ≥ B` its half sides):
+///
+/// * turned about its long axis: `K = G / (1 − ν) · I^0.75 (L/B)^0.25 (2.4 + 0.5 B/L)`;
+/// * turned about its short axis: `K = 3 G / (1 − ν) · I^0.75 (L/B)^0.15`,
+///
+/// so `E / K` per junction, times the same smoothing `(1 − √(A_s/A_l))`.
+pub fn junction_rotational_compliance<T: Scalar>(sections: &[SliceSection<T>], poisson: f64, axis: BendAxis) -> T {
+    let one = T::constant(1.0);
+    let half = T::constant(0.5);
+    let mut c = T::constant(0.0);
+    for pair in sections.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        if !(a.area.value() > 0.0 && b.area.value() > 0.0) {
+            continue;
+        }
+        let (small, large) = if a.area.value() <= b.area.value() { (a, b) } else { (b, a) };
+        if !(small.extent_y.value() > 0.0 && small.extent_z.value() > 0.0) {
+            continue;
+        }
+        // The footprint's side across the rotation axis, and along it.
+        let (across, along) = match axis {
+            BendAxis::Z => (small.extent_y, small.extent_z),
+            BendAxis::Y => (small.extent_z, small.extent_y),
+        };
+        let i = along * across * across * across / T::constant(12.0);
+        let (l, b_) = if across.value() >= along.value() { (across, along) } else { (along, across) };
+        let aspect = l / b_;
+        // E / G (1 − ν) = 2 (1 + ν)(1 − ν)
+        let e_over = T::constant(2.0 * (1.0 + poisson) * (1.0 - poisson));
+        let shape = if along.value() >= across.value() {
+            // turned about its long side
+            aspect.powf(T::constant(0.25)) * (T::constant(2.4) + half * (b_ / l))
+        } else {
+            T::constant(3.0) * aspect.powf(T::constant(0.15))
+        };
+        let rocking = e_over / (i.powf(T::constant(0.75)) * shape);
+        c = c + rocking * (one - (small.area / large.area).sqrt());
+    }
+    c
+}
+
+/// Bending stiffness (N·m/rad) about `axis` by `model`: [`bending_stiffness`] for the paper's
+/// series, plus [`junction_rotational_compliance`] at every step of the section for
+/// [`StiffnessModel::SeriesJunction`]: `1/k = Σ l_i / (E I_i) + Σ_junctions c_rot / E`.
+pub fn bending_stiffness_model<T: Scalar>(
+    prisms: &[PrismValues<T>],
+    youngs: f64,
+    poisson: f64,
+    axis: BendAxis,
+    model: StiffnessModel,
+) -> Result<T, SliceError> {
+    let ([k], sections) = series_with_areas(prisms, youngs, [Section::Bend(axis)]);
+    match model {
+        StiffnessModel::Series => k,
+        StiffnessModel::SeriesJunction => {
+            let k = k?;
+            let extra = junction_rotational_compliance(&sections, poisson, axis) / T::constant(youngs);
+            Ok(T::constant(1.0) / (T::constant(1.0) / k + extra))
+        }
+    }
 }
 
 /// Axial stiffness (N/m) of the non-foot prisms by `model`: [`StiffnessModel::Series`] is

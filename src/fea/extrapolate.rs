@@ -1,0 +1,88 @@
+//! Richardson extrapolation of k_axial over mesh levels: the FEA answer at a zero element size.
+//!
+//! A displacement FEM is too stiff, by an error that falls as a power of the element size
+//! `h`: `k(h) = k∞ + C hᵖ`. At the re-entrant edges where a hitch meets a wall the strain is
+//! singular, so `p` is below the smooth-solution rate (about 1 here, measured; docs/physics.md)
+//! and plain refinement creeps: 1 % more accuracy costs several times the nodes. Three levels
+//! determine `k∞`, `C` and `p`, with `h = N^(-1/3)` of a level's node count `N`.
+//!
+//! It is an estimate, reported beside the answer (the finest level's k): the Delaunay meshes
+//! of successive levels are not one family, and their scatter (about 0.5 % in k, measured on
+//! the flexible hitch, docs/physics.md) moves the extrapolation by several per cent.
+
+use serde::Serialize;
+
+use super::LevelResult;
+
+/// The least and the greatest order accepted: outside it the three levels are not in the
+/// asymptotic range (or not monotone) and the extrapolation is not trusted.
+pub const ORDERS: (f64, f64) = (0.4, 4.0);
+
+/// k_axial extrapolated to a zero element size.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Extrapolation {
+    /// N/m
+    pub k_axial: f64,
+    /// The order `p` of `k(h) = k∞ + C hᵖ`, `h = N^(-1/3)`.
+    pub order: f64,
+    /// The three levels it came from.
+    pub levels: [u32; 3],
+}
+
+/// `k∞` and `p` through three points `(h_i, k_i)`, `h₁ > h₂ > h₃`, or None when the differences
+/// change sign or the order falls outside [`ORDERS`].
+pub fn three_point(h: [f64; 3], k: [f64; 3]) -> Option<(f64, f64)> {
+    let (d1, d2) = (k[0] - k[1], k[1] - k[2]);
+    if !(h[0] > h[1] && h[1] > h[2] && h[2] > 0.0) || d1 * d2 <= 0.0 {
+        return None;
+    }
+    let target = d1 / d2;
+    // (h₁ᵖ − h₂ᵖ)/(h₂ᵖ − h₃ᵖ) grows with p: bisect for it.
+    let ratio = |p: f64| (h[0].powf(p) - h[1].powf(p)) / (h[1].powf(p) - h[2].powf(p));
+    let (mut lo, mut hi) = ORDERS;
+    if !(ratio(lo) <= target && target <= ratio(hi)) {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if ratio(mid) < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let p = 0.5 * (lo + hi);
+    let c = d2 / (h[1].powf(p) - h[2].powf(p));
+    Some((k[2] - c * h[2].powf(p), p))
+}
+
+/// The extrapolation from the last three of `levels`.
+pub fn richardson(levels: &[LevelResult]) -> Option<Extrapolation> {
+    let last: &[LevelResult] = levels.get(levels.len().checked_sub(3)?..)?;
+    let h = [0, 1, 2].map(|i| (last[i].nodes as f64).powf(-1.0 / 3.0));
+    let (k_axial, order) = three_point(h, [0, 1, 2].map(|i| last[i].k_axial))?;
+    Some(Extrapolation { k_axial, order, levels: [0, 1, 2].map(|i| last[i].level) })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn recovers_a_power_law_and_refuses_what_is_not_one() {
+        for (k_inf, c, p) in [(150.0, 400.0, 0.9), (97.0, -50.0, 2.0), (1.0, 3.0, 1.3)] {
+            let h = [0.05, 0.038, 0.031];
+            let k = h.map(|h: f64| k_inf + c * h.powf(p));
+            let (k, order) = three_point(h, k).unwrap();
+            assert!((k - k_inf).abs() < 1e-9 * k_inf.abs(), "{k} vs {k_inf}");
+            assert!((order - p).abs() < 1e-6, "{order} vs {p}");
+        }
+        // not monotone
+        assert_eq!(three_point([0.05, 0.04, 0.03], [160.0, 158.0, 159.0]), None);
+        // converging faster than any accepted order (h^6)
+        let h = [0.5, 0.25, 0.125];
+        assert_eq!(three_point(h, h.map(|h: f64| 1.0 + h.powi(6))), None);
+        // sizes not decreasing
+        assert_eq!(three_point([0.03, 0.04, 0.05], [1.0, 2.0, 3.0]), None);
+    }
+}
