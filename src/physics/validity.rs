@@ -98,8 +98,7 @@ fn areas(cells: &Cells) -> (f64, f64, f64) {
 /// The least distance in the y–z plane between the material of the first and of the second.
 fn gap(cells: &Cells) -> f64 {
     let mut d = f64::INFINITY;
-    for (a, in_a, _) in cells.iter().filter(|c| c.1) {
-        let _ = in_a;
+    for (a, _, _) in cells.iter().filter(|c| c.1) {
         for (b, _, _) in cells.iter().filter(|c| c.2) {
             let dy = (a[0] - b[1]).max(b[0] - a[1]).max(0.0);
             let dz = (a[2] - b[3]).max(b[2] - a[3]).max(0.0);
@@ -132,7 +131,7 @@ pub fn check(prisms: &[PrismValues<f64>]) -> Vec<Outside> {
         let c = cells(prisms, &before.2, &after.2);
         let (area_a, area_b, shared) = areas(&c);
         let small = area_a.min(area_b);
-        if !(small > 0.0) || shared >= MIN_OVERLAP * small {
+        if small.is_nan() || small <= 0.0 || shared >= MIN_OVERLAP * small {
             continue;
         }
         let (span, t) = (gap(&c), middle.1 - middle.0);
@@ -149,7 +148,7 @@ pub fn check(prisms: &[PrismValues<f64>]) -> Vec<Outside> {
         let ((x0, _, a), (x1, x2, b)) = ((pair[0].0, pair[0].1, &pair[0].2), (pair[1].0, pair[1].1, &pair[1].2));
         let (area_a, area_b, shared) = areas(&cells(prisms, a, b));
         let small = area_a.min(area_b);
-        if !(small > 0.0) {
+        if small.is_nan() || small <= 0.0 {
             continue;
         }
         let x = [x0, x1, x2];
