@@ -56,7 +56,7 @@ impl SolidBox {
 /// bending about z are even in z (`u_z = 0` on `z = 0`) and bending about y is odd (`u_x = u_y = 0`
 /// on `z = 0`); the half `z ≥ 0` carries half the force and half the moment. Either way the
 /// stiffness (force over the part's own end displacement or turn) is the whole solid's.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 pub struct Symmetry {
     /// The solid is its own mirror image about `x = 0`: mesh `x ≥ 0` only.
     pub x: bool,
@@ -88,6 +88,15 @@ impl Symmetry {
     /// How many copies of the meshed part make the solid: 1, 2 or 4.
     pub fn copies(self) -> usize {
         (1 + usize::from(self.x)) * (1 + usize::from(self.z))
+    }
+    /// In words, for the report: `x = 0, z = 0 (a quarter meshed)`.
+    pub fn describe(self) -> String {
+        let planes: Vec<&str> = [(self.x, "x = 0"), (self.z, "z = 0")].iter().filter(|p| p.0).map(|p| p.1).collect();
+        match self.copies() {
+            1 => "none (the whole solid meshed)".into(),
+            2 => format!("{} (a half meshed)", planes.join(", ")),
+            _ => format!("{} (a quarter meshed)", planes.join(", ")),
+        }
     }
 }
 
@@ -319,6 +328,26 @@ mod tests {
         assert!(g.contains("BooleanDifference{ Volume{solid()}; Delete; }{ Volume{2}; Delete; }"), "{g}");
         assert!(g.contains("Field[1].VIn = 0.5;"), "{g}");
         assert!(g.contains("Mesh.Algorithm3D = 1;"), "{g}");
+    }
+
+    #[test]
+    fn mirror_planes_are_found_and_only_the_positive_part_is_meshed() {
+        let block = bx("block", 1.0, [-6.0, 0.0, -4.0], [6.0, 8.0, 4.0], None);
+        let hitch = bx("hitch", 1.0, [6.0, 3.0, -1.0], [8.0, 5.0, 1.0], None);
+        let aft = bx("hitch[-x]", 1.0, [-8.0, 3.0, -1.0], [-6.0, 5.0, 1.0], None);
+        let both = vec![block.clone(), hitch.clone(), aft.clone()];
+        assert_eq!(Symmetry::of(&both), Symmetry { x: true, z: true });
+        assert_eq!(Symmetry::of(&both).copies(), 4);
+        // one hitch only: still bilateral, no longer fore-aft
+        let one = vec![block.clone(), hitch.clone()];
+        assert_eq!(Symmetry::of(&one), Symmetry { x: false, z: true });
+        // a void off the mid-plane breaks the bilateral symmetry
+        let off = vec![block, hitch, aft, bx("pocket", -1.0, [-1.0, 1.0, 0.5], [1.0, 2.0, 1.5], Some(0))];
+        assert_eq!(Symmetry::of(&off), Symmetry { x: true, z: false });
+        let g = script("q", &both, &sizes(&both, Level::new(1)), Level::new(1), Symmetry::of(&both));
+        assert!(g.contains("Box(4) = {0.0, -16.0, 0.0, 24.0, 40.0, 20.0};"), "{g}");
+        assert!(g.contains("solid() = BooleanIntersection{ Volume{solid()}; Delete; }{ Volume{4}; Delete; };"), "{g}");
+        assert_eq!(Symmetry::of(&both).describe(), "x = 0, z = 0 (a quarter meshed)");
     }
 
     #[test]

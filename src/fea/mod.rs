@@ -214,6 +214,8 @@ pub struct FeaResult {
     /// An estimate of k_axial at a zero element size from the last three levels, when defined
     /// (informative: the answer stays the finest level's, see [`extrapolate`]).
     pub extrapolation: Option<extrapolate::Extrapolation>,
+    /// The mirror planes used: only the part of the solid on their positive side was meshed.
+    pub symmetry: Symmetry,
 }
 
 impl FeaResult {
@@ -423,7 +425,8 @@ pub fn analyse(
         let _ = std::fs::remove_dir_all(&d);
     }
     let extrapolation = extrapolate::richardson(&levels);
-    Ok(FeaResult { job: job.name.clone(), levels, converged, change, stop, files, extrapolation })
+    let symmetry = if options.symmetry { Symmetry::of(&job.boxes) } else { Symmetry::default() };
+    Ok(FeaResult { job: job.name.clone(), levels, converged, change, stop, files, extrapolation, symmetry })
 }
 
 /// Analyse every job, up to `options.cores` at a time (each ccx gets the cores left over as

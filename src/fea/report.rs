@@ -81,6 +81,9 @@ pub struct FeaReport {
     pub tools: String,
     pub method: &'static str,
     pub boundary_conditions: &'static str,
+    /// The mirror planes the mesh was cut at, with their symmetry-plane conditions
+    /// (docs/physics.md, "The finite-element check").
+    pub symmetry: String,
     pub youngs_modulus: f64,
     pub poisson: f64,
     /// k_axial by FEA at the finest level solved, N/m.
@@ -157,6 +160,7 @@ pub fn fea_report(seg: &Segment, x: &[f64], target: Option<f64>, result: &FeaRes
         tools: tools.to_string(),
         method: METHOD,
         boundary_conditions: BOUNDARY_CONDITIONS,
+        symmetry: result.symmetry.describe(),
         youngs_modulus: m.youngs_modulus,
         poisson: m.poisson,
         k_axial: k,
@@ -210,12 +214,13 @@ pub fn table(segments: &[SegmentReport]) -> String {
         let Some(f) = &s.fea else { continue };
         let _ = writeln!(
             out,
-            "FEA of {} ({} solid; {}; E {} MPa, nu {})",
+            "FEA of {} ({} solid; {}; E {} MPa, nu {}; mirror planes {})",
             s.name,
             if f.solid == Solid::Body { "body" } else { "whole" },
             f.tools,
             f.youngs_modulus * 1e-6,
-            f.poisson
+            f.poisson,
+            f.symmetry
         );
         let target = match (f.k_axial_target, f.target_rel_error) {
             (Some(t), Some(e)) => format!("; target {t:.3} N/m ({:+.2} %)", 100.0 * e),
