@@ -251,10 +251,11 @@ pub fn script(title: &str, boxes: &[SolidBox], sizes: &Sizes, level: Level, symm
         let pad = (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max);
         let from = |k: usize, cut: bool| if cut { 0.0 } else { lo[k] - pad };
         let c = [from(0, symmetry.x), lo[1] - pad, from(2, symmetry.z)];
-        let id = boxes.len() + 1;
+        // A fresh tag: the booleans above may have numbered their result past the boxes.
+        let _ = writeln!(g, "clip = newv;");
         let _ = writeln!(
             g,
-            "Box({id}) = {{{}, {}, {}, {}, {}, {}}}; // the part meshed: x >= 0 {}, z >= 0 {} (mirror symmetry)",
+            "Box(clip) = {{{}, {}, {}, {}, {}, {}}}; // the part meshed: x >= 0 {}, z >= 0 {} (mirror symmetry)",
             num(c[0]),
             num(c[1]),
             num(c[2]),
@@ -265,7 +266,7 @@ pub fn script(title: &str, boxes: &[SolidBox], sizes: &Sizes, level: Level, symm
             symmetry.z
         );
         let _ =
-            writeln!(g, "solid() = BooleanIntersection{{ Volume{{solid()}}; Delete; }}{{ Volume{{{id}}}; Delete; }};");
+            writeln!(g, "solid() = BooleanIntersection{{ Volume{{solid()}}; Delete; }}{{ Volume{{clip}}; Delete; }};");
     }
     let _ = writeln!(g, "Physical Volume(\"solid\", 1) = {{solid()}};");
     let _ = writeln!(g, "// Element size: the thinnest wall {} mm / n_wall.", num(sizes.wall));
@@ -345,8 +346,8 @@ mod tests {
         let off = vec![block, hitch, aft, bx("pocket", -1.0, [-1.0, 1.0, 0.5], [1.0, 2.0, 1.5], Some(0))];
         assert_eq!(Symmetry::of(&off), Symmetry { x: true, z: false });
         let g = script("q", &both, &sizes(&both, Level::new(1)), Level::new(1), Symmetry::of(&both));
-        assert!(g.contains("Box(4) = {0.0, -16.0, 0.0, 24.0, 40.0, 20.0};"), "{g}");
-        assert!(g.contains("solid() = BooleanIntersection{ Volume{solid()}; Delete; }{ Volume{4}; Delete; };"), "{g}");
+        assert!(g.contains("clip = newv;\nBox(clip) = {0.0, -16.0, 0.0, 24.0, 40.0, 20.0};"), "{g}");
+        assert!(g.contains("solid() = BooleanIntersection{ Volume{solid()}; Delete; }{ Volume{clip}; Delete; };"), "{g}");
         assert_eq!(Symmetry::of(&both).describe(), "x = 0, z = 0 (a quarter meshed)");
     }
 
