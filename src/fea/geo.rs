@@ -347,7 +347,10 @@ mod tests {
         assert_eq!(Symmetry::of(&off), Symmetry { x: true, z: false });
         let g = script("q", &both, &sizes(&both, Level::new(1)), Level::new(1), Symmetry::of(&both));
         assert!(g.contains("clip = newv;\nBox(clip) = {0.0, -16.0, 0.0, 24.0, 40.0, 20.0};"), "{g}");
-        assert!(g.contains("solid() = BooleanIntersection{ Volume{solid()}; Delete; }{ Volume{clip}; Delete; };"), "{g}");
+        assert!(
+            g.contains("solid() = BooleanIntersection{ Volume{solid()}; Delete; }{ Volume{clip}; Delete; };"),
+            "{g}"
+        );
         assert_eq!(Symmetry::of(&both).describe(), "x = 0, z = 0 (a quarter meshed)");
     }
 

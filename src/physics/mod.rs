@@ -984,6 +984,40 @@ mod tests {
     }
 
     #[test]
+    fn the_bending_junction_model_adds_a_rocking_punch_per_step() {
+        // the same bar between blocks: each 2 × 2 mm footprint rocks on the 400 mm² section,
+        // square, so about its "long" axis: K = G/(1−ν) I^0.75 · 1 · (2.4 + 0.5), I = 2·2³/12 mm⁴
+        let a = mm(1.0, [20.0, 20.0, 10.0], [-10.0, 0.0, 0.0]);
+        let b = mm(1.0, [2.0, 2.0, 10.0], [0.0, 0.0, 0.0]);
+        let c = mm(1.0, [20.0, 20.0, 10.0], [10.0, 0.0, 0.0]);
+        let nu: f64 = 0.49;
+        let i = |s: f64| s.powi(4) / 12.0 * 1e-12; // m⁴
+        let series = (10.0 / i(20.0) + 10.0 / i(2.0) + 10.0 / i(20.0)) * 1e-3; // m / m⁴
+        let rock = 2.0 * (1.0 + nu) * (1.0 - nu) / (i(2.0).powf(0.75) * 2.9) * (1.0 - (4.0f64 / 400.0).sqrt());
+        for axis in [BendAxis::Y, BendAxis::Z] {
+            let k = bending_stiffness_model(&[a, b, c], E, nu, axis, StiffnessModel::SeriesJunction).unwrap();
+            assert_close(k, E / (series + 2.0 * rock), 1e-9);
+            let plain = bending_stiffness_model(&[a, b, c], E, nu, axis, StiffnessModel::Series).unwrap();
+            assert_eq!(plain, bending_stiffness(&[a, b, c], E, axis).unwrap());
+        }
+        // a 1 × 4 footprint (extent y 1, z 4) rocks more easily about its long axis (z) than
+        // about its short one (y)
+        let slender = [
+            SliceSection { area: 4e-6, extent_y: 1e-3, extent_z: 4e-3 },
+            SliceSection { area: 1.0, extent_y: 1.0, extent_z: 1.0 },
+        ];
+        let (about_z, about_y) = (
+            junction_rotational_compliance(&slender, nu, BendAxis::Z),
+            junction_rotational_compliance(&slender, nu, BendAxis::Y),
+        );
+        assert!(about_z > about_y && about_y > 0.0, "{about_z} vs {about_y}");
+        // no step, no junction
+        let d = mm(1.0, [2.0, 2.0, 10.0], [10.0, 0.0, 0.0]);
+        let k = bending_stiffness_model(&[b, d], E, nu, BendAxis::Z, StiffnessModel::SeriesJunction).unwrap();
+        assert_close(k, bending_stiffness(&[b, d], E, BendAxis::Z).unwrap(), 1e-14);
+    }
+
+    #[test]
     fn the_junction_model_adds_a_punch_per_step() {
         // a 2 × 2 × 10 mm bar between two 20 × 20 × 10 mm blocks: two junctions of a square
         // 2 × 2 mm punch (L = 1 mm, χ = 1) into a 400 mm² section
