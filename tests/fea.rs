@@ -220,6 +220,12 @@ fn verify_writes_an_fea_entry_and_the_files() {
     assert!((junction - 152.0).abs() < 0.1, "solved with the default model: {junction}");
     assert!(k / series < 0.8, "the paper's series form is far too stiff: {}", k / series);
     assert!((k / junction - 1.0).abs() < 0.1, "the junction model is within 10 %: {}", k / junction);
+    // Accuracy against the converged k of this design, 152–154.5 N/m (docs/physics.md: levels
+    // 1–5 and their extrapolations): level 1 of the quarter model was measured 5.0 % above the
+    // middle of that range, as a displacement FEM on a coarse mesh must be (stiff, not soft).
+    const CONVERGED: f64 = 153.3;
+    assert!((1.02..1.08).contains(&(k / CONVERGED)), "level 1 against the converged k: {}", k / CONVERGED);
+    assert_eq!(f["symmetry"], "x = 0, z = 0 (a quarter meshed)");
     assert_eq!(f["levels"][0]["level"], 1);
     assert!(f["levels"][0]["nodes"].as_u64().unwrap() > 1000);
     assert!(f["levels"][0]["solve_seconds"].is_null(), "times only with --timings");
