@@ -17,6 +17,7 @@
 
 use std::fmt::Write;
 
+use super::geo::Symmetry;
 use super::mesh::Mesh;
 
 /// The prescribed end-face displacement of the axial case, as a fraction of the length.
@@ -48,6 +49,9 @@ pub struct Deck {
     /// δ of the axial case, mm.
     pub delta: f64,
     pub xmin_nodes: usize,
+    /// Only `z ≥ 0` is meshed ([`Symmetry`]): bending about y is odd in z, so it has no
+    /// coupling to the axial motion to condense (the part's own net force is not the solid's).
+    pub z_symmetric: bool,
 }
 
 /// Why no deck can be made.
@@ -71,9 +75,23 @@ fn bc(out: &mut String, id: u64, dof: usize, value: f64) {
 }
 
 /// The deck of `mesh` with Young's modulus `e_mpa` (MPa) and Poisson's ratio `nu`.
-pub fn deck(title: &str, mesh: &Mesh, e_mpa: f64, nu: f64, cases: &[Case]) -> Result<Deck, DeckError> {
+///
+/// `mesh` is the part of the solid that `symmetry` says ([`Symmetry`]): with `x`, its x_min
+/// face is the plane `x = 0`, held at `u_x = 0` as every x_min face is; with `z`, the plane
+/// `z = 0` (set ZSYM) has `u_z = 0` for the cases even in z (axial, bending about z) and
+/// `u_x = u_y = 0` for the odd one (bending about y, which then turns about `z₀ = 0`), and the
+/// rigid-body constraints shrink to the one motion the plane leaves free.
+pub fn deck(
+    title: &str,
+    mesh: &Mesh,
+    e_mpa: f64,
+    nu: f64,
+    cases: &[Case],
+    symmetry: Symmetry,
+) -> Result<Deck, DeckError> {
     let (lo, hi) = mesh.bounds();
     let xmin = mesh.nodes_at_x(lo[0]);
+    let zsym = if symmetry.z { mesh.nodes_at(2, 0.0) } else { Vec::new() };
     let xmax_ids = mesh.nodes_at_x(hi[0]);
     if xmin.len() < 3 || xmax_ids.len() < 3 {
         return Err(DeckError::NoEndFace);
@@ -121,6 +139,9 @@ pub fn deck(title: &str, mesh: &Mesh, e_mpa: f64, nu: f64, cases: &[Case]) -> Re
     };
     set(&mut t, "XMIN", &xmin);
     set(&mut t, "XMAX", &xmax_ids);
+    if symmetry.z {
+        set(&mut t, "ZSYM", &zsym);
+    }
     let _ = writeln!(t, "*MATERIAL, NAME=SILICONE\n*ELASTIC\n{}, {}", num(e_mpa), num(nu));
     let _ = writeln!(t, "*SOLID SECTION, ELSET=EALL, MATERIAL=SILICONE");
     for (i, case) in cases.iter().enumerate() {
@@ -133,9 +154,21 @@ pub fn deck(title: &str, mesh: &Mesh, e_mpa: f64, nu: f64, cases: &[Case]) -> Re
         let _ = writeln!(t, "*STEP\n*STATIC");
         let _ = writeln!(t, "{}", if i == 0 { "*BOUNDARY" } else { "*BOUNDARY, OP=NEW" });
         let _ = writeln!(t, "XMIN, 1, 1, 0.0");
-        bc(&mut t, a, 2, 0.0);
-        bc(&mut t, a, 3, 0.0);
-        bc(&mut t, b, b_dof, 0.0);
+        match (symmetry.z, case) {
+            (false, _) => {
+                bc(&mut t, a, 2, 0.0);
+                bc(&mut t, a, 3, 0.0);
+                bc(&mut t, b, b_dof, 0.0);
+            }
+            (true, Case::BendY { .. }) => {
+                let _ = writeln!(t, "ZSYM, 1, 2, 0.0");
+                bc(&mut t, a, 3, 0.0);
+            }
+            (true, _) => {
+                let _ = writeln!(t, "ZSYM, 3, 3, 0.0");
+                bc(&mut t, a, 2, 0.0);
+            }
+        }
         match case {
             Case::Axial => {
                 let _ = writeln!(t, "XMAX, 1, 1, {}", num(delta));
@@ -147,7 +180,7 @@ pub fn deck(title: &str, mesh: &Mesh, e_mpa: f64, nu: f64, cases: &[Case]) -> Re
         let _ = writeln!(t, "*NODE FILE\nU, RF\n*EL FILE\nS");
         let _ = writeln!(t, "*END STEP");
     }
-    Ok(Deck { text: t, cases: cases.to_vec(), xmax, delta, xmin_nodes: xmin.len() })
+    Ok(Deck { text: t, cases: cases.to_vec(), xmax, delta, xmin_nodes: xmin.len(), z_symmetric: symmetry.z })
 }
 
 /// The node-wise forces of one step: (node, [fx, fy, fz]).
@@ -223,7 +256,8 @@ pub fn stiffness(deck: &Deck, blocks: &[NodeForces]) -> Result<Stiffness, String
             Case::Axial => k_dd = Some(force / deck.delta),
             Case::BendZ { .. } | Case::BendY { .. } => {
                 let kdd = k_dd.ok_or("the axial step must come first")?;
-                let (k_tt, k_td) = (moment / THETA, force / THETA);
+                let odd = deck.z_symmetric && matches!(case, Case::BendY { .. });
+                let (k_tt, k_td) = (moment / THETA, if odd { 0.0 } else { force / THETA });
                 let k = (k_tt - k_td * k_td / kdd) * 1e-3; // N mm → N m
                 if matches!(case, Case::BendZ { .. }) {
                     k_z = Some(k);
@@ -272,6 +306,7 @@ mod tests {
             xmax: vec![(13, [10.0, -1.0, 0.0]), (14, [10.0, 1.0, 0.0])],
             delta: 0.1,
             xmin_nodes: 3,
+            z_symmetric: false,
         };
         let k = stiffness(&deck, &blocks).unwrap();
         assert!((k.k_axial - 3.0 / 0.1 * 1e3).abs() < 1e-9);
@@ -284,7 +319,14 @@ mod tests {
     #[test]
     fn a_truncated_dat_is_an_error() {
         assert!(stiffness(
-            &Deck { text: String::new(), cases: vec![Case::Axial], xmax: vec![], delta: 1.0, xmin_nodes: 0 },
+            &Deck {
+                text: String::new(),
+                cases: vec![Case::Axial],
+                xmax: vec![],
+                delta: 1.0,
+                xmin_nodes: 0,
+                z_symmetric: false
+            },
             &[]
         )
         .is_err());

@@ -26,6 +26,7 @@
 pub mod body;
 mod dual;
 pub mod split;
+pub mod validity;
 
 pub use dual::{gradient, Dual};
 
@@ -366,6 +367,72 @@ pub fn junction_compliance<T: Scalar>(sections: &[SliceSection<T>], poisson: f64
         c = c + punch * (one - (small.area / large.area).sqrt());
     }
     c
+}
+
+/// The extra rotational compliance, times E (1/m³), of the junctions between consecutive
+/// slices `sections` for bending about `axis`: the rotational analogue of
+/// [`junction_compliance`]. A rigid rectangular punch of the small section's footprint, turned
+/// on an elastic half-space, has the rocking stiffness (Gazetas 1991, with `G = E / (2 (1 + ν))`,
+/// `I` the footprint's second moment of area about the rotation axis, `L ≥ B` its half sides):
+///
+/// * turned about its long axis: `K = G / (1 − ν) · I^0.75 (L/B)^0.25 (2.4 + 0.5 B/L)`;
+/// * turned about its short axis: `K = 3 G / (1 − ν) · I^0.75 (L/B)^0.15`,
+///
+/// so `E / K` per junction, times the same smoothing `(1 − √(A_s/A_l))`.
+pub fn junction_rotational_compliance<T: Scalar>(sections: &[SliceSection<T>], poisson: f64, axis: BendAxis) -> T {
+    let one = T::constant(1.0);
+    let half = T::constant(0.5);
+    let mut c = T::constant(0.0);
+    for pair in sections.windows(2) {
+        let (a, b) = (pair[0], pair[1]);
+        if !(a.area.value() > 0.0 && b.area.value() > 0.0) {
+            continue;
+        }
+        let (small, large) = if a.area.value() <= b.area.value() { (a, b) } else { (b, a) };
+        if !(small.extent_y.value() > 0.0 && small.extent_z.value() > 0.0) {
+            continue;
+        }
+        // The footprint's side across the rotation axis, and along it.
+        let (across, along) = match axis {
+            BendAxis::Z => (small.extent_y, small.extent_z),
+            BendAxis::Y => (small.extent_z, small.extent_y),
+        };
+        let i = along * across * across * across / T::constant(12.0);
+        let (l, b_) = if across.value() >= along.value() { (across, along) } else { (along, across) };
+        let aspect = l / b_;
+        // E / G (1 − ν) = 2 (1 + ν)(1 − ν)
+        let e_over = T::constant(2.0 * (1.0 + poisson) * (1.0 - poisson));
+        let shape = if along.value() >= across.value() {
+            // turned about its long side
+            aspect.powf(T::constant(0.25)) * (T::constant(2.4) + half * (b_ / l))
+        } else {
+            T::constant(3.0) * aspect.powf(T::constant(0.15))
+        };
+        let rocking = e_over / (i.powf(T::constant(0.75)) * shape);
+        c = c + rocking * (one - (small.area / large.area).sqrt());
+    }
+    c
+}
+
+/// Bending stiffness (N·m/rad) about `axis` by `model`: [`bending_stiffness`] for the paper's
+/// series, plus [`junction_rotational_compliance`] at every step of the section for
+/// [`StiffnessModel::SeriesJunction`]: `1/k = Σ l_i / (E I_i) + Σ_junctions c_rot / E`.
+pub fn bending_stiffness_model<T: Scalar>(
+    prisms: &[PrismValues<T>],
+    youngs: f64,
+    poisson: f64,
+    axis: BendAxis,
+    model: StiffnessModel,
+) -> Result<T, SliceError> {
+    let ([k], sections) = series_with_areas(prisms, youngs, [Section::Bend(axis)]);
+    match model {
+        StiffnessModel::Series => k,
+        StiffnessModel::SeriesJunction => {
+            let k = k?;
+            let extra = junction_rotational_compliance(&sections, poisson, axis) / T::constant(youngs);
+            Ok(T::constant(1.0) / (T::constant(1.0) / k + extra))
+        }
+    }
 }
 
 /// Axial stiffness (N/m) of the non-foot prisms by `model`: [`StiffnessModel::Series`] is
@@ -914,6 +981,40 @@ mod tests {
         let e = axial_stiffness(&[f], E).unwrap_err();
         assert_eq!((e.x0, e.x1, e.area), (0.0, 0.0, 0.0));
         assert!(axial_stiffness::<f64>(&[], E).is_err());
+    }
+
+    #[test]
+    fn the_bending_junction_model_adds_a_rocking_punch_per_step() {
+        // the same bar between blocks: each 2 × 2 mm footprint rocks on the 400 mm² section,
+        // square, so about its "long" axis: K = G/(1−ν) I^0.75 · 1 · (2.4 + 0.5), I = 2·2³/12 mm⁴
+        let a = mm(1.0, [20.0, 20.0, 10.0], [-10.0, 0.0, 0.0]);
+        let b = mm(1.0, [2.0, 2.0, 10.0], [0.0, 0.0, 0.0]);
+        let c = mm(1.0, [20.0, 20.0, 10.0], [10.0, 0.0, 0.0]);
+        let nu: f64 = 0.49;
+        let i = |s: f64| s.powi(4) / 12.0 * 1e-12; // m⁴
+        let series = (10.0 / i(20.0) + 10.0 / i(2.0) + 10.0 / i(20.0)) * 1e-3; // m / m⁴
+        let rock = 2.0 * (1.0 + nu) * (1.0 - nu) / (i(2.0).powf(0.75) * 2.9) * (1.0 - (4.0f64 / 400.0).sqrt());
+        for axis in [BendAxis::Y, BendAxis::Z] {
+            let k = bending_stiffness_model(&[a, b, c], E, nu, axis, StiffnessModel::SeriesJunction).unwrap();
+            assert_close(k, E / (series + 2.0 * rock), 1e-9);
+            let plain = bending_stiffness_model(&[a, b, c], E, nu, axis, StiffnessModel::Series).unwrap();
+            assert_eq!(plain, bending_stiffness(&[a, b, c], E, axis).unwrap());
+        }
+        // a 1 × 4 footprint (extent y 1, z 4) rocks more easily about its long axis (z) than
+        // about its short one (y)
+        let slender = [
+            SliceSection { area: 4e-6, extent_y: 1e-3, extent_z: 4e-3 },
+            SliceSection { area: 1.0, extent_y: 1.0, extent_z: 1.0 },
+        ];
+        let (about_z, about_y) = (
+            junction_rotational_compliance(&slender, nu, BendAxis::Z),
+            junction_rotational_compliance(&slender, nu, BendAxis::Y),
+        );
+        assert!(about_z > about_y && about_y > 0.0, "{about_z} vs {about_y}");
+        // no step, no junction
+        let d = mm(1.0, [2.0, 2.0, 10.0], [10.0, 0.0, 0.0]);
+        let k = bending_stiffness_model(&[b, d], E, nu, BendAxis::Z, StiffnessModel::SeriesJunction).unwrap();
+        assert_close(k, bending_stiffness(&[b, d], E, BendAxis::Z).unwrap(), 1e-14);
     }
 
     #[test]
