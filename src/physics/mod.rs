@@ -333,6 +333,19 @@ fn series_with_areas<T: Scalar, const K: usize>(
     (k, areas)
 }
 
+/// The junctions between consecutive slices `sections` that both have material: each as
+/// (the smaller section, the larger one).
+fn junctions<T: Scalar>(sections: &[SliceSection<T>]) -> impl Iterator<Item = (SliceSection<T>, SliceSection<T>)> + '_ {
+    sections.windows(2).filter(|pair| pair[0].area.value() > 0.0 && pair[1].area.value() > 0.0).map(|pair| {
+        let (a, b) = (pair[0], pair[1]);
+        if a.area.value() <= b.area.value() {
+            (a, b)
+        } else {
+            (b, a)
+        }
+    })
+}
+
 /// The extra compliance, times E (1/m), of the junctions between consecutive slices
 /// `sections` (in order along x): where a small section `s` feeds into a larger one of area
 /// `A_l`,
@@ -350,12 +363,7 @@ fn series_with_areas<T: Scalar, const K: usize>(
 pub fn junction_compliance<T: Scalar>(sections: &[SliceSection<T>], poisson: f64) -> T {
     let one = T::constant(1.0);
     let mut c = T::constant(0.0);
-    for pair in sections.windows(2) {
-        let (a, b) = (pair[0], pair[1]);
-        if !(a.area.value() > 0.0 && b.area.value() > 0.0) {
-            continue;
-        }
-        let (small, large) = if a.area.value() <= b.area.value() { (a, b) } else { (b, a) };
+    for (small, large) in junctions(sections) {
         let long = if small.extent_y.value() >= small.extent_z.value() { small.extent_y } else { small.extent_z };
         if long.value() <= 0.0 {
             continue;
@@ -383,12 +391,7 @@ pub fn junction_rotational_compliance<T: Scalar>(sections: &[SliceSection<T>], p
     let one = T::constant(1.0);
     let half = T::constant(0.5);
     let mut c = T::constant(0.0);
-    for pair in sections.windows(2) {
-        let (a, b) = (pair[0], pair[1]);
-        if !(a.area.value() > 0.0 && b.area.value() > 0.0) {
-            continue;
-        }
-        let (small, large) = if a.area.value() <= b.area.value() { (a, b) } else { (b, a) };
+    for (small, large) in junctions(sections) {
         if !(small.extent_y.value() > 0.0 && small.extent_z.value() > 0.0) {
             continue;
         }
