@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Every output of every bundled spec and regression case, into one directory, so two builds can
+# be compared with `diff -r` (issue 11: a refactor must leave every output byte-identical).
+#   bench/all_outputs.sh OUTDIR [SOFTBOT]      (SOFTBOT defaults to target/release/softbot)
+# Per spec: compile (all default formats + mjcf, with molds), check --json, eval, fmt; stdout
+# and stderr of each command are kept too (the table, warnings, diagnostics).
+set -u
+out=${1:?usage: bench/all_outputs.sh OUTDIR [SOFTBOT]}
+bin=${2:-target/release/softbot}
+mkdir -p "$out"
+for spec in specs/*.softbot tests/regressions/*.softbot; do
+  name=$(basename "$spec" .softbot)
+  d="$out/$name"; mkdir -p "$d"
+  "$bin" compile "$spec" -o "$d/compile" --mold --format stl,glb,scad,py,json,html,mjcf >"$d/compile.stdout" 2>"$d/compile.stderr"; echo $? >"$d/compile.rc"
+  "$bin" check "$spec" >"$d/check.stdout" 2>"$d/check.stderr"; echo $? >"$d/check.rc"
+  "$bin" check "$spec" --json >"$d/check.json" 2>/dev/null
+  "$bin" eval "$spec" >"$d/eval.stdout" 2>"$d/eval.stderr"; echo $? >"$d/eval.rc"
+  "$bin" fmt "$spec" >"$d/fmt.stdout" 2>"$d/fmt.stderr"; echo $? >"$d/fmt.rc"
+done
+# every bad-input case: its diagnostics
+for dir in tests/bad tests/bad_compile tests/bad_mold; do
+  for spec in "$dir"/*.softbot; do
+    name=$(basename "$dir")__$(basename "$spec" .softbot)
+    case $dir in
+      tests/bad) cmd=(check "$spec") ;;
+      tests/bad_compile) cmd=(compile "$spec" -o "$out/.scratch/$name") ;;
+      tests/bad_mold) cmd=(mold "$spec" -o "$out/.scratch/$name") ;;
+    esac
+    NO_COLOR=1 "$bin" "${cmd[@]}" >"$out/$name.stdout" 2>"$out/$name.stderr"; echo $? >"$out/$name.rc"
+  done
+done
+rm -rf "$out/.scratch"
