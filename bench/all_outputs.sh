@@ -30,3 +30,7 @@ for dir in tests/bad tests/bad_compile tests/bad_mold; do
   done
 done
 rm -rf "$out/.scratch"
+# what differs between two runs on purpose: the output directory's name and wall-clock times
+find "$out" -name '*.stdout' -o -name '*.stderr' | while read -r f; do
+  sed -i -e "s#$out#OUT#g" -e 's/[0-9.]\+ ms$/<t> ms/' "$f"
+done
