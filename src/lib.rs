@@ -28,6 +28,7 @@ pub mod fea;
 pub mod frontend;
 pub mod geometry;
 pub mod model;
+pub mod numbers;
 pub mod physics;
 pub mod semantic;
 pub mod solve;

@@ -426,7 +426,5 @@ pub fn scale_warnings(model: &crate::model::Model) -> Vec<crate::diagnostic::Err
     out
 }
 
-/// `v` to seven significant digits, shortest form (`1070000`, not `1069999.9999999998`).
-fn sig(v: f64) -> String {
-    format!("{v:.6e}").parse::<f64>().map_or_else(|_| v.to_string(), |r| r.to_string())
-}
+/// `v` to seven significant digits, shortest form ([`crate::numbers::seven_digits`]).
+use crate::numbers::seven_digits as sig;

@@ -4,29 +4,8 @@ use std::fmt::Write;
 
 use crate::model::{ConstraintKind, Dim, Model, Relation, Tolerance};
 
-/// A value in the unit a user writes for its dimension, rounded as `check` prints it (so
-/// 0.069 MPa reads `0.069 MPa`, not `0.06899999999999999`): the one formatter of spec values
-/// for the `check` summary and the `compile`/`eval` table.
-pub fn si(v: f64, dim: Dim) -> String {
-    let trim = |s: String| {
-        if s.contains('.') && !s.contains('e') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    };
-    match dim {
-        Dim::LENGTH => format!("{} mm", trim(format!("{:.4}", v * 1e3))),
-        Dim::MASS => format!("{} g", trim(format!("{:.4}", v * 1e3))),
-        Dim::DENSITY => format!("{} kg/m^3", trim(format!("{v:.3}"))),
-        Dim::PRESSURE => format!("{} MPa", trim(format!("{:.6}", v * 1e-6))),
-        Dim::STIFFNESS => format!("{} N/m", trim(format!("{v:.4}"))),
-        Dim::BENDING_STIFFNESS => format!("{v:.4e} N m"),
-        Dim::INERTIA => format!("{v:.4e} kg m^2"),
-        Dim::NONE => trim(format!("{v:.6}")),
-        d => format!("{v:e} {d}"),
-    }
-}
+/// A spec value as `check` prints it ([`crate::numbers::spec_value`]).
+pub use crate::numbers::spec_value as si;
 
 /// A short account of a valid model: segments, prisms (mirror copies marked), free
 /// variables with bounds, constraints and targets.

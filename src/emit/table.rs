@@ -5,30 +5,11 @@ use std::fmt::Write;
 
 use super::report::{CopyReport, Report, SegmentReport, Targets};
 use crate::model::{Dim, Quantity};
+use crate::numbers;
 
-/// A value in the unit a designer reads for its quantity.
+/// A value in the unit a designer reads for its quantity ([`numbers::table_value`]).
 pub fn show(q: Quantity, v: f64) -> String {
-    match q.dim() {
-        Dim::MASS => format!("{:.4} g", v * 1e3),
-        Dim::LENGTH => format!("{:.4} mm", v * 1e3),
-        Dim::STIFFNESS => format!("{v:.3} N/m"),
-        Dim::BENDING_STIFFNESS => format!("{v:.4e} N m"),
-        _ => format!("{v:.4e} kg m^2"),
-    }
-}
-
-/// A value of dimension `dim` in a designer's unit.
-pub fn show_dim(dim: Dim, v: f64) -> String {
-    match dim {
-        Dim::LENGTH => format!("{} mm", trim(v * 1e3)),
-        Dim::MASS => format!("{} g", trim(v * 1e3)),
-        _ => format!("{v:e} {dim}"),
-    }
-}
-
-fn trim(v: f64) -> String {
-    let s = format!("{v:.6}");
-    s.trim_end_matches('0').trim_end_matches('.').to_string()
+    numbers::table_value(v, q.dim())
 }
 
 /// "mass … g, com (…) mm, principal inertia […] kg m^2", for a segment or a body.

@@ -167,7 +167,7 @@ pub fn table(grid: &Grid, rows: &[Option<Report>]) -> String {
     let mut lines = vec![header];
     for ((values, _), row) in grid.points.iter().zip(rows) {
         let mut line: Vec<String> =
-            grid.axes.iter().zip(values).map(|(a, v)| crate::emit::summary::si(*v, a.dim)).collect();
+            grid.axes.iter().zip(values).map(|(a, v)| crate::numbers::spec_value(*v, a.dim)).collect();
         match row {
             None => {
                 line.push("invalid (see the diagnostics above)".into());
@@ -182,7 +182,7 @@ pub fn table(grid: &Grid, rows: &[Option<Report>]) -> String {
                     let quantity = crate::model::Quantity::from_name(q);
                     match (t.and_then(|t| t.achieved), quantity) {
                         (Some(v), Some(quantity)) => {
-                            line.push(crate::emit::table::show(quantity, v));
+                            line.push(crate::numbers::table_value(v, quantity.dim()));
                             line.push(
                                 t.and_then(|t| t.rel_error).map_or("-".into(), |e| format!("{:+.4} %", 100.0 * e)),
                             );

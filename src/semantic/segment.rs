@@ -1468,28 +1468,7 @@ fn describe_fixed(lhs: &Expr, rhs: &Expr, relation: Relation, dim: Dim) -> Strin
     format!("{} {rel} {}", fmt_si(a, dim), fmt_si(b, dim))
 }
 
-/// A length in millimetres, briefly.
-pub(crate) fn fmt_mm(v: f64) -> String {
-    fmt_num(v * 1e3)
-}
-
-fn fmt_num(v: f64) -> String {
-    let s = format!("{v:.6}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".into()
-    } else {
-        s.to_string()
-    }
-}
-
-/// A value in the unit a user writes for its dimension.
-pub(crate) fn fmt_si(v: f64, dim: Dim) -> String {
-    match dim {
-        Dim::LENGTH => format!("{} mm", fmt_mm(v)),
-        Dim::MASS => format!("{} g", fmt_num(v * 1e3)),
-        Dim::PRESSURE => format!("{} MPa", fmt_num(v * 1e-6)),
-        Dim::NONE => fmt_num(v),
-        d => format!("{v:e} {d}"),
-    }
-}
+/// A length in millimetres, briefly ([`crate::numbers::message_mm`]).
+pub(crate) use crate::numbers::message_mm as fmt_mm;
+/// A value in the unit a user writes for its dimension ([`crate::numbers::message_value`]).
+pub(crate) use crate::numbers::message_value as fmt_si;

@@ -368,7 +368,7 @@ pub fn solve_lowered(
                 format!(
                     "{} {rel} {} (its {} bound)",
                     v.name,
-                    crate::emit::table::show_dim(v.dim, b),
+                    crate::numbers::bound_value(b, v.dim),
                     if upper { "upper" } else { "lower" }
                 )
             }

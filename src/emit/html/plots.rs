@@ -67,23 +67,8 @@ pub fn variables(id: &str, name: &str, vars: &[Variable]) -> String {
     ))
 }
 
-/// Four significant digits.
-pub fn sig(v: f64) -> String {
-    if !v.is_finite() {
-        return "undefined".to_string();
-    }
-    if v == 0.0 {
-        return "0".to_string();
-    }
-    // The exponent after rounding to four digits (0.99999 is 1.000, not 0.9999...).
-    let exponent: i32 = format!("{v:.3e}").rsplit('e').next().and_then(|e| e.parse().ok()).unwrap_or(0);
-    let digits = (3 - exponent).clamp(0, 6) as usize;
-    if v.abs() >= 1e-3 && v.abs() < 1e6 {
-        format!("{v:.digits$}")
-    } else {
-        format!("{v:.3e}")
-    }
-}
+/// Four significant digits ([`crate::numbers::significant`]).
+pub use crate::numbers::significant as sig;
 
 /// The plot area of a chart with axes, px.
 struct Axes {

@@ -4,15 +4,8 @@
 
 use std::fmt::Write as _;
 
-/// `v` with at most three decimals, no trailing zeros, never `-0`.
-pub fn num(v: f64) -> String {
-    let s = format!("{:.3}", v);
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    match s {
-        "-0" | "" => "0".to_string(),
-        s => s.to_string(),
-    }
-}
+/// `v` with at most three decimals, no trailing zeros, never `-0` ([`crate::numbers::drawing`]).
+pub use crate::numbers::drawing as num;
 
 /// Text for HTML and SVG: `&`, `<`, `>` and `"` escaped.
 pub fn esc(s: &str) -> String {
