@@ -20,7 +20,7 @@ fn load(spec: &str) -> (Model, Compiled, Vec<Vec<f64>>) {
     let model =
         frontend::check(&path.display().to_string(), &std::fs::read_to_string(&path).unwrap(), &[]).model.unwrap();
     let compiled = compile::compile(&model, spec, &CompileOptions::default(), &mut |_, _, _| {});
-    let designs = outputs::designs(&model, &compiled);
+    let designs = compiled.designs();
     (model, compiled, designs)
 }
 
@@ -70,10 +70,16 @@ fn bench_geometry(c: &mut Criterion) {
     let dir = std::env::temp_dir().join(format!("softbot-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     group.bench_function("build + write every file/hitch_segment", |b| {
-        b.iter(|| outputs::write(black_box(&hitch), &hitch_compiled, "spec", &dir, &options).unwrap())
+        b.iter(|| {
+            outputs::write(black_box(&hitch), &hitch_compiled.report, &hitch_compiled.designs(), "spec", &dir, &options)
+                .unwrap()
+        })
     });
     group.bench_function("build + write every file/caterpillar", |b| {
-        b.iter(|| outputs::write(black_box(&cat), &cat_compiled, "spec", &dir, &options).unwrap())
+        b.iter(|| {
+            outputs::write(black_box(&cat), &cat_compiled.report, &cat_compiled.designs(), "spec", &dir, &options)
+                .unwrap()
+        })
     });
     group.finish();
 

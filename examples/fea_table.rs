@@ -56,7 +56,7 @@ fn main() {
             let stem = std::path::Path::new(&spec).file_stem().unwrap().to_string_lossy().into_owned();
             let dir = out.join(format!("{stem}-{}-{}", e.clone().unwrap_or_default(), model.name().replace('+', "_")));
             let options = Options { max_level, ..Options::default() };
-            if let Err(errors) = fea::verify(&m, &mut c.report, &options, &dir, false, &|_, _| {}) {
+            if let Err(errors) = softbot::pipeline::verify_compiled(&m, &mut c, &options, &dir, false, &|_, _| {}) {
                 for e in errors {
                     eprintln!("{spec}: {}: {}", e.message, e.hints.join("; "));
                 }

@@ -30,6 +30,7 @@ pub mod geometry;
 pub mod model;
 pub mod numbers;
 pub mod physics;
+pub mod pipeline;
 pub mod semantic;
 pub mod solve;
 pub mod syntax;

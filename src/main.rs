@@ -616,13 +616,13 @@ fn compile(
     let mut bar = progress::Bar::new();
     let mut fea_met = true;
     let mut compiled = if let Fea::Loop(args) = &fea {
-        let settings = softbot::fea::matching::LoopOptions {
+        let settings = softbot::pipeline::fea_loop::LoopOptions {
             tolerance: args.fea_loop_tolerance,
             max_iterations: args.fea_loop_iterations,
             fea: args.options(),
         };
         let spinner = progress::Spinner::new();
-        let result = softbot::fea::matching::compile_loop(
+        let result = softbot::pipeline::fea_loop::compile_loop(
             &model,
             &path.display().to_string(),
             &options,
@@ -647,9 +647,9 @@ fn compile(
     };
     if let Fea::Verify(args) = &fea {
         let spinner = progress::Spinner::new();
-        let r = softbot::fea::verify(
+        let r = softbot::pipeline::verify_compiled(
             &model,
-            &mut compiled.report,
+            &mut compiled,
             &args.options(),
             out,
             timings,
@@ -672,16 +672,16 @@ fn compile(
         starts: args.starts as usize,
     });
     // Later stages read a free segment length at its solved value.
-    let model = model.at_solution(&softbot::emit::outputs::designs(&model, &compiled));
+    let model = model.at_solution(&compiled.designs());
     print!("{}", softbot::emit::table::table(&compiled.report, &compiled.seconds));
     if !matches!(fea, Fea::Off) {
-        print!("\n{}", softbot::fea::report::table(&compiled.report.segments));
+        print!("\n{}", softbot::emit::fea_table::table(&compiled.report.segments));
     }
     if let Err(e) = std::fs::create_dir_all(out) {
         eprintln!("error: cannot create {}: {e}", out.display());
         return ExitCode::from(2);
     }
-    match softbot::emit::outputs::write(&model, &compiled, &spec_file, out, outputs) {
+    match softbot::emit::outputs::write(&model, &compiled.report, &compiled.designs(), &spec_file, out, outputs) {
         Ok(written) => {
             if !written.molds.is_empty() {
                 print!("\n{}", softbot::emit::mold::table(&written.molds));

@@ -63,7 +63,7 @@ fn anchors_sit_at_the_centre_of_mass_plus_table_1_offsets() {
 #[test]
 fn holes_change_the_mass_by_their_volume_and_keep_the_mesh_watertight() {
     let (model, compiled) = caterpillar();
-    let designs = softbot::emit::outputs::designs(&model, &compiled);
+    let designs = compiled.designs();
     let plain = geometry::build(&model, &designs).unwrap();
     let cut = geometry::build_with(&model, &designs, BuildOptions { anchor_holes: true }).unwrap();
     let seg = &model.segments[0];

@@ -14,7 +14,7 @@ fn render(path: &std::path::Path) -> String {
     assert!(!checked.has_errors(), "{name} must pass `softbot check`:\n{}", checked.render(false));
     let model = checked.model.unwrap();
     let compiled = compile::compile(&model, &name, &CompileOptions::default(), &mut |_, _, _| {});
-    let designs = softbot::emit::outputs::designs(&model, &compiled);
+    let designs = compiled.designs();
     let errors = match geometry::build(&model, &designs) {
         Ok(_) => panic!("{name}: the geometry was built"),
         Err(e) => e,
@@ -86,7 +86,7 @@ segment lifted {
     assert!(s.constraints.iter().any(|c| c.kind == "contact" && c.active), "{:?}", s.constraints);
     let hitch = s.prisms.iter().find(|p| p.name == "hitch").unwrap();
     assert!(hitch.yc - hitch.h / 2.0 < 10e-3, "the hitch overlaps the body: yc {}", hitch.yc);
-    let designs = softbot::emit::outputs::designs(&model, &compiled);
+    let designs = compiled.designs();
     let solid = geometry::build(&model, &designs).unwrap_or_else(|e| panic!("{}", e[0].message));
     assert_eq!(solid.segments[0].topology.shells, 1);
 }

@@ -14,7 +14,7 @@ fn render(path: &std::path::Path) -> String {
     assert!(!checked.has_errors(), "{name} must pass `softbot check`:\n{}", checked.render(false));
     let model = checked.model.unwrap();
     let compiled = compile::compile(&model, &name, &CompileOptions::default(), &mut |_, _, _| {});
-    let designs = softbot::emit::outputs::designs(&model, &compiled);
+    let designs = compiled.designs();
     if let Err(e) = geometry::build(&model, &designs) {
         panic!("{name}: the solid must build:\n{}", Diagnostics::new(name.clone(), text, e).render(false));
     }
@@ -75,7 +75,7 @@ fn compile_warns_of_what_mold_would_reject() {
         let text = std::fs::read_to_string(path).unwrap();
         let model = frontend::check("spec", &text, &[]).model.unwrap();
         let compiled = compile::compile(&model, "spec", &CompileOptions::default(), &mut |_, _, _| {});
-        let designs = softbot::emit::outputs::designs(&model, &compiled);
+        let designs = compiled.designs();
         let Err(errors) = softbot::emit::outputs::molds(&model, &designs, &[]) else {
             panic!("{} molds", path.display())
         };
@@ -107,6 +107,5 @@ fn compile_warns_of_what_mold_would_reject() {
     .model
     .unwrap();
     let compiled = compile::compile(&model, "spec", &CompileOptions::default(), &mut |_, _, _| {});
-    assert!(softbot::emit::outputs::moldability_warnings(&model, &softbot::emit::outputs::designs(&model, &compiled))
-        .is_empty());
+    assert!(softbot::emit::outputs::moldability_warnings(&model, &compiled.designs()).is_empty());
 }

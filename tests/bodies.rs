@@ -163,7 +163,7 @@ fn springs_join_same_named_anchors_of_neighbours_that_both_have_them() {
 #[test]
 fn the_mixed_body_meshes_as_one_checked_solid_and_molds() {
     let (model, compiled) = mixed();
-    let designs = outputs::designs(&model, &compiled);
+    let designs = compiled.designs();
     let geometry = geometry::build(&model, &designs).unwrap_or_else(|e| panic!("{e:?}"));
     let solid = &geometry.bodies[0];
     assert_eq!(

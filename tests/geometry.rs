@@ -154,7 +154,7 @@ fn every_spec_meshes_at_its_solved_design() {
         let options =
             CompileOptions { solve: solve::Options { starts: 3, ..Default::default() }, ..Default::default() };
         let compiled = compile::compile(&model, &name, &options, &mut |_, _, _| {});
-        let designs = softbot::emit::outputs::designs(&model, &compiled);
+        let designs = compiled.designs();
         check_geometry(&name, &model, &designs);
     }
 }

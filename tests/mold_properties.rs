@@ -160,7 +160,7 @@ fn the_worm_of_issue_10_molds_at_every_count() {
             let options = CompileOptions::from(solve::Options { seed, ..solve::Options::default() });
             let compiled = compile::compile(&model, "issue10_worm.softbot", &options, &mut |_, _, _| {});
             assert!(compiled.all_met(), "count {count} seed {seed}: the worm meets its targets");
-            let designs = softbot::emit::outputs::designs(&model, &compiled);
+            let designs = compiled.designs();
             geometry::build(&model, &designs).unwrap_or_else(|e| panic!("count {count}: {}", e[0].message));
             let molds = softbot::emit::outputs::molds(&model, &designs, &[])
                 .unwrap_or_else(|e| panic!("count {count} seed {seed}: {}", e[0].message));

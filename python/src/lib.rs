@@ -122,15 +122,15 @@ fn compile(
             if fea_cores > 0 {
                 options.cores = fea_cores;
             }
-            softbot::fea::verify(model, &mut compiled.report, &options, &out, false, &|_: &str, _: &str| {}).map_err(
-                |errors| {
+            softbot::pipeline::verify_compiled(model, &mut compiled, &options, &out, false, &|_: &str, _: &str| {})
+                .map_err(|errors| {
                     Failure::Fea(softbot::diagnostic::Diagnostics::new("softbot", String::new(), errors).render(false))
-                },
-            )?;
+                })?;
         }
         let spec_file =
             path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-        match outputs::write(model, &compiled, &spec_file, &out, &OutputOptions::default()) {
+        match outputs::write(model, &compiled.report, &compiled.designs(), &spec_file, &out, &OutputOptions::default())
+        {
             Ok(_) => Ok(serde_json::to_string(&compiled.report).expect("the report serializes")),
             Err(OutputError::Io(file, e)) => {
                 Err(Failure::Io(std::io::Error::new(e.kind(), format!("cannot write {}: {e}", file.display()))))

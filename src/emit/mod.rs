@@ -1,7 +1,10 @@
 //! The last stage — emit: one module per output format.
 
 pub mod advice;
+pub mod body;
+pub mod build;
 pub mod cadquery;
+pub mod fea_table;
 pub mod glb;
 pub mod html;
 pub mod mjcf;

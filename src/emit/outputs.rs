@@ -5,9 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
+use super::report::Report;
 use super::script::Anchors;
 use super::{cadquery, glb, mold, scad, stl, write_atomic_all};
-use crate::compile::Compiled;
 use crate::diagnostic::Error;
 use crate::geometry::{self, Geometry};
 use crate::model::Model;
@@ -94,22 +94,6 @@ pub enum OutputError {
     Geometry { errors: Vec<Error>, written: Vec<PathBuf> },
     /// A file could not be written.
     Io(PathBuf, std::io::Error),
-}
-
-/// The free variables of each segment at the compiled design, in the model's order.
-pub fn designs(model: &Model, compiled: &Compiled) -> Vec<Vec<f64>> {
-    model
-        .segments
-        .iter()
-        .map(|seg| {
-            compiled
-                .report
-                .segments
-                .iter()
-                .find(|r| r.name == seg.name)
-                .map_or_else(|| seg.start(), |r| r.variables.iter().map(|v| v.value).collect())
-        })
-        .collect()
 }
 
 /// One output file: its name in the output folder and its bytes.
@@ -250,12 +234,15 @@ fn stl_bytes(mesh: &geometry::Mesh, name: &str, ascii: bool) -> Vec<u8> {
     }
 }
 
-/// Write every requested output of `compiled` into `out` (which must exist), once every solid
-/// has passed its checks; if one fails, only report.json is written. `spec` names the spec in
-/// the scripts' headers. Returns the paths written, in order, and the molds' report.
+/// Write every requested output of a compiled spec — its `report` and the free variables of
+/// each segment at the design (`designs[i]` for segment i) — into `out` (which must exist),
+/// once every solid has passed its checks; if one fails, only report.json is written. `spec`
+/// names the spec in the scripts' headers. Returns the paths written, in order, and the molds'
+/// report.
 pub fn write(
     model: &Model,
-    compiled: &Compiled,
+    report: &Report,
+    designs: &[Vec<f64>],
     spec: &str,
     out: &Path,
     options: &OutputOptions,
@@ -263,14 +250,14 @@ pub fn write(
     let mut mold_reports = Vec::new();
     let mut warnings = Vec::new();
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
-    let json = |report: &crate::emit::report::Report| {
+    let json = |report: &Report| {
         (
             out.join("report.json"),
             (serde_json::to_string_pretty(report).expect("the report serializes") + "\n").into_bytes(),
         )
     };
     // report.html is drawn from report.json's text, as `softbot report` draws it.
-    let html = |report: &crate::emit::report::Report| {
+    let html = |report: &Report| {
         let text = serde_json::to_string_pretty(report).expect("the report serializes");
         // A report always reads back; should it not, report.html says so instead of a panic.
         let page = super::html::page_from_json(&text).unwrap_or_else(|e| {
@@ -282,35 +269,33 @@ pub fn write(
         (out.join("report.html"), page.into_bytes())
     };
     if options.formats.contains(&Format::Json) {
-        files.push(json(&compiled.report));
+        files.push(json(report));
     }
     if options.formats.contains(&Format::Html) {
-        files.push(html(&compiled.report));
+        files.push(html(report));
     }
     if options.formats.iter().any(|f| f.needs_geometry()) || options.molds {
-        let designs = designs(model, compiled);
-        let built =
-            geometry::build_with(model, &designs, geometry::BuildOptions { anchor_holes: options.anchor_holes })
-                .and_then(|geometry| {
-                    let molds = if options.molds { molds(model, &designs, &options.mold_only)? } else { Vec::new() };
-                    let mjcf = if options.formats.contains(&Format::Mjcf) {
-                        super::mjcf::files(model, &designs, &compiled.report, spec, &options.simulation)?
-                    } else {
-                        Vec::new()
-                    };
-                    Ok((geometry, molds, mjcf))
-                });
+        let built = geometry::build_with(model, designs, geometry::BuildOptions { anchor_holes: options.anchor_holes })
+            .and_then(|geometry| {
+                let molds = if options.molds { molds(model, designs, &options.mold_only)? } else { Vec::new() };
+                let mjcf = if options.formats.contains(&Format::Mjcf) {
+                    super::mjcf::files(model, designs, report, spec, &options.simulation)?
+                } else {
+                    Vec::new()
+                };
+                Ok((geometry, molds, mjcf))
+            });
         match built {
             Ok((geometry, molds, mjcf)) => {
                 if !options.molds {
-                    warnings = moldability_warnings(model, &designs);
+                    warnings = moldability_warnings(model, designs);
                 }
                 files.extend(
-                    render(model, &designs, &geometry, spec, options).into_iter().map(|o| (out.join(o.file), o.bytes)),
+                    render(model, designs, &geometry, spec, options).into_iter().map(|o| (out.join(o.file), o.bytes)),
                 );
                 files.extend(mjcf.into_iter().map(|(f, b)| (out.join(f), b)));
                 if !molds.is_empty() {
-                    let mut report = compiled.report.clone();
+                    let mut report = report.clone();
                     for (m, density, holes) in &molds {
                         let entry = mold::report(m, *density, *holes);
                         report.molds.push(entry.clone());

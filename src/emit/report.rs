@@ -7,7 +7,8 @@ use serde::{Serialize, Serializer};
 
 use crate::model::{ConstraintKind, Relation, Segment, Target, Tolerance};
 use crate::physics;
-use crate::solve::{self, ActiveRow, LowerError, Problem, Row, Solution, FEASIBILITY_TOL};
+use crate::solve::design::{Outcome, Side, SolvedSegment};
+use crate::solve::{self, LowerError};
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Report {
@@ -368,12 +369,9 @@ fn off_targets(entries: &[(String, TargetReport)]) -> Vec<String> {
         .collect()
 }
 
-/// The report of a segment whose constraints could not even be lowered.
-pub fn segment_unsolvable(seg: &Segment, targets: &[Target], e: &LowerError) -> SegmentReport {
-    let mut r = segment(seg, targets, &seg.start(), None, false);
-    r.met = false;
-    r.feasible = false;
-    r.notes.push(match e {
+/// The note on a segment whose constraints could not even be lowered.
+fn unsolvable_note(seg: &Segment, e: &LowerError) -> String {
+    match e {
         LowerError::Conflicting(idx) => {
             let names: Vec<String> = idx.iter().map(|i| format!("`{}`", seg.constraints[*i].name)).collect();
             format!("no design satisfies the constraints: these equalities contradict each other: {}", names.join(", "))
@@ -381,37 +379,17 @@ pub fn segment_unsolvable(seg: &Segment, targets: &[Target], e: &LowerError) -> 
         LowerError::TooManyVariables(n) => {
             format!("{n} free variables; the solver handles at most {}", solve::MAX_VARIABLES)
         }
-    });
-    r
+    }
 }
 
-/// The report of segment `seg` at model point `x` (solved when `solution` is given).
-pub fn segment(
-    seg: &Segment,
-    targets: &[Target],
-    x: &[f64],
-    solution: Option<&Solution>,
-    timings: bool,
-) -> SegmentReport {
-    let problem = Problem::new(seg, targets.to_vec()).ok();
-    segment_lowered(seg, targets, x, solution, timings, problem.as_ref())
-}
-
-/// [`segment`] with the segment's problem already lowered for `targets` (`None`: its
-/// constraints cannot be lowered).
-pub fn segment_lowered(
-    seg: &Segment,
-    targets: &[Target],
-    x: &[f64],
-    solution: Option<&Solution>,
-    timings: bool,
-    problem: Option<&Problem>,
-) -> SegmentReport {
-    let q = solve::evaluate(seg, x);
-    let prism_values = seg.prism_values(x);
+/// The report of segment `seg` at its solved design: rendered from the values, nothing
+/// computed again but the notes' words (`timings`: the solver's seconds kept).
+pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentReport {
+    let (targets, x, q, prism_values) = (&design.targets, &design.x, &design.quantities, &design.prisms);
+    let solution = design.solution();
     let mut notes = Vec::new();
 
-    let (entries, mean_rel_error, all_met) = target_reports(targets, &q);
+    let (entries, mean_rel_error, all_met) = target_reports(targets, q);
 
     let quantities = q.mass.is_finite().then(|| QuantitiesReport {
         mass: q.mass,
@@ -435,90 +413,44 @@ pub fn segment_lowered(
         }
     }
 
-    // Constraint status, with multipliers of the active ones.
-    let multipliers = match (problem, solution) {
-        (Some(p), Some(_)) if !targets.is_empty() => solve::multipliers(p, x),
-        _ => Vec::new(),
-    };
-    let row_multiplier = |ci: usize| -> Option<f64> {
-        let p = problem?;
-        multipliers
-            .iter()
-            .filter_map(|(a, l)| match a {
-                ActiveRow::Row(r) => match &p.rows[*r] {
-                    Row::Model { index, .. } if *index == ci => Some(*l),
-                    _ => None,
-                },
-                ActiveRow::Bound { .. } => None,
-            })
-            .reduce(f64::max)
-    };
     let constraints: Vec<ConstraintReport> = seg
         .constraints
         .iter()
-        .enumerate()
-        .map(|(ci, c)| {
-            let (value, bound) = (c.lhs.eval(x), c.rhs.eval(x));
-            let slack = value - bound;
-            let scale = if c.dim == crate::model::Dim::LENGTH { 1e-3 } else { 1.0 };
-            let violation = match c.relation {
-                Relation::Ge => (-slack).max(0.0),
-                Relation::Eq => slack.abs(),
-            };
-            let active = c.relation == Relation::Eq || slack.abs() / scale <= solve::ACTIVE_TOL;
-            ConstraintReport {
-                name: c.name.clone(),
-                kind: kind_name(&c.kind),
-                relation: if c.relation == Relation::Eq { "==" } else { ">=" },
-                unit: c.dim.to_string(),
-                value,
-                bound,
-                active,
-                violation: if violation / scale <= FEASIBILITY_TOL * 1e-3 { 0.0 } else { violation },
-                multiplier: if active { row_multiplier(ci) } else { None },
-            }
+        .zip(&design.constraints)
+        .map(|(c, status)| ConstraintReport {
+            name: c.name.clone(),
+            kind: kind_name(&c.kind),
+            relation: if c.relation == Relation::Eq { "==" } else { ">=" },
+            unit: c.dim.to_string(),
+            value: status.value,
+            bound: status.bound,
+            active: status.active,
+            violation: status.violation,
+            multiplier: status.multiplier,
         })
         .collect();
-    let feasible = constraints.iter().all(|c| c.violation * 1e3 <= FEASIBILITY_TOL)
-        && seg.variables.iter().zip(x).all(|(v, xi)| *xi >= v.min - 1e-12 && *xi <= v.max + 1e-12);
+    let feasible = design.feasible;
 
     let variables: Vec<VariableReport> = seg
         .variables
         .iter()
-        .enumerate()
-        .map(|(i, v)| {
-            let value = x[i];
-            let span = v.max - v.min;
-            let at_bound = if value <= v.min + 1e-9 * span {
-                Some("lower")
-            } else if value >= v.max - 1e-9 * span {
-                Some("upper")
-            } else {
-                None
-            };
-            let multiplier = multipliers
-                .iter()
-                .filter_map(|(a, l)| match a {
-                    ActiveRow::Bound { var, .. } if *var == i => Some(*l),
-                    _ => None,
-                })
-                .reduce(f64::max);
-            VariableReport {
-                name: v.name.clone(),
-                unit: v.dim.to_string(),
-                value,
-                min: v.min,
-                max: v.max,
-                at_bound,
-                multiplier,
-            }
+        .zip(x)
+        .zip(&design.bounds)
+        .map(|((v, &value), b)| VariableReport {
+            name: v.name.clone(),
+            unit: v.dim.to_string(),
+            value,
+            min: v.min,
+            max: v.max,
+            at_bound: b.at.map(Side::name),
+            multiplier: b.multiplier,
         })
         .collect();
 
     let prisms = seg
         .prisms
         .iter()
-        .zip(&prism_values)
+        .zip(prism_values)
         .map(|(p, v)| PrismReport {
             name: p.name.clone(),
             sign: p.sign,
@@ -536,7 +468,7 @@ pub fn segment_lowered(
 
     // The closed forms' assumptions.
     let parents: Vec<Option<usize>> = seg.prisms.iter().map(|p| p.parent).collect();
-    for v in physics::check_assumptions(&prism_values, &parents) {
+    for v in physics::check_assumptions(prism_values, &parents) {
         let name = |i: usize| seg.prisms.get(i).map_or("?".to_string(), |p| p.name.clone());
         let what = match v.kind {
             physics::ViolationKind::Overlap => format!("prisms `{}` and `{}` overlap", name(v.a), name(v.b)),
@@ -551,7 +483,7 @@ pub fn segment_lowered(
         ));
     }
 
-    notes.extend(stiffness_validity_notes(seg, &prism_values));
+    notes.extend(stiffness_validity_notes(seg, prism_values));
 
     let solver = solution.map(|s| SolverReport {
         method: s.method.describe(),
@@ -582,7 +514,7 @@ pub fn segment_lowered(
         });
     }
     let met = all_met && feasible;
-    let (anchors, hole_effect, anchor_notes) = anchor_reports(seg, &prism_values);
+    let (anchors, hole_effect, anchor_notes) = anchor_reports(seg, prism_values);
     notes.extend(anchor_notes);
     if solution.is_some() && feasible && !all_met {
         let off = off_targets(&entries);
@@ -601,6 +533,16 @@ pub fn segment_lowered(
         }));
         notes.push(format!("targets not met: {}; {}", off.join(", "), super::advice::advise(seg, targets, x, limits)));
     }
+    // A segment that could not be solved is neither met nor (when its constraints cannot be
+    // lowered) feasible, whatever its start point gives.
+    let (met, feasible) = match &design.outcome {
+        Outcome::Unsolvable(e) => {
+            notes.push(unsolvable_note(seg, e));
+            (false, false)
+        }
+        Outcome::JointUnsolvable => (false, feasible),
+        Outcome::Solved(_) | Outcome::Evaluated => (met, feasible),
+    };
 
     SegmentReport {
         name: seg.name.clone(),

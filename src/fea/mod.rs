@@ -1,4 +1,4 @@
-//! Stage 5 — fea: verify a solved design's stiffness by the finite-element method, with gmsh
+//! The FEA stage: verify a solved design's stiffness by the finite-element method, with gmsh
 //! and CalculiX run as subprocesses on files this stage writes.
 //!
 //! ```text
@@ -19,7 +19,6 @@
 pub mod ccx;
 pub mod extrapolate;
 pub mod geo;
-pub mod matching;
 pub mod mesh;
 pub mod report;
 pub mod tools;
@@ -31,8 +30,8 @@ use std::sync::Mutex;
 use serde::Serialize;
 
 use crate::diagnostic::{Error, ErrorKind, Span};
-use crate::emit::report::Report;
-use crate::model::{Model, Segment};
+use crate::model::{Model, Quantity, Segment};
+use crate::solve::design::SolvedSegment;
 use geo::{Level, SolidBox, Symmetry};
 use tools::Tool;
 
@@ -504,51 +503,45 @@ impl Drop for Staging {
     }
 }
 
-/// The design point of a segment report (its variables' values).
-pub fn design_of(s: &crate::emit::report::SegmentReport) -> Vec<f64> {
-    s.variables.iter().map(|v| v.value).collect()
-}
-
-/// Run the FEA of every segment of `report` (solved by `compile`) whose closed-form stiffness
-/// is defined, attach an `fea` entry to each, and leave the files in `OUTDIR/fea/<segment>/`.
+/// Run the FEA of every solved segment of `designs` (`designs[i]` for segment i) whose
+/// closed-form stiffness is defined, and leave the files in `OUTDIR/fea/<segment>/`. Returns
+/// each segment's `fea` entry (`None`: not analysed), a value for emit to put into the report.
 /// On any error — a missing tool, a failed run, Ctrl-C — no file is left and every error is
 /// returned.
 pub fn verify(
     model: &Model,
-    report: &mut Report,
+    designs: &[SolvedSegment],
     options: &Options,
     out: &Path,
     timings: bool,
     progress: &(dyn Fn(&str, &str) + Sync),
-) -> Result<(), Vec<Error>> {
+) -> Result<Vec<Option<report::FeaReport>>, Vec<Error>> {
     let tools = Tools::find()?;
     let versions = tools.versions();
     let staging = Staging::new(out).map_err(|e| vec![e])?;
     let mut jobs = Vec::new();
     let mut owners = Vec::new();
-    for (i, s) in report.segments.iter().enumerate() {
-        let Some(seg) = model.segments.iter().find(|g| g.name == s.name) else { continue };
-        if s.quantities.as_ref().and_then(|q| q.k_axial).is_none() {
+    for (i, (seg, design)) in model.segments.iter().zip(designs).enumerate() {
+        if !design.quantities.mass.is_finite() || design.quantities.k_axial.is_err() {
             continue;
         }
-        jobs.push(Job::from_segment(seg, &design_of(s), options.solid));
-        owners.push((i, seg));
+        jobs.push(Job::from_segment(seg, &design.x, options.solid));
+        owners.push(i);
     }
     let results = analyse_all(&jobs, &tools, options, staging.dir(), progress);
     if tools::interrupted() {
         return Err(vec![tools::interrupted_error()]);
     }
     let mut errors = Vec::new();
-    let mut entries = Vec::new();
-    for ((i, seg), (job, r)) in owners.into_iter().zip(jobs.iter().zip(results)) {
+    let mut entries = vec![None; designs.len()];
+    for (i, (job, r)) in owners.into_iter().zip(jobs.iter().zip(results)) {
         match r {
             Ok(r) => {
-                let s = &report.segments[i];
-                let x = design_of(s);
+                let (seg, design) = (&model.segments[i], &designs[i]);
+                let k_target = design.targets.iter().find(|t| t.quantity == Quantity::KAxial).map(|t| t.value);
                 let prefix = format!("fea/{}", job.name);
                 let cx = report::Context { solid: options.solid, tools: &versions, files_prefix: &prefix, timings };
-                let f = report::fea_report(seg, &x, report::k_target(s), &r, cx);
-                entries.push((i, f));
+                entries[i] = Some(report::fea_report(seg, &design.x, k_target, &r, cx));
             }
             Err(e) => errors.push(e),
         }
@@ -557,10 +550,7 @@ pub fn verify(
         return Err(errors);
     }
     staging.commit().map_err(|e| vec![e])?;
-    for (i, f) in entries {
-        report.segments[i].fea = Some(f);
-    }
-    Ok(())
+    Ok(entries)
 }
 
 #[cfg(test)]

@@ -22,65 +22,15 @@
 
 use std::collections::HashMap;
 
+pub use super::aabb::{Aabb, Part};
 use super::cells::{self, Grid};
 use super::mesh::Mesh;
-use crate::model::PrismValues;
 
 /// Relative distance (of the largest |coordinate|) under which two face coordinates on one
 /// axis are the same coordinate: 2^-20, eight f32 ulps, so faces that stay apart also stay
 /// apart in the f32 STL and glTF files (no degenerate facet), and far below any wall (4e-8 m
 /// on a 40 mm segment). The closed forms the mesh is held to are those of the snapped boxes.
 pub const SNAP: f64 = 1.0 / (1u64 << 20) as f64;
-
-/// An axis-aligned box, `lo < hi` on each axis for a box with volume, m.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Aabb {
-    pub lo: [f64; 3],
-    pub hi: [f64; 3],
-}
-
-impl Aabb {
-    /// The box of a prism: l along x, h along y, w along z, centred on (xc, yc, zc).
-    pub fn of_prism(p: &PrismValues<f64>) -> Aabb {
-        Aabb {
-            lo: [p.xc - 0.5 * p.l, p.yc - 0.5 * p.h, p.zc - 0.5 * p.w],
-            hi: [p.xc + 0.5 * p.l, p.yc + 0.5 * p.h, p.zc + 0.5 * p.w],
-        }
-    }
-    /// The prism of this box, with `like`'s sign and foot flag (the inverse of [`Aabb::of_prism`]).
-    pub fn to_prism(&self, like: &PrismValues<f64>) -> PrismValues<f64> {
-        let mid = |k: usize| 0.5 * (self.lo[k] + self.hi[k]);
-        PrismValues {
-            l: self.hi[0] - self.lo[0],
-            h: self.hi[1] - self.lo[1],
-            w: self.hi[2] - self.lo[2],
-            xc: mid(0),
-            yc: mid(1),
-            zc: mid(2),
-            ..*like
-        }
-    }
-    pub fn translated(self, d: [f64; 3]) -> Aabb {
-        Aabb {
-            lo: [self.lo[0] + d[0], self.lo[1] + d[1], self.lo[2] + d[2]],
-            hi: [self.hi[0] + d[0], self.hi[1] + d[1], self.hi[2] + d[2]],
-        }
-    }
-    pub fn is_solid(&self) -> bool {
-        (0..3).all(|k| self.lo[k] < self.hi[k])
-    }
-    /// Whether `p` lies in the box or on its boundary.
-    pub fn touches(&self, p: [f64; 3]) -> bool {
-        (0..3).all(|k| self.lo[k] <= p[k] && p[k] <= self.hi[k])
-    }
-}
-
-/// The boxes of one part: material, and voids cut from it.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct Part {
-    pub positive: Vec<Aabb>,
-    pub voids: Vec<Aabb>,
-}
 
 /// Snap every face coordinate of `boxes` in place (see the module doc). A box thinner than
 /// the tolerance collapses to zero thickness and adds nothing.

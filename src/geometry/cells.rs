@@ -9,7 +9,7 @@
 //! mesh check holds the triangles to them, and the material cells are disjoint boxes, so the
 //! closed forms hold for them exactly (the tests' reference for overlapping prisms).
 
-use super::boolean::{Aabb, Part};
+use super::aabb::{Aabb, Part};
 
 /// Volume (m³) and surface area (m²) of a solid.
 #[derive(Debug, Clone, Copy, PartialEq)]

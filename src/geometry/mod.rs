@@ -23,6 +23,7 @@
 //! of the prisms *and* the hole boxes, and [`Solid::without_holes`] keeps the mass properties of
 //! the mesh before cutting, so the holes' effect is measured on the meshes.
 
+pub mod aabb;
 pub mod anchors;
 pub mod boolean;
 pub mod cells;

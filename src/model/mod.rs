@@ -8,6 +8,7 @@
 
 mod dim;
 mod expr;
+pub mod units;
 
 pub use dim::Dim;
 pub use expr::{Expr, Scalar};

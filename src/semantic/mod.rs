@@ -12,7 +12,7 @@ mod contact;
 mod expr;
 pub mod materials;
 mod segment;
-mod units;
+use crate::model::units;
 
 use std::collections::HashMap;
 

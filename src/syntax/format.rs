@@ -393,8 +393,8 @@ fn write_paren(e: &Expr, paren: bool, out: &mut String) {
 
 fn starts_with_unit_name(e: &Expr) -> bool {
     match &e.kind {
-        ExprKind::Path(parts) => crate::semantic::UNITS.iter().any(|(n, _, _)| *n == parts[0].name),
-        ExprKind::Call { func, .. } => crate::semantic::UNITS.iter().any(|(n, _, _)| *n == func.name),
+        ExprKind::Path(parts) => crate::model::units::UNITS.iter().any(|(n, _, _)| *n == parts[0].name),
+        ExprKind::Call { func, .. } => crate::model::units::UNITS.iter().any(|(n, _, _)| *n == func.name),
         ExprKind::Binary(_, a, _) => starts_with_unit_name(a),
         _ => false,
     }

@@ -14,12 +14,13 @@
 
 use std::path::Path;
 
-use super::report::{self, LoopReport, LoopStep};
-use super::{analyse, tools, Job, Options, Staging, Tools};
 use crate::compile::{targets_for, CompileOptions, Compiled};
 use crate::diagnostic::{Error, ErrorKind, Span};
-use crate::emit::report::{segment as segment_report, Report, SegmentReport};
+use crate::emit::report::{segment as segment_report, SegmentReport};
+use crate::fea::report::{self, LoopReport, LoopStep};
+use crate::fea::{analyse, tools, Job, Options, Staging, Tools};
 use crate::model::{Model, Quantity, Segment, Target};
+use crate::solve::design::{Outcome, SolvedDesign, SolvedSegment};
 use crate::solve::{self, Solution, SolveError};
 
 /// Settings of the loop.
@@ -82,7 +83,11 @@ struct Shared<'a> {
 }
 
 /// The loop for one segment. Returns its report and whether the FEA stiffness met its target.
-fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<(SegmentReport, bool, Option<f64>), Error> {
+/// One segment through the loop: its design (solved for the corrected k_axial target), its
+/// report with k_axial judged by FEA, whether that converged, and the seconds it took.
+type LoopedSegment = (SolvedSegment, SegmentReport, bool, Option<f64>);
+
+fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<LoopedSegment, Error> {
     let Shared { options, settings, tools, versions, staging, progress } = *sh;
     let fail = |m: String| Error::new(ErrorKind::Tool, Span::default(), m);
     let Some(kt) = targets.iter().find(|t| t.quantity == Quantity::KAxial).map(|t| t.value) else {
@@ -184,7 +189,8 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<(Segme
     // The report of what was solved (the adjusted target, so the constraints' multipliers mean
     // what they say), with k_axial's entry judged by FEA against the real target.
     let adjusted = with_k(targets, step.solved_for);
-    let mut s = segment_report(seg, &adjusted, &sol.x, Some(&sol), options.timings);
+    let design = SolvedSegment::lowering(seg, &adjusted, &sol.x, Outcome::Solved(sol.clone()));
+    let mut s = segment_report(seg, &design, options.timings);
     let tolerance = settings.tolerance;
     if let Some((_, t)) = s.targets.0.iter_mut().find(|(n, _)| n == Quantity::KAxial.name()) {
         t.target = kt;
@@ -214,7 +220,7 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<(Segme
     let mut f = report::fea_report(seg, &sol.x, Some(kt), &last, cx);
     f.fea_loop = Some(LoopReport { target: kt, tolerance, converged, iterations: steps, account });
     s.fea = Some(f);
-    Ok((s, converged, Some(seconds)))
+    Ok((design, s, converged, Some(seconds)))
 }
 
 /// `compile --fea-loop`: every segment solved with its k_axial matched by FEA. Returns the
@@ -231,6 +237,7 @@ pub fn compile_loop(
     let tools = Tools::find()?;
     let versions = tools.versions();
     let staging = Staging::new(out).map_err(|e| vec![e])?;
+    let mut designs = Vec::new();
     let mut segments = Vec::new();
     let mut seconds = Vec::new();
     let mut all = true;
@@ -239,8 +246,9 @@ pub fn compile_loop(
     for seg in &model.segments {
         let targets = targets_for(seg, &options.targets);
         match segment_loop(seg, &targets, &shared) {
-            Ok((s, met, t)) => {
+            Ok((d, s, met, t)) => {
                 all &= met;
+                designs.push(d);
                 segments.push(s);
                 seconds.push(t);
             }
@@ -252,12 +260,9 @@ pub fn compile_loop(
         return Err(errors);
     }
     staging.commit().map_err(|e| vec![e])?;
-    let body = crate::compile::bodies(model, &segments);
-    Ok((
-        Compiled {
-            report: Report { spec: spec_name.to_string(), segments, body, molds: Vec::new(), run: None },
-            seconds,
-        },
-        all,
-    ))
+    // The report is built from the designs, with each segment's entry the loop's own.
+    let design = SolvedDesign { segments: designs, joints: vec![None; model.bodies.len()] };
+    let mut report = crate::emit::build::report(model, &design, spec_name, options.timings);
+    report.segments = segments;
+    Ok((Compiled { design, report, seconds }, all))
 }

@@ -1,4 +1,5 @@
-//! The units the language knows: each a scale to SI and a dimension.
+//! The units the language knows: each a scale to SI and a dimension (shared by the syntax
+//! stage's formatter and the semantic stage).
 
 use crate::model::Dim;
 

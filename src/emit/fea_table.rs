@@ -1,0 +1,141 @@
+//! The FEA table `verify` and `compile --fea` print: per segment k_FEA beside both closed
+//! forms and the target, the mesh levels and, with `--fea-loop`, its iterations.
+
+use std::fmt::Write;
+
+use super::report::SegmentReport;
+use crate::fea::Solid;
+use crate::model::StiffnessModel;
+
+fn n(v: Option<f64>, digits: usize) -> String {
+    v.map_or("-".into(), |v| format!("{v:.digits$}"))
+}
+
+fn e4(v: Option<f64>) -> String {
+    v.map_or("-".into(), |v| format!("{v:.4e}"))
+}
+
+/// The FEA table of every segment that has an `fea` entry.
+pub fn table(segments: &[SegmentReport]) -> String {
+    let mut out = String::new();
+    for s in segments {
+        let Some(f) = &s.fea else { continue };
+        let _ = writeln!(
+            out,
+            "FEA of {} ({} solid; {}; E {} MPa, nu {}; mirror planes {})",
+            s.name,
+            if f.solid == Solid::Body { "body" } else { "whole" },
+            f.tools,
+            f.youngs_modulus * 1e-6,
+            f.poisson,
+            f.symmetry
+        );
+        let target = match (f.k_axial_target, f.target_rel_error) {
+            (Some(t), Some(e)) => format!("; target {t:.3} N/m ({:+.2} %)", 100.0 * e),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            out,
+            "  k_axial FEA {:.3} N/m at mesh level {} ({}){target}",
+            f.k_axial,
+            f.level,
+            match f.change {
+                Some(c) if f.converged => format!("converged: {:.2} % change", 100.0 * c),
+                Some(c) => format!("NOT converged: {:.2} % change; {}", 100.0 * c, f.stop),
+                None => format!("one level; {}", f.stop),
+            }
+        );
+        for model in StiffnessModel::ALL {
+            let (k, r) = match model {
+                StiffnessModel::Series => (f.closed_form.series, f.ratio_series),
+                StiffnessModel::SeriesJunction => (f.closed_form.series_junction, f.ratio_series_junction),
+            };
+            let _ = writeln!(
+                out,
+                "  closed form {:<16} {:>10} N/m   k_FEA / k = {}{}",
+                model.name(),
+                n(k, 3),
+                n(r, 4),
+                if model == f.stiffness_model { "   (the segment's model)" } else { "" }
+            );
+        }
+        if f.k_bend_y.is_some() {
+            let _ = writeln!(
+                out,
+                "  bending FEA: k_bend_y {} N m (closed forms: series {}, series+junction {}), k_bend_z {} N m (series {}, series+junction {})",
+                e4(f.k_bend_y),
+                e4(f.closed_form.k_bend_y),
+                e4(f.closed_form.k_bend_y_junction),
+                e4(f.k_bend_z),
+                e4(f.closed_form.k_bend_z),
+                e4(f.closed_form.k_bend_z_junction),
+            );
+        }
+        let timed = f.levels.iter().any(|l| l.solve_seconds.is_some());
+        let _ = writeln!(
+            out,
+            "  {:>5} {:>6} {:>6} {:>9} {:>9} {:>8} {:>9} {:>12}{}",
+            "level",
+            "n_thin",
+            "n_wall",
+            "h mm",
+            "h_min mm",
+            "nodes",
+            "elements",
+            "k_axial N/m",
+            if timed { "   mesh s  solve s" } else { "" }
+        );
+        for l in &f.levels {
+            let v = &l.level;
+            let time = match (l.mesh_seconds, l.solve_seconds) {
+                (Some(m), Some(s)) => format!(" {m:>8.1} {s:>8.1}"),
+                _ => String::new(),
+            };
+            let _ = writeln!(
+                out,
+                "  {:>5} {:>6} {:>6.2} {:>9.3} {:>9.3} {:>8} {:>9} {:>12.3}{time}",
+                v.level,
+                v.n_thin,
+                v.n_wall,
+                v.element_size * 1e3,
+                v.h_min * 1e3,
+                v.nodes,
+                v.elements,
+                v.k_axial
+            );
+        }
+        if let Some(lp) = &f.fea_loop {
+            let _ = writeln!(
+                out,
+                "  FEA loop ({}): target {:.3} N/m within {} %",
+                if lp.converged { "converged" } else { "NOT converged" },
+                lp.target,
+                100.0 * lp.tolerance
+            );
+            let _ = writeln!(
+                out,
+                "  {:>4} {:>14} {:>12} {:>12} {:>5} {:>8} {:>9} {:>12}",
+                "iter", "solved for N/m", "k_model N/m", "k_FEA N/m", "level", "c", "error", "others max"
+            );
+            for st in &lp.iterations {
+                let _ = writeln!(
+                    out,
+                    "  {:>4} {:>14.3} {:>12.3} {:>12.3} {:>5} {:>8.4} {:>8.3} % {:>10.2e} %",
+                    st.iteration,
+                    st.solved_for,
+                    st.k_model,
+                    st.k_fea,
+                    st.level,
+                    st.c,
+                    100.0 * st.rel_error,
+                    100.0 * st.others_max_rel_error
+                );
+            }
+            let _ = writeln!(out, "  {}", lp.account);
+        }
+        if let Some(file) = f.files.iter().find(|p| p.ends_with(".frd")) {
+            let _ = writeln!(out, "  files: {} (and .geo, .inp, .dat beside it)", file);
+        }
+    }
+    out
+}

@@ -1,0 +1,139 @@
+//! The pipeline, one public function per arrow, each taking and returning plain data:
+//!
+//! ```text
+//! text ─parse→ Parsed ─analyse→ Checked (Model) ─solve→ SolvedDesign ─build_geometry→ Geometry
+//!                                                   └─verify→ FEA entries (Vec<Option<FeaReport>>)
+//! SolvedDesign (+ FEA entries) ─emit→ Report (report.json) and every output file
+//! ```
+//!
+//! [`compile`] chains parse → analyse → solve → emit for a spec in memory (what a library
+//! user or the Python package calls); the CLI calls the arrows one by one to print progress
+//! and diagnostics between them. The stages' modules and the order they may depend on each
+//! other are in docs/architecture.md; `tests/architecture.rs` enforces that order.
+
+pub mod fea_loop;
+
+use std::path::Path;
+
+use crate::compile::{self, CompileOptions, Compiled};
+use crate::diagnostic::Error;
+use crate::emit::outputs::{self, OutputError, OutputOptions, Written};
+use crate::frontend::{self, Checked, Parsed};
+use crate::geometry::{self, Geometry};
+use crate::model::Model;
+use crate::solve::design::SolvedDesign;
+
+/// Parse: the spec's text (named `name`; imports are read relative to it) → its syntax tree
+/// with every import expanded, and the syntax errors.
+pub fn parse(name: &str, text: &str) -> Parsed {
+    frontend::parse(name, text)
+}
+
+/// Analyse: names, units, expressions, symmetry and the check-time warnings → the model (SI,
+/// plain data) with every diagnostic, `-D NAME=VALUE` overrides applied.
+pub fn analyse(parsed: &Parsed, defines: &[String]) -> Checked {
+    frontend::check_parsed(parsed, defines)
+}
+
+/// Solve: every segment's design for its targets (`--target` overrides applied), bodies with
+/// body targets jointly. `progress(segment or body, done, total)`.
+pub fn solve(model: &Model, options: &CompileOptions, progress: &mut dyn FnMut(&str, usize, usize)) -> SolvedDesign {
+    compile::solve_lowered(model, &compile::lower(model), options, progress)
+}
+
+/// Build geometry: the watertight meshes of every solved segment and body, each checked
+/// against its closed-form mass properties.
+pub fn build_geometry(
+    model: &Model,
+    design: &SolvedDesign,
+    options: geometry::BuildOptions,
+) -> Result<Geometry, Vec<Error>> {
+    geometry::build_with(&model.at_solution(&design.designs()), &design.designs(), options)
+}
+
+/// Verify: the FEA of every solved segment's stiffness (gmsh + CalculiX), files in
+/// `out/fea`, each segment's entry returned as a value (`None`: not analysed).
+pub fn verify(
+    model: &Model,
+    design: &SolvedDesign,
+    options: &crate::fea::Options,
+    out: &Path,
+    timings: bool,
+    progress: &(dyn Fn(&str, &str) + Sync),
+) -> Result<Vec<Option<crate::fea::report::FeaReport>>, Vec<Error>> {
+    crate::fea::verify(model, &design.segments, options, out, timings, progress)
+}
+
+/// [`verify`] a compiled spec and put each segment's FEA entry into its report.
+pub fn verify_compiled(
+    model: &Model,
+    compiled: &mut Compiled,
+    options: &crate::fea::Options,
+    out: &Path,
+    timings: bool,
+    progress: &(dyn Fn(&str, &str) + Sync),
+) -> Result<(), Vec<Error>> {
+    let entries = verify(model, &compiled.design, options, out, timings, progress)?;
+    for (segment, fea) in compiled.report.segments.iter_mut().zip(entries) {
+        if fea.is_some() {
+            segment.fea = fea;
+        }
+    }
+    Ok(())
+}
+
+/// Emit, in memory: the report of a solved design (`spec_name` names the spec in it).
+pub fn report(model: &Model, design: SolvedDesign, spec_name: &str, timings: bool) -> Compiled {
+    Compiled::new(model, design, spec_name, timings)
+}
+
+/// Emit, to files: every requested output of `compiled` into `out` (see [`outputs::write`]).
+pub fn emit(
+    model: &Model,
+    compiled: &Compiled,
+    spec: &str,
+    out: &Path,
+    options: &OutputOptions,
+) -> Result<Written, OutputError> {
+    let designs = compiled.designs();
+    outputs::write(&model.at_solution(&designs), &compiled.report, &designs, spec, out, options)
+}
+
+/// parse → analyse → solve → emit (in memory): a spec's text to its checked model (with its
+/// warnings) and compiled report; no report when the spec has errors.
+pub fn compile(name: &str, text: &str, defines: &[String], options: &CompileOptions) -> (Checked, Option<Compiled>) {
+    let checked = analyse(&parse(name, text), defines);
+    let compiled = checked.model.as_ref().filter(|_| !checked.has_errors()).map(|model| {
+        let design = solve(model, options, &mut |_, _, _| {});
+        report(model, design, name, options.timings)
+    });
+    (checked, compiled)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_chain_equals_the_arrows_and_the_report_is_rendered_from_the_design() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/specs/flexible_hitch.softbot");
+        let text = std::fs::read_to_string(path).unwrap();
+        let options = CompileOptions::default();
+        let (checked, compiled) = compile(path, &text, &[], &options);
+        let compiled = compiled.expect("the flexible hitch checks clean");
+        let model = checked.model.expect("a model");
+        let design = solve(&model, &options, &mut |_, _, _| {});
+        assert_eq!(design.designs(), compiled.designs(), "solving twice gives the same design");
+        assert_eq!(report(&model, design, path, false).report, compiled.report);
+        for (row, d) in compiled.report.segments.iter().zip(&compiled.design.segments) {
+            let values: Vec<f64> = row.variables.iter().map(|v| v.value).collect();
+            assert_eq!(values, d.x, "{}: the report's variables are the design's", row.name);
+            assert_eq!(row.prisms.len(), d.prisms.len());
+            assert_eq!(row.quantities.as_ref().map(|q| q.mass), Some(d.quantities.mass));
+            assert!(d.solution().is_some() && d.feasible);
+        }
+        assert!(compiled.all_met(), "the hitch meets its targets");
+        let geometry = build_geometry(&model, &compiled.design, geometry::BuildOptions::default()).unwrap();
+        assert_eq!(geometry.segments.len(), model.segments.len());
+    }
+}

@@ -1,0 +1,204 @@
+//! The dependency order of the library's stage modules (docs/architecture.md): a module may
+//! use only the modules before it in [`ORDER`], so there is no import cycle between stages.
+//! This test reads every `src/**/*.rs` but main.rs and lib.rs, finds each `crate::NAME` it
+//! names (in `use crate::...`, `use crate::{a, b}` and paths written out in the code), and
+//! fails on every edge against the order, naming the file and line. Within a stage, its
+//! submodules must not form a cycle either (`super::X`, `crate::stage::X`).
+//!
+//! Test code (from a file's first `#[cfg(test)]` on) may use any module: a unit test may
+//! build its fixture with the front end.
+
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::{Path, PathBuf};
+
+/// The library's top-level modules, upstream first.
+const ORDER: &[&str] = &[
+    "diagnostic", // errors and their rendering
+    "model",      // the checked spec as plain SI data, dimensions and units
+    "numbers",    // how a value is printed in a designer's unit
+    "syntax",     // text → syntax tree, and the canonical formatter
+    "semantic",   // syntax tree → model
+    "physics",    // closed-form mass properties and stiffness
+    "geometry",   // boxes, meshes, anchors and molds of a design
+    "solve",      // model → solved designs (plain data)
+    "fea",        // a design's stiffness by gmsh + CalculiX
+    "emit",       // solved designs and FEA entries → the report and every output file
+    "frontend",   // parse + analyse with imports and the check-time warnings of later stages
+    "compile",    // the solve arrow with `--target` overrides, and the report built from it
+    "pipeline",   // one function per arrow, and FEA in the loop
+    "batch",      // many jobs of one spec
+];
+
+/// Pairs of submodules of one stage that used each other before this test existed; each is a
+/// type or constant shared one way and a function call the other way, within one stage. The
+/// list may only shrink: a new pair fails the test.
+const KNOWN_INNER_CYCLES: &[(&str, &str, &str)] = &[("semantic", "contact", "segment"), ("solve", "joint", "problem")];
+
+fn rank(module: &str) -> Option<usize> {
+    ORDER.iter().position(|m| *m == module)
+}
+
+fn sources(dir: &Path, out: &mut Vec<PathBuf>) {
+    let mut entries: Vec<PathBuf> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            sources(&p, out);
+        } else if p.extension().is_some_and(|e| e == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// The part of `line` that is code: no `//` comment (doc comments name modules in prose).
+fn code(line: &str) -> &str {
+    line.find("//").map_or(line, |i| &line[..i])
+}
+
+/// Every module path that `text` (code only) names from the crate root: `crate::a::b` gives
+/// `["a", "b"]`, and `crate::{a, b::c}` gives `["a"]` and `["b", "c"]`.
+fn crate_paths(text: &str) -> Vec<Vec<String>> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(i) = rest.find("crate::") {
+        let before = rest[..i].chars().last();
+        rest = &rest[i + "crate::".len()..];
+        if before.is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '$') {
+            continue; // `$crate::` or a longer identifier ending in `crate`
+        }
+        if let Some(group) = rest.strip_prefix('{') {
+            let end = group.find('}').unwrap_or(group.len());
+            for item in group[..end].split(',') {
+                out.push(path_of(item.trim()));
+            }
+        } else {
+            out.push(path_of(rest));
+        }
+    }
+    out.retain(|p| !p.is_empty());
+    out
+}
+
+fn path_of(text: &str) -> Vec<String> {
+    let mut parts = Vec::new();
+    let mut rest = text;
+    loop {
+        let end = rest.find(|c: char| !(c.is_alphanumeric() || c == '_')).unwrap_or(rest.len());
+        if end == 0 {
+            break;
+        }
+        parts.push(rest[..end].to_string());
+        match rest[end..].strip_prefix("::") {
+            Some(r) => rest = r,
+            None => break,
+        }
+    }
+    parts
+}
+
+/// The top-level module and the submodule (if any) a source file belongs to.
+fn owner(src: &Path, file: &Path) -> (String, Option<String>) {
+    let rel = file.strip_prefix(src).unwrap();
+    let parts: Vec<String> = rel.iter().map(|p| p.to_string_lossy().trim_end_matches(".rs").to_string()).collect();
+    let sub = parts.get(1).filter(|s| *s != "mod").cloned();
+    (parts[0].clone(), sub)
+}
+
+struct Edge {
+    file: String,
+    line: usize,
+    text: String,
+}
+
+#[test]
+fn stages_depend_only_on_the_stages_before_them() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    sources(&src, &mut files);
+    let mut seen = BTreeSet::new();
+    let mut forbidden = Vec::new();
+    // Per stage, the edges between its submodules, with where each was first seen.
+    let mut inner: BTreeMap<String, BTreeMap<(String, String), Edge>> = BTreeMap::new();
+    for file in &files {
+        let name = file.strip_prefix(&src).unwrap().display().to_string();
+        if name == "main.rs" || name == "lib.rs" {
+            continue;
+        }
+        let (module, sub) = owner(&src, file);
+        let rank_of_module =
+            rank(&module).unwrap_or_else(|| panic!("src/{name}: module `{module}` is not in ORDER; add it there"));
+        seen.insert(module.clone());
+        let text = std::fs::read_to_string(file).unwrap();
+        for (i, line) in text.lines().enumerate() {
+            if line.trim_start().starts_with("#[cfg(test)]") {
+                break;
+            }
+            let code = code(line);
+            let mut targets: Vec<(String, Option<String>)> =
+                crate_paths(code).into_iter().map(|p| (p[0].clone(), p.get(1).cloned())).collect();
+            // `super::X` in a stage's submodule (not `super::super`) names a sibling.
+            if sub.is_some() {
+                let mut rest = code;
+                while let Some(k) = rest.find("super::") {
+                    rest = &rest[k + "super::".len()..];
+                    let p = path_of(rest);
+                    if p.first().is_some_and(|s| s != "super") {
+                        targets.push((module.clone(), p.first().cloned()));
+                    }
+                }
+            }
+            for (target, target_sub) in targets {
+                let edge = Edge { file: format!("src/{name}"), line: i + 1, text: line.trim().to_string() };
+                if target == module {
+                    if let (Some(a), Some(b)) = (&sub, target_sub) {
+                        let sibling = src.join(&module).join(format!("{b}.rs")).is_file()
+                            || src.join(&module).join(&b).join("mod.rs").is_file();
+                        if *a != b && sibling {
+                            inner.entry(module.clone()).or_default().entry((a.clone(), b)).or_insert(edge);
+                        }
+                    }
+                    continue;
+                }
+                match rank(&target) {
+                    Some(r) if r < rank_of_module => {}
+                    Some(_) => forbidden.push(format!(
+                        "{}:{}: `{module}` may not depend on `{target}` (it comes later in the order): {}",
+                        edge.file, edge.line, edge.text
+                    )),
+                    None => {} // a crate-level item of lib.rs, or an external crate named in a path
+                }
+            }
+        }
+    }
+    for (stage, edges) in &inner {
+        for ((a, b), e) in edges {
+            if let Some(back) = edges.get(&(b.clone(), a.clone())) {
+                let known = KNOWN_INNER_CYCLES.iter().any(|&(s, x, y)| s == stage && x == a && y == b);
+                if a < b && !known {
+                    forbidden.push(format!(
+                        "{stage}: submodules `{a}` and `{b}` use each other: {}:{} and {}:{}",
+                        e.file, e.line, back.file, back.line
+                    ));
+                }
+            }
+        }
+    }
+    assert!(
+        forbidden.is_empty(),
+        "import edges against the stage order (docs/architecture.md):\n{}",
+        forbidden.join("\n")
+    );
+    // The scan saw the stages it is about, so a rename cannot make it pass by seeing nothing.
+    for stage in ["syntax", "semantic", "solve", "geometry", "fea", "emit", "pipeline"] {
+        assert!(seen.contains(stage), "no source file of `{stage}` was read");
+    }
+}
+
+#[test]
+fn the_scanner_finds_every_form_of_a_crate_path() {
+    assert_eq!(crate_paths("use crate::emit::report::Report;"), vec![vec!["emit", "report", "Report"]]);
+    assert_eq!(crate_paths("use crate::{fea, solve::design};"), vec![vec!["fea"], vec!["solve", "design"]]);
+    assert_eq!(crate_paths("let x = crate::numbers::drawing(v);"), vec![vec!["numbers", "drawing"]]);
+    assert_eq!(crate_paths("$crate::x; notcrate::y"), Vec::<Vec<String>>::new());
+    assert_eq!(code("use a; // crate::emit"), "use a; ");
+}
