@@ -70,16 +70,10 @@ fn bench_geometry(c: &mut Criterion) {
     let dir = std::env::temp_dir().join(format!("softbot-bench-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     group.bench_function("build + write every file/hitch_segment", |b| {
-        b.iter(|| {
-            outputs::write(black_box(&hitch), &hitch_compiled.report, &hitch_compiled.designs(), "spec", &dir, &options)
-                .unwrap()
-        })
+        b.iter(|| softbot::pipeline::emit(black_box(&hitch), &hitch_compiled, "spec", &dir, &options).unwrap())
     });
     group.bench_function("build + write every file/caterpillar", |b| {
-        b.iter(|| {
-            outputs::write(black_box(&cat), &cat_compiled.report, &cat_compiled.designs(), "spec", &dir, &options)
-                .unwrap()
-        })
+        b.iter(|| softbot::pipeline::emit(black_box(&cat), &cat_compiled, "spec", &dir, &options).unwrap())
     });
     group.finish();
 

@@ -1,21 +1,30 @@
 //! softbot — a compiler from a declarative soft-robot design spec to a manufacturable body,
 //! after McHugh, Saunders & Rife, "Dynamics-based design of a soft robot" (IMECE 2009).
 //!
-//! The compiler is a pipeline; data flows one way, each stage a module:
+//! The compiler is a pipeline of plain data, one public function per arrow in [`pipeline`]:
 //!
 //! ```text
-//! grammar/softbot.pest
-//!   → syntax    text → AST with spans (and the canonical formatter)
-//!   → semantic  names, units, expressions, symmetry, checks → model::Model (SI, plain data)
-//!   → physics   closed-form mass properties, inertia and stiffness
-//!   → solve     lower each segment to a constrained problem and match its targets (Gauss-Newton SQP, SLSQP)
-//!   → fea       verify the stiffness by FEA (gmsh + CalculiX subprocesses), FEA-in-the-loop
-//!   → geometry  watertight meshes of the solved segments and bodies, checked against the physics
-//!   → emit      report.json, the target-vs-achieved table, the check summary; STL, glTF, OpenSCAD, CadQuery
+//! text ─parse→ syntax tree ─analyse→ model::Model ─solve→ solve::design::SolvedDesign
+//!      ─build_geometry→ meshes and molds ─verify→ FEA entries ─emit→ report.json and every file
 //! ```
 //!
-//! [`batch`] runs the front end and the solver for many jobs of one spec at once (`softbot
-//! batch`, the Python package in python/).
+//! Each stage is a module, and a module uses only the modules before it (docs/architecture.md,
+//! enforced by tests/architecture.rs):
+//!
+//! ```text
+//! diagnostic  errors and their rendering            numbers   values in a designer's unit
+//! model       the checked spec, SI, plain data      syntax    text → AST with spans, the formatter
+//! semantic    names, units, symmetry, checks → Model
+//! physics     closed-form mass properties, inertia and stiffness
+//! geometry    boxes, watertight meshes, anchors and molds of a design, checked against physics
+//! solve       lower each segment to a constrained problem and match its targets → SolvedDesign
+//! fea         a design's stiffness by FEA (gmsh + CalculiX subprocesses) → FEA entries
+//! emit        the report built from those values; the table, STL, glTF, OpenSCAD, CadQuery, MJCF
+//! frontend    parse + analyse with imports and the check-time warnings
+//! compile     the solve arrow with `--target` overrides, and the report rendered from it
+//! pipeline    one function per arrow; FEA in the loop
+//! batch       many jobs of one spec at once (`softbot batch`, the Python package in python/)
+//! ```
 //!
 //! Every stage reports problems as [`diagnostic::Error`]s; none of them prints or panics on
 //! user input.

@@ -681,7 +681,7 @@ fn compile(
         eprintln!("error: cannot create {}: {e}", out.display());
         return ExitCode::from(2);
     }
-    match softbot::emit::outputs::write(&model, &compiled.report, &compiled.designs(), &spec_file, out, outputs) {
+    match softbot::pipeline::emit(&model, &compiled, &spec_file, out, outputs) {
         Ok(written) => {
             if !written.molds.is_empty() {
                 print!("\n{}", softbot::emit::mold::table(&written.molds));

@@ -129,8 +129,7 @@ fn compile(
         }
         let spec_file =
             path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-        match outputs::write(model, &compiled.report, &compiled.designs(), &spec_file, &out, &OutputOptions::default())
-        {
+        match softbot::pipeline::emit(model, &compiled, &spec_file, &out, &OutputOptions::default()) {
             Ok(_) => Ok(serde_json::to_string(&compiled.report).expect("the report serializes")),
             Err(OutputError::Io(file, e)) => {
                 Err(Failure::Io(std::io::Error::new(e.kind(), format!("cannot write {}: {e}", file.display()))))

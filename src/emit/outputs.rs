@@ -9,6 +9,7 @@ use super::report::Report;
 use super::script::Anchors;
 use super::{cadquery, glb, mold, scad, stl, write_atomic_all};
 use crate::diagnostic::Error;
+pub use crate::geometry::stage::{moldability_warnings, molds, Built};
 use crate::geometry::{self, Geometry};
 use crate::model::Model;
 
@@ -186,46 +187,6 @@ pub fn render(
     outputs
 }
 
-/// The mold of every segment, then of every body, with the density it is cast in and the
-/// number of SMA anchor holes it does not form.
-pub fn molds(
-    model: &Model,
-    designs: &[Vec<f64>],
-    only: &[String],
-) -> Result<Vec<(geometry::mold::Mold, f64, usize)>, Vec<Error>> {
-    let wanted = |name: &str| only.is_empty() || only.iter().any(|n| n == name);
-    let holes = |seg: &crate::model::Segment| seg.anchors.iter().filter(|a| a.hole.is_some()).count();
-    let mut out = Vec::new();
-    let mut errors = Vec::new();
-    for (seg, x) in model.segments.iter().zip(designs).filter(|(s, _)| wanted(&s.name)) {
-        match geometry::mold::mold(&seg.name, seg.span, seg, x, 1, &seg.mold) {
-            Ok(m) => out.push((m, seg.material.density, holes(seg))),
-            Err(mut e) => errors.append(&mut e),
-        }
-    }
-    for body in model.bodies.iter().filter(|b| wanted(&b.name)) {
-        let order = body.copy_segments();
-        if order.iter().any(|&s| s >= model.segments.len() || s >= designs.len()) {
-            continue;
-        }
-        let copies: Vec<(&crate::model::Segment, &[f64], f64)> = order
-            .iter()
-            .zip(body.offsets(&model.segments))
-            .map(|(&s, dx)| (&model.segments[s], designs[s].as_slice(), dx))
-            .collect();
-        let density = model.segments[body.segment].material.density;
-        match geometry::mold::mold_copies(&body.name, body.span, &copies, &body.mold) {
-            Ok(m) => out.push((m, density, order.iter().map(|&s| holes(&model.segments[s])).sum())),
-            Err(mut e) => errors.append(&mut e),
-        }
-    }
-    if errors.is_empty() {
-        Ok(out)
-    } else {
-        Err(errors)
-    }
-}
-
 fn stl_bytes(mesh: &geometry::Mesh, name: &str, ascii: bool) -> Vec<u8> {
     if ascii {
         stl::ascii(mesh, name).into_bytes()
@@ -234,15 +195,17 @@ fn stl_bytes(mesh: &geometry::Mesh, name: &str, ascii: bool) -> Vec<u8> {
     }
 }
 
-/// Write every requested output of a compiled spec — its `report` and the free variables of
-/// each segment at the design (`designs[i]` for segment i) — into `out` (which must exist),
-/// once every solid has passed its checks; if one fails, only report.json is written. `spec`
-/// names the spec in the scripts' headers. Returns the paths written, in order, and the molds'
-/// report.
+/// Write every requested output of a compiled spec — its `report`, the free variables of each
+/// segment at the design (`designs[i]` for segment i) and what the geometry stage `built` of
+/// it ([`crate::geometry::stage::build`]; `None` when no output needs geometry) — into `out`
+/// (which must exist), once every solid has passed its checks; if one fails, only report.json
+/// is written. `spec` names the spec in the scripts' headers. Returns the paths written, in
+/// order, and the molds' report.
 pub fn write(
     model: &Model,
     report: &Report,
     designs: &[Vec<f64>],
+    built: Option<Result<Built, Vec<Error>>>,
     spec: &str,
     out: &Path,
     options: &OutputOptions,
@@ -274,22 +237,18 @@ pub fn write(
     if options.formats.contains(&Format::Html) {
         files.push(html(report));
     }
-    if options.formats.iter().any(|f| f.needs_geometry()) || options.molds {
-        let built = geometry::build_with(model, designs, geometry::BuildOptions { anchor_holes: options.anchor_holes })
-            .and_then(|geometry| {
-                let molds = if options.molds { molds(model, designs, &options.mold_only)? } else { Vec::new() };
-                let mjcf = if options.formats.contains(&Format::Mjcf) {
-                    super::mjcf::files(model, designs, report, spec, &options.simulation)?
-                } else {
-                    Vec::new()
-                };
-                Ok((geometry, molds, mjcf))
-            });
+    if let Some(built) = built {
+        let built = built.and_then(|built| {
+            let mjcf = if options.formats.contains(&Format::Mjcf) {
+                super::mjcf::files(model, designs, report, spec, &options.simulation)?
+            } else {
+                Vec::new()
+            };
+            Ok((built, mjcf))
+        });
         match built {
-            Ok((geometry, molds, mjcf)) => {
-                if !options.molds {
-                    warnings = moldability_warnings(model, designs);
-                }
+            Ok((Built { geometry, molds, warnings: moldability }, mjcf)) => {
+                warnings = moldability;
                 files.extend(
                     render(model, designs, &geometry, spec, options).into_iter().map(|o| (out.join(o.file), o.bytes)),
                 );
@@ -321,24 +280,6 @@ pub fn write(
     }
     write_atomic_all(&files).map_err(|(path, e)| OutputError::Io(path, e))?;
     Ok(Written { files: files.into_iter().map(|(path, _)| path).collect(), molds: mold_reports, warnings })
-}
-
-/// The mold stage's own checks, run at `compile` time as warnings (issue 10): each diagnostic
-/// `softbot mold` would stop with (a tube that narrows and widens again, a capped tube, a wall
-/// too thin for the keys ...), pointing at the same prisms, so a design is known not to cast
-/// before the mold is asked for.
-pub fn moldability_warnings(model: &Model, designs: &[Vec<f64>]) -> Vec<Error> {
-    match molds(model, designs, &[]) {
-        Ok(_) => Vec::new(),
-        Err(errors) => errors
-            .into_iter()
-            .map(|e| {
-                Error { message: format!("not moldable: {}", e.message), ..e }
-                    .hint("`softbot mold` stops here; the solid itself is written")
-                    .warning()
-            })
-            .collect(),
-    }
 }
 
 /// What [`write`] wrote.

@@ -33,6 +33,7 @@ pub mod joints;
 pub mod mass;
 pub mod mesh;
 pub mod mold;
+pub mod stage;
 
 pub use boolean::{Aabb, Part};
 pub use check::{Defect, Topology};
@@ -258,7 +259,7 @@ fn segment_solid(seg: &Segment, x: &[f64], options: BuildOptions) -> Result<(Sol
     if options.anchor_holes && !holes.is_empty() {
         solid.holes = named_holes(&layout);
         let what = format!("segment `{}` with its anchor holes", seg.name);
-        cut_holes(&mut solid, parts, &prisms, &[holes], &[]).map_err(|e| vec![internal(seg.span, &what, &e)])?;
+        cut_holes(&mut solid, parts, &prisms, &[holes], &[], (seg.span, &what)).map_err(|e| vec![e])?;
         solid.copy_of_triangle = vec![0; solid.mesh.triangles.len()];
         solid.copy_of_void_triangle = vec![0; solid.voids.triangles.len()];
     }
@@ -267,14 +268,17 @@ fn segment_solid(seg: &Segment, x: &[f64], options: BuildOptions) -> Result<(Sol
 
 /// Cut `holes[i]` (one list per part) into `solid` built from `parts` (snapped prisms
 /// `prisms`), checking the new mesh as [`verify`] does and against the closed forms of the
-/// prisms and the holes. `joints`: where a body's copies meet.
+/// prisms and the holes. `joints`: where a body's copies meet. A failure is an internal error
+/// at `at` (the segment's or body's span, and what was being built).
 fn cut_holes(
     solid: &mut Solid,
     mut parts: Vec<Part>,
     prisms: &[PrismValues<f64>],
     holes: &[Vec<Aabb>],
     joints: &[f64],
-) -> Result<(), String> {
+    at: (Span, &str),
+) -> Result<(), Error> {
+    let fail = |why: &str| internal(at.0, at.1, why);
     let mut cut_prisms = prisms.to_vec();
     let existing: Vec<Aabb> = parts.iter().flat_map(|p| p.positive.iter().chain(&p.voids).copied()).collect();
     let holes: Vec<Vec<Aabb>> = holes.iter().map(|l| l.iter().map(|h| snap_to(*h, &existing)).collect()).collect();
@@ -284,12 +288,12 @@ fn cut_holes(
     }
     let mesh = boolean::solid_split(&parts, joints);
     let (topology, measured) = verify(&mesh, &parts).map_err(|f| match f {
-        Failure::Internal(e) => e,
-        Failure::Pinched { at, .. } => format!("the holes pinch the surface near {at:?} m"),
+        Failure::Internal(e) => fail(&e),
+        Failure::Pinched { at, .. } => fail(&format!("the holes pinch the surface near {at:?} m")),
     })?;
     let closed = physics::mass_properties(&cut_prisms, 1.0);
     if let Some(what) = disagreement(&measured, &closed, &mesh) {
-        return Err(what);
+        return Err(fail(&what));
     }
     let void_boxes: Vec<Aabb> = parts.iter().flat_map(|p| p.voids.iter().copied()).collect();
     solid.voids = boolean::solid_split(&[Part { positive: void_boxes, voids: Vec::new() }], joints);
@@ -439,8 +443,14 @@ fn body_solid(
         .collect();
     if options.anchor_holes && per_copy.iter().any(|h| !h.is_empty()) {
         solid.holes = named_holes(&layouts[order[0]]);
-        cut_holes(&mut solid, parts, &prisms, &per_copy, &joints)
-            .map_err(|e| internal(span, &format!("body `{name}` with its anchor holes"), &e))?;
+        cut_holes(
+            &mut solid,
+            parts,
+            &prisms,
+            &per_copy,
+            &joints,
+            (span, &format!("body `{name}` with its anchor holes")),
+        )?;
     }
     solid.copy_of_triangle = copy_of(&solid.mesh);
     solid.copy_of_void_triangle = copy_of(&solid.voids);

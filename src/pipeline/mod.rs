@@ -19,7 +19,8 @@ use crate::compile::{self, CompileOptions, Compiled};
 use crate::diagnostic::Error;
 use crate::emit::outputs::{self, OutputError, OutputOptions, Written};
 use crate::frontend::{self, Checked, Parsed};
-use crate::geometry::{self, Geometry};
+use crate::geometry;
+use crate::geometry::stage::{Built, StageOptions};
 use crate::model::Model;
 use crate::solve::design::SolvedDesign;
 
@@ -42,13 +43,10 @@ pub fn solve(model: &Model, options: &CompileOptions, progress: &mut dyn FnMut(&
 }
 
 /// Build geometry: the watertight meshes of every solved segment and body, each checked
-/// against its closed-form mass properties.
-pub fn build_geometry(
-    model: &Model,
-    design: &SolvedDesign,
-    options: geometry::BuildOptions,
-) -> Result<Geometry, Vec<Error>> {
-    geometry::build_with(&model.at_solution(&design.designs()), &design.designs(), options)
+/// against its closed-form mass properties, and the molds asked for (see
+/// [`geometry::stage::build`]).
+pub fn build_geometry(model: &Model, design: &SolvedDesign, options: &StageOptions) -> Result<Built, Vec<Error>> {
+    geometry::stage::build(&model.at_solution(&design.designs()), &design.designs(), options)
 }
 
 /// Verify: the FEA of every solved segment's stiffness (gmsh + CalculiX), files in
@@ -87,7 +85,8 @@ pub fn report(model: &Model, design: SolvedDesign, spec_name: &str, timings: boo
     Compiled::new(model, design, spec_name, timings)
 }
 
-/// Emit, to files: every requested output of `compiled` into `out` (see [`outputs::write`]).
+/// Build geometry when an output needs it, then emit to files: every requested output of
+/// `compiled` into `out` (see [`outputs::write`]). `spec` names the spec in the scripts.
 pub fn emit(
     model: &Model,
     compiled: &Compiled,
@@ -95,8 +94,15 @@ pub fn emit(
     out: &Path,
     options: &OutputOptions,
 ) -> Result<Written, OutputError> {
+    let stage = StageOptions {
+        build: geometry::BuildOptions { anchor_holes: options.anchor_holes },
+        molds: options.molds,
+        mold_only: options.mold_only.clone(),
+    };
+    let needed = options.formats.iter().any(|f| f.needs_geometry()) || options.molds;
+    let built = needed.then(|| build_geometry(model, &compiled.design, &stage));
     let designs = compiled.designs();
-    outputs::write(&model.at_solution(&designs), &compiled.report, &designs, spec, out, options)
+    outputs::write(&model.at_solution(&designs), &compiled.report, &designs, built, spec, out, options)
 }
 
 /// parse → analyse → solve → emit (in memory): a spec's text to its checked model (with its
@@ -133,7 +139,8 @@ mod tests {
             assert!(d.solution().is_some() && d.feasible);
         }
         assert!(compiled.all_met(), "the hitch meets its targets");
-        let geometry = build_geometry(&model, &compiled.design, geometry::BuildOptions::default()).unwrap();
-        assert_eq!(geometry.segments.len(), model.segments.len());
+        let built = build_geometry(&model, &compiled.design, &StageOptions::default()).unwrap();
+        assert_eq!(built.geometry.segments.len(), model.segments.len());
+        assert!(built.molds.is_empty() && built.warnings.is_empty(), "the hitch molds");
     }
 }
