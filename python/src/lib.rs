@@ -11,7 +11,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use softbot::batch::{Batch, Job};
-use softbot::emit::outputs::{self, OutputError, OutputOptions};
+use softbot::emit::outputs::{OutputError, OutputOptions};
 
 create_exception!(
     _softbot,
