@@ -1,4 +1,4 @@
-//! Stage 5 — geometry: the watertight solid of every segment and body of a solved design.
+//! Geometry: the watertight solid of every segment and body of a solved design.
 //!
 //! A segment's solid is the union of its positive prisms minus the union of its voids, mirror
 //! copies included (an open void runs the full length of its parent, so it cuts through the

@@ -1,4 +1,4 @@
-//! Stage 3 — physics: exact closed-form mass properties and stiffness of a union of signed
+//! Physics: exact closed-form mass properties and stiffness of a union of signed
 //! prisms.
 //!
 //! A segment is a set of axis-aligned prisms ([`PrismValues`]): h along y, w along z, l along

@@ -1,4 +1,4 @@
-//! Stage 2 — semantic analysis: AST → [`Model`].
+//! Semantic analysis: AST → [`Model`].
 //!
 //! Resolves names (with "did you mean" for unknown ones), checks units and dimensions,
 //! detects definition cycles, evaluates fixed expressions, applies `-D` overrides, creates

@@ -1,4 +1,4 @@
-//! Stage 4 — solve: match a segment's dynamical targets.
+//! Solve: match a segment's dynamical targets.
 //!
 //! The segment is lowered to a [`Problem`] (unit-box variables, linear equalities eliminated,
 //! scaled inequalities, a weighted least-squares objective over the targets), then solved by

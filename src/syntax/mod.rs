@@ -1,4 +1,4 @@
-//! Stage 1 — syntax: `.softbot` text → [`ast::File`] with spans, and back to canonical text
+//! Syntax: `.softbot` text → [`ast::File`] with spans, and back to canonical text
 //! ([`format`], the `softbot fmt` command).
 
 pub mod ast;
