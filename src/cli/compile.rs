@@ -1,0 +1,119 @@
+//! `softbot compile SPEC -o OUTDIR`: solve every segment for its targets, print the table, and
+//! write report.json and the outputs asked for (`--format`), with `--mold` the molds, with
+//! `--fea` / `--fea-loop` the FEA's check or its matching.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use super::flags::{FeaArgs, MethodArg, SimulationArgs, SolveArgs};
+use super::solve::{Fea, Job, Run};
+
+#[derive(clap::Args)]
+pub struct Args {
+    spec: PathBuf,
+    /// Output folder (created if missing).
+    #[arg(short = 'o', long = "out", value_name = "OUTDIR")]
+    out: PathBuf,
+    #[command(flatten)]
+    solve: SolveArgs,
+    /// Outputs to write, comma-separated: stl, glb, scad, py, json, html, mjcf (MuJoCo; default:
+    /// all but mjcf).
+    #[arg(long, value_delimiter = ',', default_value = "stl,glb,scad,py,json,html")]
+    format: Vec<String>,
+    #[command(flatten)]
+    simulation: SimulationArgs,
+    /// Write ASCII STL instead of binary.
+    #[arg(long)]
+    stl_ascii: bool,
+    /// Add the voids to the GLB files as translucent geometry.
+    #[arg(long)]
+    debug_voids: bool,
+    /// Also write a two-part casting mold of every segment and body (see `softbot mold`).
+    #[arg(long)]
+    mold: bool,
+    /// Cut the SMA anchors' holes into the meshes and the scripts.
+    #[arg(long)]
+    anchor_holes: bool,
+    /// Record solve times in report.json (they make reports differ from run to run).
+    #[arg(long)]
+    timings: bool,
+    /// Optimizer: gauss-newton (default; SLSQP when a constraint is nonlinear) or slsqp.
+    #[arg(long, value_enum, default_value = "gauss-newton")]
+    method: MethodArg,
+    /// Verify each solved segment's stiffness by FEA (gmsh + CalculiX); files in OUTDIR/fea.
+    #[arg(long)]
+    fea: bool,
+    /// Match k_axial by FEA: re-solve with the target corrected by k_FEA / k_model until the
+    /// FEA stiffness is within --fea-loop-tolerance of the target.
+    #[arg(long)]
+    fea_loop: bool,
+    #[command(flatten)]
+    fea_args: FeaArgs,
+}
+
+pub fn run(args: Args) -> ExitCode {
+    let Args {
+        spec,
+        out,
+        solve: solve_args,
+        format,
+        timings,
+        method,
+        stl_ascii,
+        debug_voids,
+        mold,
+        anchor_holes,
+        fea,
+        fea_loop,
+        fea_args,
+        simulation,
+    } = args;
+    let simulation = match simulation.settings() {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let solve = softbot::solve::Options { method: method.method(), ..solve_args.options() };
+    let formats = match format.iter().map(|f| softbot::emit::outputs::Format::from_name(f).ok_or(f)).collect() {
+        Ok(formats) => formats,
+        Err(f) => {
+            eprintln!("error: unknown output format `{f}` (available: stl, glb, scad, py, json, html, mjcf)");
+            return ExitCode::from(2);
+        }
+    };
+    let outputs = softbot::emit::outputs::OutputOptions {
+        formats,
+        stl_ascii,
+        debug_voids,
+        anchor_holes,
+        molds: mold,
+        mold_only: Vec::new(),
+        simulation,
+    };
+    let run = Run {
+        command: "compile",
+        flags: [
+            (method.method() == softbot::solve::Method::Slsqp)
+                .then(|| vec!["--method".to_string(), "slsqp".to_string()]),
+            mold.then(|| vec!["--mold".to_string()]),
+            anchor_holes.then(|| vec!["--anchor-holes".to_string()]),
+            fea.then(|| vec!["--fea".to_string()]),
+            fea_loop.then(|| vec!["--fea-loop".to_string()]),
+        ]
+        .into_iter()
+        .flatten()
+        .flatten()
+        .chain(if fea || fea_loop { fea_args.flags(fea_loop) } else { Vec::new() })
+        .collect(),
+    };
+    let fea = if fea_loop {
+        Fea::Loop(fea_args)
+    } else if fea {
+        Fea::Verify(fea_args)
+    } else {
+        Fea::Off
+    };
+    super::solve::run(Job { path: &spec, out: &out, args: &solve_args, solve, outputs: &outputs, timings, fea, run })
+}
