@@ -1,15 +1,37 @@
 //! Diagnostics shared by every stage: a byte [`Span`] into a source, an [`Error`] with a kind,
 //! a primary label, secondary labels and help lines, and rendering through miette.
 //!
-//! Stages never print; they return `Vec<Error>`. The CLI (or a test) pairs the errors with
-//! their source text in a [`Diagnostics`] and renders them, so the same error renders the same
-//! way everywhere (file:line:column, a label on the span, a help line).
+//! Stages never print; they return `Vec<Error>` (the [`Result`] alias), and a stage that
+//! succeeds with warnings returns them beside its value ([`Warned`]). The CLI (or a test)
+//! pairs the errors with their source text in a [`Diagnostics`] and renders them, so the same
+//! error renders the same way everywhere (file:line:column, a label on the span, a help line).
+//! An error about no text (a missing file, a tool) is rendered without a location
+//! ([`Diagnostics::unplaced`]); a broken invariant of softbot itself is [`Error::bug`].
 
 use std::fmt;
 use std::sync::Arc;
 
 use miette::{LabeledSpan, NamedSource, SourceSpan};
 use serde::{Deserialize, Serialize};
+
+/// What a stage returns: its value, or every error it found (`E` for the few places that stop
+/// at one error).
+pub type Result<T, E = Vec<Error>> = std::result::Result<T, E>;
+
+/// A value with the warnings its stage found on the way (typst's `Warned`): the caller decides
+/// where they are shown. `W` is [`Error`], or [`Diagnostics`] once paired with their sources.
+#[derive(Debug, Clone)]
+pub struct Warned<T, W = Error> {
+    pub output: T,
+    pub warnings: Vec<W>,
+}
+
+impl<T, W> Warned<T, W> {
+    /// A value with no warnings.
+    pub fn new(output: T) -> Warned<T, W> {
+        Warned { output, warnings: Vec::new() }
+    }
+}
 
 /// A byte range `start..end` into one source text.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
@@ -70,6 +92,13 @@ pub enum ErrorKind {
     Interrupted,
     /// An `import` or `use` that cannot be followed (a missing file, a cycle).
     Import,
+    /// A file that cannot be read or written (the spec, an output, a report.json).
+    Io,
+    /// A solved design that misses a target by more than its tolerance (exit code 3), or
+    /// whose stiffness by FEA does (exit code 5); the best design is still written.
+    Target,
+    /// A broken invariant of softbot itself, not of the input: made only by [`Error::bug`].
+    Bug,
 }
 
 impl ErrorKind {
@@ -89,6 +118,9 @@ impl ErrorKind {
             ErrorKind::Tool => "softbot::tool",
             ErrorKind::Interrupted => "softbot::interrupted",
             ErrorKind::Import => "softbot::import",
+            ErrorKind::Io => "softbot::io",
+            ErrorKind::Target => "softbot::target",
+            ErrorKind::Bug => "softbot::bug",
         }
     }
 }
@@ -124,6 +156,18 @@ impl Error {
             related: Vec::new(),
             hints: Vec::new(),
         }
+    }
+    /// An error about no place in any source (a file that cannot be read, a target missed):
+    /// rendered through [`Diagnostics::unplaced`].
+    pub fn unplaced(kind: ErrorKind, message: impl Into<String>) -> Error {
+        Error::new(kind, Span::default(), message)
+    }
+    /// "internal error {what}": softbot broke one of its own invariants at `span` (the input
+    /// that led there). The one constructor of [`ErrorKind::Bug`].
+    pub fn bug(span: Span, what: impl fmt::Display) -> Error {
+        Error::new(ErrorKind::Bug, span, format!("internal error {what}"))
+            .label("here")
+            .hint("this is a bug in softbot, not in your spec; please report it with the spec")
     }
     pub fn label(mut self, label: impl Into<String>) -> Error {
         self.label = label.into();

@@ -94,7 +94,11 @@ fn spec(w: &Worm) -> String {
 }
 
 fn no_internal(errors: &[softbot::diagnostic::Error], text: &str, stage: &str) -> Result<(), TestCaseError> {
-    let internal: Vec<&str> = errors.iter().map(|e| e.message.as_str()).filter(|m| m.contains("internal")).collect();
+    let internal: Vec<&str> = errors
+        .iter()
+        .filter(|e| e.kind == softbot::diagnostic::ErrorKind::Bug || e.message.contains("internal"))
+        .map(|e| e.message.as_str())
+        .collect();
     prop_assert!(internal.is_empty(), "{stage}: {internal:?}\n{text}");
     Ok(())
 }

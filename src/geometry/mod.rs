@@ -115,13 +115,13 @@ pub fn build_with(model: &Model, designs: &[Vec<f64>], options: BuildOptions) ->
         }
     }
     if designs.len() < model.segments.len() {
-        errors.push(Error::new(ErrorKind::Geometry, Span::default(), "internal: a segment has no design point"));
+        errors.push(Error::bug(Span::default(), "building the solids: a segment has no design point"));
     }
     let mut bodies = Vec::new();
     if errors.is_empty() {
         for body in &model.bodies {
             if body.copy_segments().iter().any(|&s| s >= model.segments.len()) {
-                errors.push(Error::new(ErrorKind::Geometry, body.span, "internal: the body names no segment"));
+                errors.push(Error::bug(body.span, "building the solids: the body names no segment"));
                 continue;
             }
             match body_solid(body, &model.segments, designs, &layouts, options) {
@@ -671,7 +671,5 @@ fn overlap_errors(
 }
 
 fn internal(span: Span, name: &str, what: &str) -> Error {
-    Error::new(ErrorKind::Geometry, span, format!("internal error building the solid of {name}: {what}"))
-        .label("here")
-        .hint("this is a bug in softbot's geometry stage; please report it with the spec")
+    Error::bug(span, format_args!("building the solid of {name}: {what}"))
 }

@@ -507,11 +507,8 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         cast_volume,
         channel_volume,
     };
-    assembly_check(&mold, &envelope, &all_voids).map_err(|why| {
-        vec![Error::new(ErrorKind::Geometry, span, format!("internal error building the mold of `{name}`: {why}"))
-            .label("here")
-            .hint("this is a bug in softbot's mold stage; please report it with the spec")]
-    })?;
+    assembly_check(&mold, &envelope, &all_voids)
+        .map_err(|why| vec![Error::bug(span, format_args!("building the mold of `{name}`: {why}"))])?;
     Ok(mold)
 }
 
@@ -700,11 +697,7 @@ fn finish(
     cones: Cones,
     placement: Placement,
 ) -> Result<MoldPart, Vec<Error>> {
-    let internal = |why: String| {
-        vec![Error::new(ErrorKind::Geometry, span, format!("internal error meshing mold part `{name}`: {why}"))
-            .label("here")
-            .hint("this is a bug in softbot's mold stage; please report it with the spec")]
-    };
+    let internal = |why: String| vec![Error::bug(span, format_args!("meshing mold part `{name}`: {why}"))];
     let Cones { pins, pin_half, sockets, socket_half } = cones;
     let mut mesh = boolean::solid(std::slice::from_ref(&boxes));
     for f in &pins {
