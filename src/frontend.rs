@@ -5,7 +5,7 @@
 mod imports;
 pub mod sweep;
 
-use crate::diagnostic::{Diagnostics, Error, ErrorKind, SourceMap, Span};
+use crate::diagnostic::{Diagnostics, Error, ErrorKind, SourceMap, Span, Warned};
 use crate::model::Model;
 use crate::semantic::{self, Override};
 use crate::syntax;
@@ -28,6 +28,27 @@ impl Checked {
     /// Render every diagnostic (plain text unless `color`).
     pub fn render(&self, color: bool) -> String {
         self.diagnostics.iter().map(|d| d.render(color)).collect()
+    }
+}
+
+/// A spec that checked clean: its model, and the sources the model's spans point into.
+#[derive(Debug)]
+pub struct Valid {
+    pub model: Model,
+    pub sources: SourceMap,
+}
+
+impl Checked {
+    /// The model with its warnings when the spec is valid; else every diagnostic (errors and
+    /// warnings, in order).
+    pub fn into_valid(self) -> Result<Warned<Valid, Diagnostics>, Vec<Diagnostics>> {
+        let errors = self.has_errors();
+        match self.model {
+            Some(model) if !errors => {
+                Ok(Warned { output: Valid { model, sources: self.sources }, warnings: self.diagnostics })
+            }
+            _ => Err(self.diagnostics),
+        }
     }
 }
 

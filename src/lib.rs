@@ -27,6 +27,7 @@ pub mod emit;
 pub mod fea;
 pub mod frontend;
 pub mod geometry;
+pub mod input;
 pub mod model;
 pub mod physics;
 pub mod semantic;

@@ -51,7 +51,7 @@ enum Command {
 }
 
 fn main() -> ExitCode {
-    match Cli::parse().command {
+    let outcome = match Cli::parse().command {
         Command::Check(args) => cli::check::run(args),
         Command::Compile(args) => cli::compile::run(args),
         Command::Verify(args) => cli::verify::run(args),
@@ -61,5 +61,9 @@ fn main() -> ExitCode {
         Command::Materials => cli::materials::run(),
         Command::Report(args) => cli::report::run(args),
         Command::Fmt(args) => cli::fmt::run(args),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(failure) => failure.report(),
     }
 }

@@ -5,9 +5,11 @@
 //! spec is invalid), 2 when a file cannot be read, 130 on Ctrl-C.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
+
+use softbot::diagnostic::{Error, ErrorKind};
 
 use super::flags::MethodArg;
+use super::{Exit, Failure, Outcome};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -26,43 +28,34 @@ pub struct Args {
     method: MethodArg,
 }
 
-pub fn run(args: Args) -> ExitCode {
+pub fn run(args: Args) -> Outcome {
     let path = &args.spec;
-    let text = match super::read(path) {
-        Ok(t) => t,
-        Err(code) => return code,
-    };
-    let mut batch = match softbot::batch::Batch::new(&path.display().to_string(), &text) {
-        Ok(b) => b,
-        Err(rendered) => {
-            eprint!("{rendered}");
-            return ExitCode::from(1);
-        }
-    };
+    let text = super::read(path)?;
+    let mut batch = softbot::batch::Batch::new(&path.display().to_string(), &text).map_err(|rendered| {
+        // The batch renders the spec's diagnostics itself (plain text, as its lines carry them).
+        eprint!("{rendered}");
+        Failure::shown(Exit::Invalid)
+    })?;
     eprint!("{}", batch.warnings());
     batch.options = softbot::batch::options(args.method.method());
     batch.timings = args.timings;
     let (reader, source): (Box<dyn std::io::BufRead + Send>, String) = match &args.input {
         None => (Box::new(std::io::BufReader::new(std::io::stdin())), "stdin".into()),
-        Some(file) => match std::fs::File::open(file) {
-            Ok(f) => (Box::new(std::io::BufReader::new(f)), file.display().to_string()),
-            Err(e) => {
-                eprintln!("error: cannot read {}: {e}", file.display());
-                return ExitCode::from(2);
-            }
-        },
+        Some(file) => {
+            let f = std::fs::File::open(file).map_err(|e| super::unreadable(file, &e))?;
+            (Box::new(std::io::BufReader::new(f)), file.display().to_string())
+        }
     };
     softbot::fea::tools::install_interrupt_handler();
     let stop = softbot::fea::tools::interrupted;
     let stdout = std::io::stdout();
     let mut out = std::io::BufWriter::new(stdout.lock());
-    let done = match softbot::batch::stream(&batch, reader, &source, &mut out, args.threads, &stop) {
-        Ok(d) => d,
-        Err(e) => {
-            eprintln!("error: batch input or output failed: {e}");
-            return ExitCode::from(2);
-        }
-    };
+    let done = softbot::batch::stream(&batch, reader, &source, &mut out, args.threads, &stop).map_err(|e| {
+        let e = Error::unplaced(ErrorKind::Io, format!("batch input or output failed: {e}"))
+            .hint("the lines written before this are complete; run the rest again");
+        Failure::unplaced(Exit::Usage, vec![e])
+    })?;
+    // The summary, not an error: each bad or unmet job is its own line on stdout.
     eprintln!(
         "softbot batch: {} lines written, {} met their targets, {} not, {} errors{}",
         done.written,
@@ -72,12 +65,12 @@ pub fn run(args: Args) -> ExitCode {
         if done.interrupted { "; interrupted: the lines after those were not run" } else { "" }
     );
     if done.interrupted {
-        ExitCode::from(130)
+        Err(Failure::shown(Exit::Interrupted))
     } else if done.failed > 0 {
-        ExitCode::from(1)
+        Err(Failure::shown(Exit::Invalid))
     } else if done.met < done.written {
-        ExitCode::from(3)
+        Err(Failure::shown(Exit::NotMet))
     } else {
-        ExitCode::SUCCESS
+        Ok(())
     }
 }

@@ -2,9 +2,8 @@
 //! the resolved model as JSON.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 
-use softbot::frontend;
+use super::{Exit, Outcome};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -17,30 +16,13 @@ pub struct Args {
     json: bool,
 }
 
-pub fn run(args: Args) -> ExitCode {
-    let Args { spec: path, define, json } = args;
-    if define.iter().any(|d| frontend::sweep::is_sweep(d)) {
-        eprintln!(
-            "error: a sweep (-D NAME=LO..HI:N) runs with `compile` and `eval`; `check` takes plain -D NAME=VALUE"
-        );
-        return ExitCode::from(2);
+pub fn run(args: Args) -> Outcome {
+    softbot::input::plain_defines(&args.define, "check").map_err(super::bad_input(Exit::Usage))?;
+    let (model, _) = super::load(&args.spec, &args.define)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&model).expect("the model serializes"));
+    } else {
+        print!("{}", softbot::emit::summary::summary(&model, &args.spec.display().to_string()));
     }
-    let text = match super::read(&path) {
-        Ok(t) => t,
-        Err(code) => return code,
-    };
-    let name = path.display().to_string();
-    let checked = frontend::check(&name, &text, &define);
-    eprint!("{}", checked.render(super::color()));
-    match &checked.model {
-        Some(model) if !checked.has_errors() => {
-            if json {
-                println!("{}", serde_json::to_string_pretty(model).expect("the model serializes"));
-            } else {
-                print!("{}", softbot::emit::summary::summary(model, &name));
-            }
-            ExitCode::SUCCESS
-        }
-        _ => ExitCode::from(1),
-    }
+    Ok(())
 }

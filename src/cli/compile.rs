@@ -3,10 +3,10 @@
 //! `--fea` / `--fea-loop` the FEA's check or its matching.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use super::flags::{FeaArgs, MethodArg, SimulationArgs, SolveArgs};
 use super::solve::{Fea, Job, Run};
+use super::{Exit, Outcome};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -51,7 +51,7 @@ pub struct Args {
     fea_args: FeaArgs,
 }
 
-pub fn run(args: Args) -> ExitCode {
+pub fn run(args: Args) -> Outcome {
     let Args {
         spec,
         out,
@@ -68,21 +68,9 @@ pub fn run(args: Args) -> ExitCode {
         fea_args,
         simulation,
     } = args;
-    let simulation = match simulation.settings() {
-        Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
-    };
+    let simulation = softbot::input::simulation(&simulation.settings()).map_err(super::bad_input(Exit::Usage))?;
     let solve = softbot::solve::Options { method: method.method(), ..solve_args.options() };
-    let formats = match format.iter().map(|f| softbot::emit::outputs::Format::from_name(f).ok_or(f)).collect() {
-        Ok(formats) => formats,
-        Err(f) => {
-            eprintln!("error: unknown output format `{f}` (available: stl, glb, scad, py, json, html, mjcf)");
-            return ExitCode::from(2);
-        }
-    };
+    let formats = softbot::input::formats(&format).map_err(super::bad_input(Exit::Usage))?;
     let outputs = softbot::emit::outputs::OutputOptions {
         formats,
         stl_ascii,

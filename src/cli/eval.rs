@@ -2,9 +2,10 @@
 //! solving; `-D NAME=LO..HI:N` evaluates every point of a grid.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use softbot::frontend;
+
+use super::{Exit, Failure, Outcome};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -14,21 +15,13 @@ pub struct Args {
     define: Vec<String>,
 }
 
-pub fn run(args: Args) -> ExitCode {
-    let Args { spec: path, define } = args;
-    match frontend::sweep::grid(&define) {
-        Ok(Some(grid)) => return super::sweep::run(&path, &grid, None),
-        Ok(None) => {}
-        Err(d) => {
-            eprint!("{}", d.render(super::color()));
-            return ExitCode::from(1);
-        }
+pub fn run(args: Args) -> Outcome {
+    let path = &args.spec;
+    if let Some(grid) = frontend::sweep::grid(&args.define).map_err(|d| Failure::new(Exit::Invalid, vec![d]))? {
+        return super::sweep::run(path, &grid, None);
     }
-    let (model, _) = match super::load(&path, &define) {
-        Ok(m) => m,
-        Err(code) => return code,
-    };
+    let (model, _) = super::load(path, &args.define)?;
     let report = softbot::compile::evaluate(&model, &path.display().to_string());
     print!("{}", softbot::emit::table::table(&report, &[]));
-    ExitCode::SUCCESS
+    Ok(())
 }

@@ -145,18 +145,13 @@ pub struct SimulationArgs {
 }
 
 impl SimulationArgs {
-    pub fn settings(&self) -> Result<softbot::emit::mjcf::Simulation, String> {
-        let mut s = softbot::emit::mjcf::Simulation::default();
-        for (flag, value) in [
-            ("friction", &self.friction),
-            ("sma-force", &self.sma_force),
-            ("sma-tau", &self.sma_tau),
-            ("damping-ratio", &self.damping_ratio),
-        ] {
-            if let Some(v) = value {
-                s.set(flag, v)?;
-            }
-        }
-        Ok(s)
+    /// The settings as `(flag, value)` pairs, for [`softbot::input::simulation`].
+    pub fn settings(&self) -> [(&'static str, Option<&str>); 4] {
+        [
+            ("friction", self.friction.as_deref()),
+            ("sma-force", self.sma_force.as_deref()),
+            ("sma-tau", self.sma_tau.as_deref()),
+            ("damping-ratio", self.damping_ratio.as_deref()),
+        ]
     }
 }

@@ -1,7 +1,10 @@
 //! `softbot fmt SPEC [--check | --write]`: print a spec in canonical form (comments kept).
 
 use std::path::PathBuf;
-use std::process::ExitCode;
+
+use softbot::diagnostic::Diagnostics;
+
+use super::{Exit, Failure, Outcome};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -14,33 +17,26 @@ pub struct Args {
     write: bool,
 }
 
-pub fn run(args: Args) -> ExitCode {
-    let Args { spec: path, check, write } = args;
-    let text = match super::read(&path) {
-        Ok(t) => t,
-        Err(code) => return code,
-    };
+pub fn run(args: Args) -> Outcome {
+    let path = &args.spec;
+    let text = super::read(path)?;
     let (file, errors) = softbot::syntax::parse(&text);
     if errors.iter().any(|e| e.is_error()) {
-        let d = softbot::diagnostic::Diagnostics::new(path.display().to_string(), text, errors);
-        eprint!("{}", d.render(super::color()));
-        return ExitCode::from(1);
+        return Err(Failure::new(Exit::Invalid, vec![Diagnostics::new(path.display().to_string(), text, errors)]));
     }
     let formatted = softbot::syntax::format(&file, &text);
-    if check {
+    if args.check {
         if formatted == text {
-            return ExitCode::SUCCESS;
+            return Ok(());
         }
+        // Not an error but the check's answer, in the form formatters print it.
         eprintln!("{} is not in canonical form (run `softbot fmt --write {}`)", path.display(), path.display());
-        return ExitCode::from(1);
+        return Err(Failure::shown(Exit::Invalid));
     }
-    if write {
-        if let Err(e) = softbot::emit::write_atomic(&path, formatted.as_bytes()) {
-            eprintln!("error: cannot write {}: {e}", path.display());
-            return ExitCode::from(2);
-        }
-        return ExitCode::SUCCESS;
+    if args.write {
+        return softbot::emit::write_atomic(path, formatted.as_bytes())
+            .map_err(|e| super::unwritable("write", path, &e));
     }
     print!("{formatted}");
-    ExitCode::SUCCESS
+    Ok(())
 }

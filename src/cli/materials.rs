@@ -1,8 +1,6 @@
 //! `softbot materials`: the built-in material library.
 
-use std::process::ExitCode;
-
-pub fn run() -> ExitCode {
+pub fn run() -> super::Outcome {
     print!("{}", softbot::semantic::materials::table());
-    ExitCode::SUCCESS
+    Ok(())
 }

@@ -2,7 +2,6 @@
 //! and a two-part casting mold of every segment and body (docs/molds.md).
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use super::flags::SolveArgs;
 use super::solve::{Fea, Job, Run};
@@ -23,7 +22,7 @@ pub struct Args {
     only: Vec<String>,
 }
 
-pub fn run(args: Args) -> ExitCode {
+pub fn run(args: Args) -> super::Outcome {
     let Args { spec, out, solve, stl_ascii, only } = args;
     let outputs = softbot::emit::outputs::OutputOptions {
         formats: vec![softbot::emit::outputs::Format::Json],

@@ -1,7 +1,10 @@
 //! `softbot report REPORT.json [-o PAGE.html]`: draw report.html from a report.json.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
+
+use softbot::diagnostic::{Error, ErrorKind};
+
+use super::{Exit, Failure, Outcome};
 
 #[derive(clap::Args)]
 pub struct Args {
@@ -12,31 +15,18 @@ pub struct Args {
     out: Option<PathBuf>,
 }
 
-pub fn run(args: Args) -> ExitCode {
+pub fn run(args: Args) -> Outcome {
     let path = &args.report;
-    let text = match std::fs::read(path).map(String::from_utf8) {
-        Ok(Ok(t)) => t,
-        Ok(Err(_)) => {
-            eprintln!("error: {} is not UTF-8 text, so not a report.json", path.display());
-            return ExitCode::from(1);
-        }
-        Err(e) => {
-            eprintln!("error: cannot read {}: {e}", path.display());
-            return ExitCode::from(2);
-        }
-    };
-    let page = match softbot::emit::html::page_from_file(&path.display().to_string(), &text) {
-        Ok(p) => p,
-        Err(d) => {
-            eprint!("{}", d.render(super::color()));
-            return ExitCode::from(1);
-        }
-    };
+    let bytes = std::fs::read(path).map_err(|e| super::unreadable(path, &e))?;
+    let text = String::from_utf8(bytes).map_err(|_| {
+        let e = Error::unplaced(ErrorKind::Io, format!("{} is not UTF-8 text, so not a report.json", path.display()))
+            .hint("give the report.json that `softbot compile`, `verify` or `mold` wrote");
+        Failure::unplaced(Exit::Invalid, vec![e])
+    })?;
+    let page = softbot::emit::html::page_from_file(&path.display().to_string(), &text)
+        .map_err(|d| Failure::new(Exit::Invalid, vec![d]))?;
     let out = args.out.unwrap_or_else(|| path.with_file_name("report.html"));
-    if let Err(e) = softbot::emit::write_atomic(&out, page.as_bytes()) {
-        eprintln!("error: cannot write {}: {e}", out.display());
-        return ExitCode::from(2);
-    }
+    softbot::emit::write_atomic(&out, page.as_bytes()).map_err(|e| super::unwritable("write", &out, &e))?;
     println!("wrote {}", out.display());
-    ExitCode::SUCCESS
+    Ok(())
 }

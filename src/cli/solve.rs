@@ -3,11 +3,12 @@
 //! record how the run was made, print the table and write the outputs; then say how it ended.
 
 use std::path::Path;
-use std::process::ExitCode;
+
+use softbot::diagnostic::{Error, ErrorKind};
 
 use super::flags::{FeaArgs, SolveArgs};
 use super::progress;
-use super::{color, load};
+use super::{load, Exit, Failure, Outcome};
 
 /// What report.json's `run` says besides the spec and the solve flags: the command and the
 /// flags particular to it.
@@ -35,76 +36,42 @@ pub struct Job<'a> {
     pub run: Run,
 }
 
-/// Print FEA errors (a missing tool, a failed run, Ctrl-C) and return the exit code.
-fn fea_failed(errors: &[softbot::diagnostic::Error]) -> ExitCode {
-    let d = softbot::diagnostic::Diagnostics::unplaced(errors.to_vec());
-    eprint!("{}", d.render(color()));
-    if errors.iter().any(|e| e.kind == softbot::diagnostic::ErrorKind::Interrupted) {
-        ExitCode::from(130)
-    } else {
-        ExitCode::from(4)
+/// FEA errors (a missing tool, a failed run, Ctrl-C): exit 4, or 130 for Ctrl-C.
+fn fea_failed(errors: Vec<Error>) -> Failure {
+    let exit = match errors.iter().any(|e| e.kind == ErrorKind::Interrupted) {
+        true => Exit::Interrupted,
+        false => Exit::Tool,
+    };
+    Failure::unplaced(exit, errors)
+}
+
+/// The command a `-D` sweep was refused for.
+fn command_line(run: &Run, fea: &Fea) -> String {
+    match fea {
+        Fea::Loop(_) => format!("{} --fea-loop", run.command),
+        Fea::Verify(_) if run.command == "compile" => "compile --fea".to_string(),
+        Fea::Off if run.command == "compile" => "compile --mold".to_string(),
+        _ => run.command.to_string(),
     }
 }
 
-pub fn run(job: Job) -> ExitCode {
+pub fn run(job: Job) -> Outcome {
     let Job { path, out, args, solve, outputs, timings, fea, run } = job;
-    match softbot::frontend::sweep::grid(&args.define) {
-        Ok(Some(_)) if !matches!(fea, Fea::Off) || outputs.molds => {
-            eprintln!("error: a sweep (-D NAME=LO..HI:N) runs with `compile` (no --fea, --mold) and `eval` only");
-            return ExitCode::from(2);
+    if let Some(grid) =
+        softbot::frontend::sweep::grid(&args.define).map_err(|d| Failure::new(Exit::Invalid, vec![d]))?
+    {
+        if !matches!(fea, Fea::Off) || outputs.molds {
+            return Err(Failure::unplaced(
+                Exit::Usage,
+                vec![softbot::input::sweep_not_here(&command_line(&run, &fea))],
+            ));
         }
-        Ok(Some(grid)) => return super::sweep::run(path, &grid, Some((args, &solve))),
-        Ok(None) => {}
-        Err(d) => {
-            eprint!("{}", d.render(color()));
-            return ExitCode::from(1);
-        }
+        return super::sweep::run(path, &grid, Some((args, &solve)));
     }
-    let (model, sources) = match load(path, &args.define) {
-        Ok(m) => m,
-        Err(code) => return code,
-    };
-    let mut overrides = Vec::new();
-    for t in &args.targets {
-        match softbot::compile::parse_target(t) {
-            Ok(o) => overrides.push(o),
-            Err(e) => {
-                let d = softbot::diagnostic::Diagnostics::new(format!("--target {t}"), t.clone(), vec![e]);
-                eprint!("{}", d.render(color()));
-                return ExitCode::from(1);
-            }
-        }
-    }
-    let unknown = softbot::compile::unknown_segments(&model, &overrides);
-    if !unknown.is_empty() {
-        let names: Vec<&str> = model.segments.iter().map(|s| s.name.as_str()).collect();
-        eprintln!(
-            "error: --target names no segment of this spec: {} (segments: {})",
-            unknown.join(", "),
-            names.join(", ")
-        );
-        return ExitCode::from(1);
-    }
-    let unknown: Vec<&str> = outputs
-        .mold_only
-        .iter()
-        .map(String::as_str)
-        .filter(|n| !model.segments.iter().any(|s| s.name == *n) && !model.bodies.iter().any(|b| b.name == *n))
-        .collect();
-    if !unknown.is_empty() {
-        let names: Vec<&str> = model
-            .segments
-            .iter()
-            .map(|s| s.name.as_str())
-            .chain(model.bodies.iter().map(|b| b.name.as_str()))
-            .collect();
-        eprintln!(
-            "error: --only names no segment or body of this spec: {} (segments and bodies: {})",
-            unknown.join(", "),
-            names.join(", ")
-        );
-        return ExitCode::from(1);
-    }
+    let (model, sources) = load(path, &args.define)?;
+    let overrides = softbot::input::targets(&args.targets).map_err(|d| Failure::new(Exit::Invalid, vec![d]))?;
+    softbot::input::target_segments(&model, &overrides).map_err(super::bad_input(Exit::Invalid))?;
+    softbot::input::mold_only(&model, &outputs.mold_only).map_err(super::bad_input(Exit::Invalid))?;
     let options = softbot::compile::CompileOptions { solve, targets: overrides, timings };
     if !matches!(fea, Fea::Off) {
         // Ctrl-C stops the FEA tools and removes their files instead of ending at once.
@@ -128,13 +95,9 @@ pub fn run(job: Job) -> ExitCode {
             &|seg: &str, msg: &str| spinner.set(seg, msg),
         );
         spinner.finish();
-        match result {
-            Ok((c, met)) => {
-                fea_met = met;
-                c
-            }
-            Err(e) => return fea_failed(&e),
-        }
+        let (c, met) = result.map_err(fea_failed)?;
+        fea_met = met;
+        c
     } else {
         let c = softbot::compile::compile(&model, &path.display().to_string(), &options, &mut |seg, done, total| {
             bar.update(seg, done, total)
@@ -153,9 +116,7 @@ pub fn run(job: Job) -> ExitCode {
             &|seg: &str, msg: &str| spinner.set(seg, msg),
         );
         spinner.finish();
-        if let Err(e) = r {
-            return fea_failed(&e);
-        }
+        r.map_err(fea_failed)?;
     }
     let spec_bytes = std::fs::read(path).unwrap_or_default();
     let spec_file = path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
@@ -174,60 +135,49 @@ pub fn run(job: Job) -> ExitCode {
     if !matches!(fea, Fea::Off) {
         print!("\n{}", softbot::fea::report::table(&compiled.report.segments));
     }
-    if let Err(e) = std::fs::create_dir_all(out) {
-        eprintln!("error: cannot create {}: {e}", out.display());
-        return ExitCode::from(2);
-    }
+    std::fs::create_dir_all(out).map_err(|e| super::unwritable("create", out, &e))?;
     match softbot::emit::outputs::write(&model, &compiled, &spec_file, out, outputs) {
         Ok(written) => {
             if !written.molds.is_empty() {
                 print!("\n{}", softbot::emit::mold::table(&written.molds));
             }
-            if !written.warnings.is_empty() {
-                for d in sources.diagnostics(written.warnings) {
-                    eprint!("{}", d.render(color()));
-                }
-            }
+            super::warn(&sources.diagnostics(written.warnings));
             for file in written.files {
                 println!("wrote {}", file.display());
             }
         }
-        Err(softbot::emit::outputs::OutputError::Io(file, e)) => {
-            eprintln!("error: cannot write {}: {e}", file.display());
-            return ExitCode::from(2);
-        }
+        Err(softbot::emit::outputs::OutputError::Io(file, e)) => return Err(super::unwritable("write", &file, &e)),
         Err(softbot::emit::outputs::OutputError::Geometry { errors, written }) => {
             for file in written {
                 println!("wrote {}", file.display());
             }
-            eprint!("{}", sources.render(errors, color()));
-            return ExitCode::from(1);
+            return Err(Failure::new(Exit::Invalid, sources.diagnostics(errors)));
         }
     }
     if !fea_met {
-        eprintln!("softbot: the FEA stiffness did not converge to its target (see the FEA loop above)");
-        return ExitCode::from(3);
+        let e = Error::unplaced(ErrorKind::Target, "the FEA stiffness did not converge to its target")
+            .hint("see the FEA loop above; more --fea-loop-iterations or a looser --fea-loop-tolerance may reach it");
+        return Err(Failure::unplaced(Exit::NotMet, vec![e]));
     }
     if !compiled.all_met() {
-        eprintln!("softbot: not every target was met within its tolerance (see the notes above)");
-        return ExitCode::from(3);
+        let e = Error::unplaced(ErrorKind::Target, "not every target was met within its tolerance").hint(
+            "the best design is written; the notes under the table say which targets are off and what limits them",
+        );
+        return Err(Failure::unplaced(Exit::NotMet, vec![e]));
     }
     if matches!(fea, Fea::Verify(_)) {
         let off = fea_off_target(&model, &compiled.report);
         if !off.is_empty() {
-            for line in &off {
-                eprintln!("softbot: {line}");
-            }
-            return ExitCode::from(5);
+            return Err(Failure::unplaced(Exit::FeaOffTarget, off));
         }
     }
-    ExitCode::SUCCESS
+    Ok(())
 }
 
 /// Segments whose k_axial by FEA misses the k_axial target by more than its tolerance (the
 /// closed form met it, the part as FEA sees it does not): exit code 5 of `verify` and
 /// `compile --fea`.
-fn fea_off_target(model: &softbot::model::Model, report: &softbot::emit::report::Report) -> Vec<String> {
+fn fea_off_target(model: &softbot::model::Model, report: &softbot::emit::report::Report) -> Vec<Error> {
     use softbot::model::{Quantity, Tolerance};
     let mut out = Vec::new();
     for (seg, r) in model.segments.iter().zip(&report.segments) {
@@ -239,13 +189,14 @@ fn fea_off_target(model: &softbot::model::Model, report: &softbot::emit::report:
             Tolerance::Absolute(abs) => (abs, format!("{abs} N/m")),
         };
         if (fea.k_axial - target.value).abs() > allowed {
-            out.push(format!(
-                "segment {}: k_axial by FEA is {:.4} N/m, {:+.2} % off the target {} N/m (tolerance {shown}); `compile --fea-loop` matches it",
+            let message = format!(
+                "segment {}: k_axial by FEA is {:.4} N/m, {:+.2} % off the target {} N/m (tolerance {shown})",
                 seg.name,
                 fea.k_axial,
                 100.0 * (fea.k_axial - target.value) / target.value,
                 target.value
-            ));
+            );
+            out.push(Error::unplaced(ErrorKind::Target, message).hint("`compile --fea-loop` matches it"));
         }
     }
     out

@@ -4,39 +4,28 @@
 //! target, else 0.
 
 use std::path::Path;
-use std::process::ExitCode;
 
+use softbot::diagnostic::{Error, ErrorKind};
 use softbot::frontend;
 
 use super::flags::SolveArgs;
+use super::{Exit, Failure, Outcome};
 
 pub fn run(
     path: &Path,
     grid: &frontend::sweep::Grid,
     solve: Option<(&SolveArgs, &softbot::solve::Options)>,
-) -> ExitCode {
-    let text = match super::read(path) {
-        Ok(t) => t,
-        Err(code) => return code,
+) -> Outcome {
+    let text = super::read(path)?;
+    let targets = match solve {
+        Some((args, _)) => softbot::input::targets(&args.targets).map_err(|d| Failure::new(Exit::Invalid, vec![d]))?,
+        None => Vec::new(),
     };
-    let mut targets = Vec::new();
-    if let Some((args, _)) = solve {
-        for t in &args.targets {
-            match softbot::compile::parse_target(t) {
-                Ok(o) => targets.push(o),
-                Err(e) => {
-                    let d = softbot::diagnostic::Diagnostics::new(format!("--target {t}"), t.clone(), vec![e]);
-                    eprint!("{}", d.render(super::color()));
-                    return ExitCode::from(1);
-                }
-            }
-        }
-    }
     let name = path.display().to_string();
     let mut rows = Vec::new();
     for (_, defines) in &grid.points {
         let checked = frontend::check(&name, &text, defines);
-        eprint!("{}", checked.render(super::color()));
+        super::warn(&checked.diagnostics);
         let row = match checked.model {
             Some(model) if !checked.has_errors() => Some(match solve {
                 Some((_, options)) => {
@@ -52,13 +41,15 @@ pub fn run(
     }
     print!("{}", frontend::sweep::table(grid, &rows));
     if rows.iter().any(Option::is_none) {
-        ExitCode::from(1)
+        // Each invalid point's diagnostics are above its row.
+        Err(Failure::shown(Exit::Invalid))
     } else if solve.is_some()
         && !rows.iter().flatten().all(|r| r.segments.iter().all(|s| s.met) && r.body.iter().all(|b| b.joints_ok))
     {
-        eprintln!("softbot: some points of the sweep miss a target (the rows marked `no`)");
-        ExitCode::from(3)
+        let e = Error::unplaced(ErrorKind::Target, "some points of the sweep miss a target (the rows marked `no`)")
+            .hint("compile one of those points with plain -D NAME=VALUE to see which targets miss and why");
+        Err(Failure::unplaced(Exit::NotMet, vec![e]))
     } else {
-        ExitCode::SUCCESS
+        Ok(())
     }
 }

@@ -2,7 +2,6 @@
 //! (gmsh + CalculiX): k_FEA beside the closed forms and the target.
 
 use std::path::PathBuf;
-use std::process::ExitCode;
 
 use super::flags::{FeaArgs, SolveArgs};
 use super::solve::{Fea, Job, Run};
@@ -22,7 +21,7 @@ pub struct Args {
     fea_args: FeaArgs,
 }
 
-pub fn run(args: Args) -> ExitCode {
+pub fn run(args: Args) -> super::Outcome {
     let Args { spec, out, solve, timings, fea_args } = args;
     let outputs = softbot::emit::outputs::OutputOptions {
         formats: vec![softbot::emit::outputs::Format::Json],
