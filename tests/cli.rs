@@ -172,6 +172,9 @@ fn unreachable_targets_exit_with_3_and_say_what_limits_them() {
     assert!(table.contains("NO"), "{table}");
     assert!(table.contains("targets not met") && table.contains("bound from"), "{table}");
     assert!(dir.join("report.json").exists(), "the best design is still written");
+    let e = text(&out.stderr);
+    assert!(e.contains("softbot::target") && e.contains("× not every target was met within its tolerance"), "{e}");
+    assert!(e.contains("help: the best design is written"), "{e}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -398,4 +401,60 @@ fn bad_simulation_settings_exit_with_2_and_say_what_to_write() {
         let e = text(&out.stderr);
         assert!(e.contains(says), "{flag} {value}: {e}");
     }
+}
+
+/// The errors the CLI finds itself (files, flags, names) render as diagnostics, like the
+/// spec's: `softbot::<kind>`, the message after `×`, and a help line saying what to do.
+#[test]
+fn cli_errors_are_diagnostics_with_a_kind_and_a_help_line() {
+    let dir = out_dir("cli-errors");
+    let d = dir.to_str().unwrap();
+    let hitch = "specs/flexible_hitch.softbot";
+    let cases: [(&[&str], i32, &[&str]); 7] = [
+        (
+            &["check", "specs/no_such_file.softbot"],
+            2,
+            &["softbot::io", "× cannot read specs/no_such_file.softbot: ", "help: check the path"],
+        ),
+        (
+            &["compile", hitch, "-o", d, "--format", "stl,sacd"],
+            2,
+            &["softbot::input", "× unknown output format `sacd`", "did you mean `scad`?", "available: stl, glb, scad"],
+        ),
+        (
+            &["compile", hitch, "-o", d, "--target", "hitch_segmnt.mass=21g"],
+            1,
+            &[
+                "softbot::name",
+                "× --target names no segment of this spec: hitch_segmnt",
+                "did you mean `hitch_segment`?",
+            ],
+        ),
+        (
+            &["check", hitch, "-D", "E=0.1MPa..0.6MPa:3"],
+            2,
+            &["softbot::input", "not with `check`", "help: `check` takes plain -D NAME=VALUE"],
+        ),
+        (&["compile", hitch, "-o", d, "--fea", "-D", "E=0.1MPa..0.6MPa:3"], 2, &["not with `compile --fea`"]),
+        (&["compile", hitch, "-o", "/dev/null/out"], 2, &["softbot::io", "× cannot create /dev/null/out: "]),
+        (&["report", "specs/flexible_hitch.softbot", "-o", d], 1, &["softbot::input", "not a softbot report.json"]),
+    ];
+    for (args, code, says) in cases {
+        let out = softbot(args);
+        let e = text(&out.stderr);
+        assert_eq!(out.status.code(), Some(code), "{args:?}: {e}");
+        for s in says {
+            assert!(e.contains(s), "{args:?}: expected {s:?} in\n{e}");
+        }
+        assert!(!e.contains("error: "), "{args:?}: an ad-hoc error line\n{e}");
+    }
+    assert!(!dir.exists(), "no failed run writes a file");
+    let bytes = dir.with_extension("bin");
+    std::fs::write(&bytes, [0xff, 0xfe, 0x00]).unwrap();
+    let out = softbot(&["report", bytes.to_str().unwrap()]);
+    let e = text(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{e}");
+    assert!(e.contains("softbot::io") && e.contains("is not UTF-8 text, so not a report.json"), "{e}");
+    assert!(e.contains("help: give the report.json"), "{e}");
+    std::fs::remove_file(&bytes).unwrap();
 }
