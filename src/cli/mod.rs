@@ -65,9 +65,7 @@ impl Failure {
     }
     /// The exit code, after rendering the diagnostics on stderr.
     pub fn report(self) -> ExitCode {
-        for d in &self.diagnostics {
-            eprint!("{}", d.render(color()));
-        }
+        warn(&self.diagnostics);
         ExitCode::from(self.exit as u8)
     }
 }
@@ -80,7 +78,7 @@ pub fn color() -> bool {
     std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
 }
 
-/// Print warnings (or any diagnostics that do not stop the run) on stderr.
+/// Render diagnostics on stderr: warnings as a run goes, a [`Failure`]'s at its end.
 fn warn(diagnostics: &[Diagnostics]) {
     for d in diagnostics {
         eprint!("{}", d.render(color()));
