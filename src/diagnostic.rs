@@ -440,6 +440,16 @@ mod tests {
     }
 
     #[test]
+    fn a_bug_says_it_is_softbots_and_renders_as_softbot_bug() {
+        let e = Error::bug(Span::new(0, 4), format_args!("meshing mold part `{}`: a hole", "lower"));
+        assert_eq!(e.kind, ErrorKind::Bug);
+        assert_eq!(e.message, "internal error meshing mold part `lower`: a hole");
+        let rendered = Diagnostics::new("a.softbot", "spec text", vec![e]).render(false);
+        assert!(rendered.contains("softbot::bug") && rendered.contains("a.softbot:1:1"), "{rendered}");
+        assert!(rendered.contains("help: this is a bug in softbot, not in your spec"), "{rendered}");
+    }
+
+    #[test]
     fn suggestions_pick_the_nearest_name() {
         assert_eq!(did_you_mean("bdy", ["body", "hitch", "foot"]), Some("body"));
         assert_eq!(did_you_mean("xyzzy", ["body", "hitch"]), None);

@@ -18,7 +18,8 @@
 //! batch`, the Python package in python/).
 //!
 //! Every stage reports problems as [`diagnostic::Error`]s; none of them prints or panics on
-//! user input.
+//! user input. [`input`] checks what a user asks for besides the spec (`--target`, `--only`,
+//! `--format`, ...), so the CLI in src/cli/ only parses, calls and renders.
 
 pub mod batch;
 pub mod compile;
