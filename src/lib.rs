@@ -22,12 +22,14 @@
 //! emit        the report built from those values; the table, STL, glTF, OpenSCAD, CadQuery, MJCF
 //! frontend    parse + analyse with imports and the check-time warnings
 //! compile     the solve arrow with `--target` overrides, and the report rendered from it
+//! input       the checks on the CLI's other inputs (`--target`, `--only`, formats, ...)
 //! pipeline    one function per arrow; FEA in the loop
 //! batch       many jobs of one spec at once (`softbot batch`, the Python package in python/)
 //! ```
 //!
 //! Every stage reports problems as [`diagnostic::Error`]s; none of them prints or panics on
-//! user input.
+//! user input. [`input`] checks what a user asks for besides the spec (`--target`, `--only`,
+//! `--format`, ...), so the CLI in src/cli/ only parses, calls and renders.
 
 pub mod batch;
 pub mod compile;
@@ -36,6 +38,7 @@ pub mod emit;
 pub mod fea;
 pub mod frontend;
 pub mod geometry;
+pub mod input;
 pub mod model;
 pub mod numbers;
 pub mod physics;

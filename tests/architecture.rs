@@ -1,6 +1,7 @@
 //! The dependency order of the library's stage modules (docs/architecture.md): a module may
 //! use only the modules before it in [`ORDER`], so there is no import cycle between stages.
-//! This test reads every `src/**/*.rs` but main.rs and lib.rs, finds each `crate::NAME` it
+//! This test reads every `src/**/*.rs` of the library (not lib.rs, nor the binary: main.rs and
+//! src/cli/), finds each `crate::NAME` it
 //! names (in `use crate::...`, `use crate::{a, b}` and paths written out in the code), and
 //! fails on every edge against the order, naming the file and line. Within a stage, its
 //! submodules must not form a cycle either (`super::X`, `crate::stage::X`).
@@ -25,6 +26,7 @@ const ORDER: &[&str] = &[
     "emit",       // solved designs and FEA entries → the report and every output file
     "frontend",   // parse + analyse with imports and the check-time warnings of later stages
     "compile",    // the solve arrow with `--target` overrides, and the report built from it
+    "input",      // the checks on the CLI's other inputs (`--target`, `--only`, formats, ...)
     "pipeline",   // one function per arrow, and FEA in the loop
     "batch",      // many jobs of one spec
 ];
@@ -121,7 +123,8 @@ fn stages_depend_only_on_the_stages_before_them() {
     let mut inner: BTreeMap<String, BTreeMap<(String, String), Edge>> = BTreeMap::new();
     for file in &files {
         let name = file.strip_prefix(&src).unwrap().display().to_string();
-        if name == "main.rs" || name == "lib.rs" {
+        // The binary (main.rs and its src/cli/) uses the library as `softbot::`, from below.
+        if name == "main.rs" || name == "lib.rs" || name.starts_with("cli/") {
             continue;
         }
         let (module, sub) = owner(&src, file);
