@@ -11,7 +11,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use softbot::batch::{Batch, Job};
-use softbot::emit::outputs::{self, OutputError, OutputOptions};
+use softbot::emit::outputs::{OutputError, OutputOptions};
 
 create_exception!(
     _softbot,
@@ -122,15 +122,14 @@ fn compile(
             if fea_cores > 0 {
                 options.cores = fea_cores;
             }
-            softbot::fea::verify(model, &mut compiled.report, &options, &out, false, &|_: &str, _: &str| {}).map_err(
-                |errors| {
+            softbot::pipeline::verify_compiled(model, &mut compiled, &options, &out, false, &|_: &str, _: &str| {})
+                .map_err(|errors| {
                     Failure::Fea(softbot::diagnostic::Diagnostics::new("softbot", String::new(), errors).render(false))
-                },
-            )?;
+                })?;
         }
         let spec_file =
             path.file_name().map_or_else(|| path.display().to_string(), |n| n.to_string_lossy().into_owned());
-        match outputs::write(model, &compiled, &spec_file, &out, &OutputOptions::default()) {
+        match softbot::pipeline::emit(model, &compiled, &spec_file, &out, &OutputOptions::default()) {
             Ok(_) => Ok(serde_json::to_string(&compiled.report).expect("the report serializes")),
             Err(OutputError::Io(file, e)) => {
                 Err(Failure::Io(std::io::Error::new(e.kind(), format!("cannot write {}: {e}", file.display()))))

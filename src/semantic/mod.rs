@@ -1,4 +1,4 @@
-//! Stage 2 — semantic analysis: AST → [`Model`].
+//! Semantic analysis: AST → [`Model`].
 //!
 //! Resolves names (with "did you mean" for unknown ones), checks units and dimensions,
 //! detects definition cycles, evaluates fixed expressions, applies `-D` overrides, creates
@@ -12,7 +12,7 @@ mod contact;
 mod expr;
 pub mod materials;
 mod segment;
-mod units;
+use crate::model::units;
 
 use std::collections::HashMap;
 

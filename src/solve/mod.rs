@@ -1,4 +1,4 @@
-//! Stage 4 — solve: match a segment's dynamical targets.
+//! Solve: match a segment's dynamical targets.
 //!
 //! The segment is lowered to a [`Problem`] (unit-box variables, linear equalities eliminated,
 //! scaled inequalities, a weighted least-squares objective over the targets), then solved by
@@ -10,6 +10,7 @@
 //! the paper's fmincon and the Python reference (scipy) use for this problem; with exact
 //! gradients it converges in tens of iterations (figures in docs/performance.md).
 
+pub mod design;
 mod gauss_newton;
 pub mod joint;
 mod problem;
@@ -368,7 +369,7 @@ pub fn solve_lowered(
                 format!(
                     "{} {rel} {} (its {} bound)",
                     v.name,
-                    crate::emit::table::show_dim(v.dim, b),
+                    crate::numbers::bound_value(b, v.dim),
                     if upper { "upper" } else { "lower" }
                 )
             }
