@@ -5,7 +5,7 @@
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
-use crate::model::{ConstraintKind, Relation, Segment, Target, Tolerance};
+use crate::model::{BendAxis, ClosedForm, ConstraintKind, Quantity, Relation, Segment, Target, Tolerance};
 use crate::physics;
 use crate::solve::{self, ActiveRow, LowerError, Problem, Row, Solution, FEASIBILITY_TOL};
 
@@ -296,6 +296,21 @@ pub struct SegmentReport {
 pub fn sha256_hex(bytes: &[u8]) -> String {
     use sha2::Digest;
     sha2::Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}
+
+impl QuantitiesReport {
+    /// The reported value of quantity `q` (`None`: a stiffness that is not a number): one arm
+    /// per closed form of the quantity table, so a quantity computed a new way needs its field.
+    pub fn get(&self, q: Quantity) -> Option<f64> {
+        match q.info().closed_form {
+            ClosedForm::Mass => Some(self.mass),
+            ClosedForm::Com(i) => Some(self.com[i]),
+            ClosedForm::Moment(i) => Some(self.inertia_tensor[i][i]),
+            ClosedForm::AxialStiffness => self.k_axial,
+            ClosedForm::BendingStiffness(BendAxis::Y) => self.k_bend_y,
+            ClosedForm::BendingStiffness(BendAxis::Z) => self.k_bend_z,
+        }
+    }
 }
 
 fn kind_name(k: &ConstraintKind) -> &'static str {
@@ -714,4 +729,39 @@ fn stiffness_validity_notes(seg: &Segment, prisms: &[crate::model::PrismValues<f
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::PrismValues;
+
+    #[test]
+    fn the_report_gives_every_quantity_as_the_physics_does() {
+        let b = |h: f64, w: f64, l: f64, xc: f64, yc: f64| PrismValues {
+            sign: 1.0,
+            foot: false,
+            h,
+            w,
+            l,
+            xc,
+            yc,
+            zc: 0.1 * xc,
+        };
+        let prisms = [b(0.01, 0.02, 0.03, 0.0, 0.005), b(0.004, 0.01, 0.02, 0.025, 0.003)];
+        let q = physics::quantities(&prisms, 1070.0, 1e5);
+        let r = QuantitiesReport {
+            mass: q.mass,
+            com: q.com,
+            inertia_tensor: q.inertia,
+            principal_inertia: physics::principal_moments(&q.inertia),
+            k_axial: q.k_axial.ok(),
+            k_bend_y: q.k_bend_y.ok(),
+            k_bend_z: q.k_bend_z.ok(),
+        };
+        for quantity in Quantity::ALL {
+            assert_eq!(r.get(quantity), q.get(quantity), "{}", quantity.name());
+            assert!(r.get(quantity).is_some_and(|v| v != 0.0), "{}", quantity.name());
+        }
+    }
 }

@@ -8,13 +8,7 @@ use crate::model::{Dim, Quantity};
 
 /// A value in the unit a designer reads for its quantity.
 pub fn show(q: Quantity, v: f64) -> String {
-    match q.dim() {
-        Dim::MASS => format!("{:.4} g", v * 1e3),
-        Dim::LENGTH => format!("{:.4} mm", v * 1e3),
-        Dim::STIFFNESS => format!("{v:.3} N/m"),
-        Dim::BENDING_STIFFNESS => format!("{v:.4e} N m"),
-        _ => format!("{v:.4e} kg m^2"),
-    }
+    q.info().display.show(v)
 }
 
 /// A value of dimension `dim` in a designer's unit.

@@ -8,9 +8,11 @@
 
 mod dim;
 mod expr;
+mod quantity;
 
 pub use dim::Dim;
 pub use expr::{Expr, Scalar};
+pub use quantity::{BendAxis, ClosedForm, DisplayUnit, Quantity, QuantityInfo};
 
 use serde::{Deserialize, Serialize};
 
@@ -393,75 +395,6 @@ impl Constraint {
     /// `lhs − rhs` at `x`: ≥ 0 (or = 0) when the constraint holds.
     pub fn slack<T: Scalar>(&self, x: &[T]) -> T {
         self.lhs.eval(x) - self.rhs.eval(x)
-    }
-}
-
-/// A dynamical quantity of a segment that a target can name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub enum Quantity {
-    #[serde(rename = "mass")]
-    Mass,
-    #[serde(rename = "com_x")]
-    ComX,
-    #[serde(rename = "com_y")]
-    ComY,
-    #[serde(rename = "com_z")]
-    ComZ,
-    #[serde(rename = "k_axial")]
-    KAxial,
-    #[serde(rename = "k_bend_y")]
-    KBendY,
-    #[serde(rename = "k_bend_z")]
-    KBendZ,
-    Ixx,
-    Iyy,
-    Izz,
-}
-
-impl Quantity {
-    pub const ALL: [Quantity; 10] = [
-        Quantity::Mass,
-        Quantity::ComX,
-        Quantity::ComY,
-        Quantity::ComZ,
-        Quantity::KAxial,
-        Quantity::KBendY,
-        Quantity::KBendZ,
-        Quantity::Ixx,
-        Quantity::Iyy,
-        Quantity::Izz,
-    ];
-
-    /// The report's name (`com_y`); the language also accepts `com.y`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Quantity::Mass => "mass",
-            Quantity::ComX => "com_x",
-            Quantity::ComY => "com_y",
-            Quantity::ComZ => "com_z",
-            Quantity::KAxial => "k_axial",
-            Quantity::KBendY => "k_bend_y",
-            Quantity::KBendZ => "k_bend_z",
-            Quantity::Ixx => "Ixx",
-            Quantity::Iyy => "Iyy",
-            Quantity::Izz => "Izz",
-        }
-    }
-
-    /// Look a quantity up by its report name or its dotted spec name.
-    pub fn from_name(name: &str) -> Option<Quantity> {
-        let name = name.replace('.', "_");
-        Quantity::ALL.into_iter().find(|q| q.name() == name)
-    }
-
-    pub fn dim(self) -> Dim {
-        match self {
-            Quantity::Mass => Dim::MASS,
-            Quantity::ComX | Quantity::ComY | Quantity::ComZ => Dim::LENGTH,
-            Quantity::KAxial => Dim::STIFFNESS,
-            Quantity::KBendY | Quantity::KBendZ => Dim::BENDING_STIFFNESS,
-            Quantity::Ixx | Quantity::Iyy | Quantity::Izz => Dim::INERTIA,
-        }
     }
 }
 

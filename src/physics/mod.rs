@@ -34,7 +34,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::model::{PrismValues, Quantity, Scalar, StiffnessModel};
+pub use crate::model::BendAxis;
+use crate::model::{ClosedForm, PrismValues, Quantity, Scalar, StiffnessModel};
 
 /// Slices of the body shorter than this (m) are ignored: they are rounding between faces
 /// that should coincide.
@@ -159,15 +160,6 @@ impl fmt::Display for SliceError {
 }
 
 impl std::error::Error for SliceError {}
-
-/// The axis a bending stiffness is about.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum BendAxis {
-    /// About y: curvature in the x-z plane (lateral bending), I_y = ∫ (z − z̄)² dA.
-    Y,
-    /// About z: curvature in the x-y plane (vertical bending), I_z = ∫ (y − ȳ)² dA.
-    Z,
-}
 
 /// Axial stiffness (N/m) of the non-foot prisms as springs in series.
 ///
@@ -488,17 +480,13 @@ pub fn quantities<T: Scalar>(prisms: &[PrismValues<T>], density: f64, youngs: f6
 impl<T: Scalar> Quantities<T> {
     /// The value of a targetable quantity; `None` for a stiffness that is not a number.
     pub fn get(&self, q: Quantity) -> Option<T> {
-        match q {
-            Quantity::Mass => Some(self.mass),
-            Quantity::ComX => Some(self.com[0]),
-            Quantity::ComY => Some(self.com[1]),
-            Quantity::ComZ => Some(self.com[2]),
-            Quantity::KAxial => self.k_axial.ok(),
-            Quantity::KBendY => self.k_bend_y.ok(),
-            Quantity::KBendZ => self.k_bend_z.ok(),
-            Quantity::Ixx => Some(self.inertia[0][0]),
-            Quantity::Iyy => Some(self.inertia[1][1]),
-            Quantity::Izz => Some(self.inertia[2][2]),
+        match q.info().closed_form {
+            ClosedForm::Mass => Some(self.mass),
+            ClosedForm::Com(i) => Some(self.com[i]),
+            ClosedForm::Moment(i) => Some(self.inertia[i][i]),
+            ClosedForm::AxialStiffness => self.k_axial.ok(),
+            ClosedForm::BendingStiffness(BendAxis::Y) => self.k_bend_y.ok(),
+            ClosedForm::BendingStiffness(BendAxis::Z) => self.k_bend_z.ok(),
         }
     }
 }

@@ -10,18 +10,6 @@ use crate::syntax::ast;
 /// The most copies a body may have.
 const MAX_COPIES: usize = 1000;
 
-/// The quantities a body-level target may name.
-const BODY_QUANTITIES: [Quantity; 8] = [
-    Quantity::Mass,
-    Quantity::ComX,
-    Quantity::ComY,
-    Quantity::ComZ,
-    Quantity::KAxial,
-    Quantity::Ixx,
-    Quantity::Iyy,
-    Quantity::Izz,
-];
-
 impl<'a> Checker<'a> {
     /// The segment declared as `name`, with an "unknown segment" error (and a suggestion)
     /// when there is none. `None` also when the segment exists but did not lower.
@@ -136,8 +124,8 @@ impl<'a> Checker<'a> {
         let declared: Vec<&'a ast::Target> = block.targets.iter().collect();
         let targets = self.targets(&declared);
         for (t, d) in targets.iter().zip(&declared) {
-            if !BODY_QUANTITIES.contains(&t.quantity) {
-                let names: Vec<&str> = BODY_QUANTITIES.iter().map(|q| q.name()).collect();
+            if !t.quantity.info().body {
+                let names: Vec<&str> = Quantity::ALL.iter().filter(|q| q.info().body).map(|q| q.name()).collect();
                 self.err(
                     Error::new(
                         ErrorKind::Name,

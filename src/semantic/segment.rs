@@ -1371,8 +1371,10 @@ impl<'a> Checker<'a> {
                         .label("not a quantity");
                 let dotted = t.quantity.name.replace('.', "_");
                 e = match did_you_mean(&dotted, names.iter().copied()) {
-                    Some(m) => e.hint(format!("did you mean `{}`?", m.replacen("com_", "com.", 1))),
-                    None => e.hint("targets: mass, com.x, com.y, com.z, k_axial, k_bend_y, k_bend_z, Ixx, Iyy, Izz"),
+                    Some(m) => {
+                        e.hint(format!("did you mean `{}`?", Quantity::from_name(m).map_or(m, |q| q.info().spec_name)))
+                    }
+                    None => e.hint(format!("targets: {}", Quantity::spec_names())),
                 };
                 self.err(e);
                 continue;

@@ -10,7 +10,7 @@
 //! - The objective is smooth and well scaled: `Σ w_i r_i²` with `r_i` the relative error of
 //!   target i (or the error over its absolute tolerance when it has one).
 
-use crate::model::{Constraint, Dim, Expr, Quantity, Relation, Scalar, Segment, Target, Tolerance};
+use crate::model::{ClosedForm, Constraint, Dim, Expr, Quantity, Relation, Scalar, Segment, Target, Tolerance};
 use crate::physics::{self, BendAxis};
 
 /// An affine row in the unit box: `coef · u + constant`.
@@ -443,17 +443,13 @@ impl<T: Scalar> SegmentValues<T> {
     /// The value of quantity `q` (`None`: a stiffness not asked for or not a number).
     pub fn get(&self, q: Quantity) -> Option<T> {
         let mp = &self.mass;
-        match q {
-            Quantity::Mass => Some(mp.mass),
-            Quantity::ComX => Some(mp.com[0]),
-            Quantity::ComY => Some(mp.com[1]),
-            Quantity::ComZ => Some(mp.com[2]),
-            Quantity::Ixx => Some(mp.inertia[0][0]),
-            Quantity::Iyy => Some(mp.inertia[1][1]),
-            Quantity::Izz => Some(mp.inertia[2][2]),
-            Quantity::KAxial => self.axial,
-            Quantity::KBendY => self.bend[0],
-            Quantity::KBendZ => self.bend[1],
+        match q.info().closed_form {
+            ClosedForm::Mass => Some(mp.mass),
+            ClosedForm::Com(i) => Some(mp.com[i]),
+            ClosedForm::Moment(i) => Some(mp.inertia[i][i]),
+            ClosedForm::AxialStiffness => self.axial,
+            ClosedForm::BendingStiffness(BendAxis::Y) => self.bend[0],
+            ClosedForm::BendingStiffness(BendAxis::Z) => self.bend[1],
         }
     }
 }

@@ -23,23 +23,6 @@ pub fn pretty_unit(u: &str) -> String {
     s
 }
 
-/// How the page shows a quantity: its label, its unit and the factor from SI.
-fn quantity_unit(name: &str) -> (&'static str, &'static str, f64) {
-    match name {
-        "mass" => ("mass", "g", 1e3),
-        "com_x" => ("centre of mass x", "mm", 1e3),
-        "com_y" => ("centre of mass y (above the ground)", "mm", 1e3),
-        "com_z" => ("centre of mass z", "mm", 1e3),
-        "k_axial" => ("axial stiffness", "N/m", 1.0),
-        "k_bend_y" => ("bending stiffness about y", "N·m/rad", 1.0),
-        "k_bend_z" => ("bending stiffness about z", "N·m/rad", 1.0),
-        "Ixx" => ("principal inertia Ixx", "kg·m²", 1.0),
-        "Iyy" => ("principal inertia Iyy", "kg·m²", 1.0),
-        "Izz" => ("principal inertia Izz", "kg·m²", 1.0),
-        _ => ("", "SI", 1.0),
-    }
-}
-
 fn opt(v: Option<f64>, f: impl Fn(f64) -> String) -> String {
     v.map_or_else(|| "—".to_string(), f)
 }
@@ -96,7 +79,8 @@ fn targets(out: &mut String, s: &Segment) {
     out.push_str("<table class=\"targets\"><caption>Target against achieved (the paper's Table 2)</caption><thead><tr><th scope=\"col\">quantity</th><th scope=\"col\">unit</th><th scope=\"col\">target</th><th scope=\"col\">achieved</th><th scope=\"col\">error</th><th scope=\"col\">tolerance</th><th scope=\"col\">met</th></tr></thead><tbody>");
     for q in Quantity::ALL {
         let Some(t) = s.targets.get(q.name()) else { continue };
-        let (label, unit, factor) = quantity_unit(q.name());
+        let info = q.info();
+        let (label, unit, factor) = (info.doc, info.display.pretty, info.display.factor);
         let tol = if t.tolerance_kind == "relative" {
             format!("± {}", percent(t.tolerance))
         } else {
