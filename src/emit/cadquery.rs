@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 
 use super::script::{self, box_fields, identifiers, number, prism_fields, Anchors, Renderer, Syntax};
 use crate::model::{Body, Segment};
+use crate::shape::ShapeKind;
 
 fn header(out: &mut String, name: &str, what: &str, spec: &str) {
     out.push_str("#!/usr/bin/env python3\n");
@@ -25,7 +26,7 @@ fn header(out: &mut String, name: &str, what: &str, spec: &str) {
 
 fn variables(out: &mut String, seg: &Segment, x: &[f64]) -> Vec<String> {
     let names = design(out, seg, x, "");
-    box_function(out);
+    shape_functions(out);
     names
 }
 
@@ -53,11 +54,13 @@ fn design(out: &mut String, seg: &Segment, x: &[f64], prefix: &str) -> Vec<Strin
     names
 }
 
-fn box_function(out: &mut String) {
-    out.push_str("\n\n");
-    out.push_str("def box(l, h, w, xc, yc, zc):\n");
-    out.push_str("    \"\"\"A prism: l along x, h along y, w along z, centred on (xc, yc, zc).\"\"\"\n");
-    out.push_str("    return cq.Workplane(\"XY\").box(l, h, w).translate((xc, yc, zc))\n\n\n");
+/// The helper function of every shape the script may call.
+fn shape_functions(out: &mut String) {
+    for kind in ShapeKind::ALL {
+        out.push_str("\n\n");
+        out.push_str(kind.info().cadquery_helper);
+        out.push_str("\n\n");
+    }
 }
 
 fn function(out: &mut String, seg: &Segment, x: &[f64], names: &[String], anchors: &Anchors) {
@@ -71,8 +74,7 @@ fn function(out: &mut String, seg: &Segment, x: &[f64], names: &[String], anchor
     for (var, sign) in [("solid", 1i8), ("voids", -1)] {
         let mut first = true;
         for p in seg.prisms.iter().filter(|p| p.sign == sign) {
-            let ([l, h, w], [xc, yc, zc]) = prism_fields(&r, p);
-            let b = format!("box({l}, {h}, {w}, {xc}, {yc}, {zc})");
+            let b = (p.shape.info().cadquery)(&prism_fields(&r, p));
             if first {
                 let _ = writeln!(out, "    {var} = {b}  # {}", p.name);
             } else {
@@ -82,8 +84,7 @@ fn function(out: &mut String, seg: &Segment, x: &[f64], names: &[String], anchor
         }
         if sign < 0 {
             for (name, b) in &anchors.holes {
-                let ([l, h, w], [xc, yc, zc]) = box_fields(b);
-                let b = format!("box({l}, {h}, {w}, {xc}, {yc}, {zc})");
+                let b = (ShapeKind::Box.info().cadquery)(&box_fields(b));
                 if first {
                     let _ = writeln!(out, "    {var} = {b}  # hole of anchor {name}");
                 } else {
@@ -161,7 +162,7 @@ pub fn mixed_body(
             names
         })
         .collect();
-    box_function(&mut out);
+    shape_functions(&mut out);
     for ((seg, x, anchors), names) in parts.iter().zip(&names) {
         function(&mut out, seg, x, names, anchors);
     }

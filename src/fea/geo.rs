@@ -9,6 +9,7 @@
 use std::fmt::Write;
 
 use crate::model::PrismValues;
+use crate::shape::ShapeKind;
 
 /// An axis-aligned box of the solid, in mm.
 #[derive(Debug, Clone, PartialEq)]
@@ -203,18 +204,8 @@ pub fn script(title: &str, boxes: &[SolidBox], sizes: &Sizes, level: Level, symm
     let (mut plus, mut minus) = (Vec::new(), Vec::new());
     for (i, b) in boxes.iter().enumerate() {
         let id = i + 1;
-        let _ = writeln!(
-            g,
-            "Box({id}) = {{{}, {}, {}, {}, {}, {}}}; // {} {}",
-            num(b.lo[0]),
-            num(b.lo[1]),
-            num(b.lo[2]),
-            num(b.size(0)),
-            num(b.size(1)),
-            num(b.size(2)),
-            if b.sign > 0.0 { "+" } else { "-" },
-            b.name
-        );
+        let solid = (ShapeKind::Box.info().gmsh)(id, b.lo.map(num), [0, 1, 2].map(|k| num(b.size(k))));
+        let _ = writeln!(g, "{solid} // {} {}", if b.sign > 0.0 { "+" } else { "-" }, b.name);
         if b.sign > 0.0 {
             plus.push(id);
         } else {

@@ -25,6 +25,7 @@ use std::collections::HashMap;
 use super::cells::{self, Grid};
 use super::mesh::Mesh;
 use crate::model::PrismValues;
+use crate::shape::Shape;
 
 /// Relative distance (of the largest |coordinate|) under which two face coordinates on one
 /// axis are the same coordinate: 2^-20, eight f32 ulps, so faces that stay apart also stay
@@ -42,10 +43,12 @@ pub struct Aabb {
 impl Aabb {
     /// The box of a prism: l along x, h along y, w along z, centred on (xc, yc, zc).
     pub fn of_prism(p: &PrismValues<f64>) -> Aabb {
-        Aabb {
-            lo: [p.xc - 0.5 * p.l, p.yc - 0.5 * p.h, p.zc - 0.5 * p.w],
-            hi: [p.xc + 0.5 * p.l, p.yc + 0.5 * p.h, p.zc + 0.5 * p.w],
-        }
+        Aabb::of_shape(p)
+    }
+    /// The bounding box of a shape ([`Shape::bounds`]): for a box, the box itself.
+    pub fn of_shape<S: Shape<f64>>(s: &S) -> Aabb {
+        let b = s.bounds();
+        Aabb { lo: b.map(|(lo, _)| lo), hi: b.map(|(_, hi)| hi) }
     }
     /// The prism of this box, with `like`'s sign and foot flag (the inverse of [`Aabb::of_prism`]).
     pub fn to_prism(&self, like: &PrismValues<f64>) -> PrismValues<f64> {

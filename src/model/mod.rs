@@ -251,11 +251,30 @@ pub struct Mirror {
     pub z: bool,
 }
 
+/// Which primitive a prism is (see `crate::shape` for what each one is and computes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub enum ShapeKind {
+    /// The paper's rectangular prism: h along y, w along z, l along x, centred on (xc, yc, zc).
+    #[default]
+    #[serde(rename = "box")]
+    Box,
+}
+
+impl ShapeKind {
+    pub fn is_box(&self) -> bool {
+        *self == ShapeKind::Box
+    }
+}
+
 /// A rectangular prism: `sign` +1 adds material, −1 cuts a void from `parent`.
 /// h along y, w along z, l along x; (xc, yc, zc) its centre; y = 0 is the ground.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Prism {
     pub name: String,
+    /// The primitive; a box unless the spec says otherwise (and then not serialized, so the
+    /// model of a spec of boxes is unchanged).
+    #[serde(default, skip_serializing_if = "ShapeKind::is_box")]
+    pub shape: ShapeKind,
     pub sign: i8,
     pub foot: bool,
     /// For a void: the index of the prism it is cut from.

@@ -11,8 +11,8 @@ use crate::model::{
 };
 use crate::syntax::ast;
 
-/// The six fields of a prism, in model order.
-pub(super) const FIELDS: [&str; 6] = ["h", "w", "l", "xc", "yc", "zc"];
+/// The six fields of a prism (a box), in model order.
+pub(super) const FIELDS: [&str; 6] = crate::shape::cuboid::FIELDS;
 const H: usize = 0;
 const W: usize = 1;
 const L: usize = 2;
@@ -990,6 +990,7 @@ impl<'a> Checker<'a> {
                 let [h, w, l, xc, yc, zc] = f;
                 prisms.push(model::Prism {
                     name: format!("{}{suffix}", slot.ast.name.name),
+                    shape: model::ShapeKind::Box,
                     sign: if slot.ast.sign == ast::Sign::Plus { 1 } else { -1 },
                     foot: false,
                     parent: None,

@@ -9,7 +9,13 @@ use crate::model::{PrismValues, Scalar};
 pub const FIELDS: [&str; 6] = ["h", "w", "l", "xc", "yc", "zc"];
 
 /// The box's row of the function table.
-pub const INFO: ShapeInfo = ShapeInfo { name: "box", fields: &FIELDS, scad, cadquery, gmsh };
+pub const INFO: ShapeInfo = ShapeInfo { name: "box", fields: &FIELDS, scad, cadquery, cadquery_helper: CADQUERY_HELPER, gmsh };
+
+const CADQUERY_HELPER: &str = concat!(
+    "def box(l, h, w, xc, yc, zc):\n",
+    "    \"\"\"A prism: l along x, h along y, w along z, centred on (xc, yc, zc).\"\"\"\n",
+    "    return cq.Workplane(\"XY\").box(l, h, w).translate((xc, yc, zc))\n",
+);
 
 fn scad(([l, h, w], [xc, yc, zc]): &ScriptFields) -> String {
     format!("translate([{xc}, {yc}, {zc}]) cube([{l}, {h}, {w}], center = true);")

@@ -22,6 +22,7 @@
 
 pub mod cuboid;
 
+pub use crate::model::ShapeKind;
 use crate::model::Scalar;
 
 /// The section of one primitive at a station x along the body, as the series-stiffness
@@ -80,14 +81,6 @@ pub fn extents<S: Shape<f64>>(s: &S) -> [(f64, f64, f64); 3] {
     [0, 1, 2].map(|k| (b[k].0, b[k].1, d[k].abs()))
 }
 
-/// Which primitive a solid is. The model's prisms are all boxes today.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
-pub enum ShapeKind {
-    /// The paper's rectangular prism: h along y, w along z, l along x, centred on (xc, yc, zc).
-    #[default]
-    Box,
-}
-
 /// A solid's size and centre as script text (mm): `[l, h, w]` along x, y, z and `[xc, yc, zc]`.
 pub type ScriptFields = ([String; 3], [String; 3]);
 
@@ -102,6 +95,8 @@ pub struct ShapeInfo {
     pub scad: fn(&ScriptFields) -> String,
     /// The CadQuery expression of the solid (a call of the script's helper for the shape).
     pub cadquery: fn(&ScriptFields) -> String,
+    /// The helper function the CadQuery script defines for the shape.
+    pub cadquery_helper: &'static str,
     /// The gmsh OpenCASCADE statement of the solid as volume `id`, from its bounds in mm
     /// already formatted (`lo`, `size` along x, y, z).
     pub gmsh: fn(id: usize, lo: [String; 3], size: [String; 3]) -> String,
