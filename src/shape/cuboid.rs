@@ -9,7 +9,8 @@ use crate::model::{PrismValues, Scalar};
 pub const FIELDS: [&str; 6] = ["h", "w", "l", "xc", "yc", "zc"];
 
 /// The box's row of the function table.
-pub const INFO: ShapeInfo = ShapeInfo { name: "box", fields: &FIELDS, scad, cadquery, cadquery_helper: CADQUERY_HELPER, gmsh };
+pub const INFO: ShapeInfo =
+    ShapeInfo { name: "box", fields: &FIELDS, scad, cadquery, cadquery_helper: CADQUERY_HELPER, gmsh };
 
 const CADQUERY_HELPER: &str = concat!(
     "def box(l, h, w, xc, yc, zc):\n",

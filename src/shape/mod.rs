@@ -22,8 +22,8 @@
 
 pub mod cuboid;
 
-pub use crate::model::ShapeKind;
 use crate::model::Scalar;
+pub use crate::model::ShapeKind;
 
 /// The section of one primitive at a station x along the body, as the series-stiffness
 /// model sums it over the primitives that span a slice.
