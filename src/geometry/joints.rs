@@ -7,6 +7,7 @@
 use super::Aabb;
 use crate::diagnostic::{Error, ErrorKind, Span};
 use crate::model::{PrismValues, Segment};
+use crate::shape::Shape;
 
 /// x-extent of the positive prisms of `values` (`lo > hi` when there are none).
 pub fn material_span(values: &[PrismValues<f64>]) -> (f64, f64) {
@@ -155,7 +156,7 @@ fn located(
         .iter()
         .enumerate()
         .filter(|(_, v)| v.sign > 0.0)
-        .max_by(|a, b| (a.1.xc + 0.5 * a.1.l).total_cmp(&(b.1.xc + 0.5 * b.1.l)))
+        .max_by(|a, b| a.1.x_extent().1.total_cmp(&b.1.x_extent().1))
         .and_then(|(i, _)| seg.prisms.get(i));
     if let Some(p) = front {
         e = e.related(

@@ -40,6 +40,7 @@ pub use mesh::Mesh;
 use crate::diagnostic::{Error, ErrorKind, Span};
 use crate::model::{Body, Model, PrismValues, Segment};
 use crate::physics::{self, MassProperties, ViolationKind};
+use crate::shape::Shape;
 
 /// How the connectivity diagnostics of [`build`] say when they hold.
 const AT_DESIGN: &str = " at the design";
@@ -367,7 +368,8 @@ fn body_solid(
     if let Some(what) = disagreement(&measured, &closed_form, &mesh) {
         let (seg, values) = &copies[0];
         let (lo, hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
-            (lo.min(v.xc - 0.5 * v.l), hi.max(v.xc + 0.5 * v.l))
+            let (a, b) = v.x_extent();
+            (lo.min(a), hi.max(b))
         });
         let e = if body.copies.is_empty() {
             Error::new(

@@ -13,6 +13,7 @@
 
 use super::{axial_stiffness, bending_stiffness, mass_properties, BendAxis, MassProperties, SliceError};
 use crate::model::PrismValues;
+use crate::shape::Shape;
 
 /// Which side of the cutting plane.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -40,7 +41,7 @@ pub fn clip(prisms: &[PrismValues<f64>], cut: f64, side: Side) -> Vec<PrismValue
     prisms
         .iter()
         .filter_map(|p| {
-            let (lo, hi) = (p.xc - 0.5 * p.l, p.xc + 0.5 * p.l);
+            let (lo, hi) = p.x_extent();
             let whole = match side {
                 Side::Aft => hi <= cut,
                 Side::Fore => lo >= cut,
