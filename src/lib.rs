@@ -44,5 +44,6 @@ pub mod numbers;
 pub mod physics;
 pub mod pipeline;
 pub mod semantic;
+pub mod shape;
 pub mod solve;
 pub mod syntax;

@@ -57,18 +57,6 @@ pub fn spec_value(v: f64, dim: Dim) -> String {
     with_unit(trimmed(in_unit(v, dim), digits), dim)
 }
 
-/// A target or an achieved value in the table's columns: fixed decimals for mass, length and
-/// stiffness, four significant digits otherwise (`kg m^2` for any other dimension, as the
-/// table has always printed it).
-pub fn table_value(v: f64, dim: Dim) -> String {
-    match dim {
-        Dim::MASS | Dim::LENGTH => format!("{:.4} {}", in_unit(v, dim), unit(dim)),
-        Dim::STIFFNESS => format!("{v:.3} N/m"),
-        Dim::BENDING_STIFFNESS => format!("{v:.4e} N m"),
-        _ => format!("{v:.4e} kg m^2"),
-    }
-}
-
 /// A bound in a solver note (`w >= 2 mm (its lower bound)`): lengths and masses to six
 /// decimals, anything else in SI with its dimension.
 pub fn bound_value(v: f64, dim: Dim) -> String {
@@ -156,9 +144,6 @@ mod tests {
         assert_eq!(spec_value(2.9e-6, Dim::INERTIA), "2.9000e-6 kg m^2");
         assert_eq!(spec_value(0.49, Dim::NONE), "0.49");
         assert_eq!(spec_value(-0.0, Dim::LENGTH), "-0 mm");
-        assert_eq!(table_value(0.021, Dim::MASS), "21.0000 g");
-        assert_eq!(table_value(12.5, Dim::STIFFNESS), "12.500 N/m");
-        assert_eq!(table_value(2.9e-6, Dim::INERTIA), "2.9000e-6 kg m^2");
         assert_eq!(bound_value(0.002, Dim::LENGTH), "2 mm");
         assert_eq!(bound_value(3.0, Dim::STIFFNESS), format!("3e0 {}", Dim::STIFFNESS));
         assert_eq!(message_value(-0.0, Dim::LENGTH), "0 mm");

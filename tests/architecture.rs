@@ -17,6 +17,7 @@ const ORDER: &[&str] = &[
     "diagnostic", // errors and their rendering
     "model",      // the checked spec as plain SI data, dimensions and units
     "numbers",    // how a value is printed in a designer's unit
+    "shape",      // the primitives a segment is a union of: fields, mass properties, sections, text
     "syntax",     // text → syntax tree, and the canonical formatter
     "semantic",   // syntax tree → model
     "physics",    // closed-form mass properties and stiffness

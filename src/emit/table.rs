@@ -5,11 +5,10 @@ use std::fmt::Write;
 
 use super::report::{CopyReport, Report, SegmentReport, Targets};
 use crate::model::{Dim, Quantity};
-use crate::numbers;
 
-/// A value in the unit a designer reads for its quantity ([`numbers::table_value`]).
+/// A value in the unit a designer reads for its quantity (its row's [`DisplayUnit`](crate::model::DisplayUnit)).
 pub fn show(q: Quantity, v: f64) -> String {
-    numbers::table_value(v, q.dim())
+    q.info().display.show(v)
 }
 
 /// "mass … g, com (…) mm, principal inertia […] kg m^2", for a segment or a body.

@@ -3,6 +3,7 @@
 //! geometry stage, so neither of the two depends on the other for its types.
 
 use crate::model::PrismValues;
+use crate::shape::Shape;
 
 /// An axis-aligned box, `lo < hi` on each axis for a box with volume, m.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -14,10 +15,12 @@ pub struct Aabb {
 impl Aabb {
     /// The box of a prism: l along x, h along y, w along z, centred on (xc, yc, zc).
     pub fn of_prism(p: &PrismValues<f64>) -> Aabb {
-        Aabb {
-            lo: [p.xc - 0.5 * p.l, p.yc - 0.5 * p.h, p.zc - 0.5 * p.w],
-            hi: [p.xc + 0.5 * p.l, p.yc + 0.5 * p.h, p.zc + 0.5 * p.w],
-        }
+        Aabb::of_shape(p)
+    }
+    /// The bounding box of a shape ([`Shape::bounds`]): for a box, the box itself.
+    pub fn of_shape<S: Shape<f64>>(s: &S) -> Aabb {
+        let b = s.bounds();
+        Aabb { lo: b.map(|(lo, _)| lo), hi: b.map(|(_, hi)| hi) }
     }
     /// The prism of this box, with `like`'s sign and foot flag (the inverse of [`Aabb::of_prism`]).
     pub fn to_prism(&self, like: &PrismValues<f64>) -> PrismValues<f64> {

@@ -8,10 +8,12 @@
 
 mod dim;
 mod expr;
+mod quantity;
 pub mod units;
 
 pub use dim::Dim;
 pub use expr::{Expr, Scalar};
+pub use quantity::{BendAxis, ClosedForm, DisplayUnit, Quantity, QuantityInfo};
 
 use serde::{Deserialize, Serialize};
 
@@ -250,11 +252,30 @@ pub struct Mirror {
     pub z: bool,
 }
 
+/// Which primitive a prism is (see `crate::shape` for what each one is and computes).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+pub enum ShapeKind {
+    /// The paper's rectangular prism: h along y, w along z, l along x, centred on (xc, yc, zc).
+    #[default]
+    #[serde(rename = "box")]
+    Box,
+}
+
+impl ShapeKind {
+    pub fn is_box(&self) -> bool {
+        *self == ShapeKind::Box
+    }
+}
+
 /// A rectangular prism: `sign` +1 adds material, −1 cuts a void from `parent`.
 /// h along y, w along z, l along x; (xc, yc, zc) its centre; y = 0 is the ground.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Prism {
     pub name: String,
+    /// The primitive; a box unless the spec says otherwise (and then not serialized, so the
+    /// model of a spec of boxes is unchanged).
+    #[serde(default, skip_serializing_if = "ShapeKind::is_box")]
+    pub shape: ShapeKind,
     pub sign: i8,
     pub foot: bool,
     /// For a void: the index of the prism it is cut from.
@@ -394,75 +415,6 @@ impl Constraint {
     /// `lhs − rhs` at `x`: ≥ 0 (or = 0) when the constraint holds.
     pub fn slack<T: Scalar>(&self, x: &[T]) -> T {
         self.lhs.eval(x) - self.rhs.eval(x)
-    }
-}
-
-/// A dynamical quantity of a segment that a target can name.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub enum Quantity {
-    #[serde(rename = "mass")]
-    Mass,
-    #[serde(rename = "com_x")]
-    ComX,
-    #[serde(rename = "com_y")]
-    ComY,
-    #[serde(rename = "com_z")]
-    ComZ,
-    #[serde(rename = "k_axial")]
-    KAxial,
-    #[serde(rename = "k_bend_y")]
-    KBendY,
-    #[serde(rename = "k_bend_z")]
-    KBendZ,
-    Ixx,
-    Iyy,
-    Izz,
-}
-
-impl Quantity {
-    pub const ALL: [Quantity; 10] = [
-        Quantity::Mass,
-        Quantity::ComX,
-        Quantity::ComY,
-        Quantity::ComZ,
-        Quantity::KAxial,
-        Quantity::KBendY,
-        Quantity::KBendZ,
-        Quantity::Ixx,
-        Quantity::Iyy,
-        Quantity::Izz,
-    ];
-
-    /// The report's name (`com_y`); the language also accepts `com.y`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Quantity::Mass => "mass",
-            Quantity::ComX => "com_x",
-            Quantity::ComY => "com_y",
-            Quantity::ComZ => "com_z",
-            Quantity::KAxial => "k_axial",
-            Quantity::KBendY => "k_bend_y",
-            Quantity::KBendZ => "k_bend_z",
-            Quantity::Ixx => "Ixx",
-            Quantity::Iyy => "Iyy",
-            Quantity::Izz => "Izz",
-        }
-    }
-
-    /// Look a quantity up by its report name or its dotted spec name.
-    pub fn from_name(name: &str) -> Option<Quantity> {
-        let name = name.replace('.', "_");
-        Quantity::ALL.into_iter().find(|q| q.name() == name)
-    }
-
-    pub fn dim(self) -> Dim {
-        match self {
-            Quantity::Mass => Dim::MASS,
-            Quantity::ComX | Quantity::ComY | Quantity::ComZ => Dim::LENGTH,
-            Quantity::KAxial => Dim::STIFFNESS,
-            Quantity::KBendY | Quantity::KBendZ => Dim::BENDING_STIFFNESS,
-            Quantity::Ixx | Quantity::Iyy | Quantity::Izz => Dim::INERTIA,
-        }
     }
 }
 
