@@ -8,7 +8,7 @@ set -u
 out=${1:?usage: bench/all_outputs.sh OUTDIR [SOFTBOT]}
 bin=${2:-target/release/softbot}
 mkdir -p "$out"
-for spec in specs/*.softbot tests/regressions/*.softbot; do
+for spec in specs/*.softbot tests/cases/ok/*.softbot; do
   name=$(basename "$spec" .softbot)
   d="$out/$name"; mkdir -p "$d"
   "$bin" compile "$spec" -o "$d/compile" --mold --format stl,glb,scad,py,json,html,mjcf >"$d/compile.stdout" 2>"$d/compile.stderr"; echo $? >"$d/compile.rc"
@@ -17,14 +17,14 @@ for spec in specs/*.softbot tests/regressions/*.softbot; do
   "$bin" eval "$spec" >"$d/eval.stdout" 2>"$d/eval.stderr"; echo $? >"$d/eval.rc"
   "$bin" fmt "$spec" >"$d/fmt.stdout" 2>"$d/fmt.stderr"; echo $? >"$d/fmt.rc"
 done
-# every bad-input case: its diagnostics
-for dir in tests/bad tests/bad_compile tests/bad_mold; do
-  for spec in "$dir"/*.softbot; do
-    name=$(basename "$dir")__$(basename "$spec" .softbot)
-    case $dir in
-      tests/bad) cmd=(check "$spec") ;;
-      tests/bad_compile) cmd=(compile "$spec" -o "$out/.scratch/$name") ;;
-      tests/bad_mold) cmd=(mold "$spec" -o "$out/.scratch/$name") ;;
+# every rejected case of the corpus (tests/cases/, docs/testing.md): its diagnostics; the
+# files keep the names of the corpora they came from (bad, bad_compile, bad_mold)
+for stage in check compile mold; do
+  for spec in tests/cases/$stage/*.softbot; do
+    case $stage in
+      check) name=bad__$(basename "$spec" .softbot); cmd=(check "$spec") ;;
+      compile) name=bad_compile__$(basename "$spec" .softbot); cmd=(compile "$spec" -o "$out/.scratch/$name") ;;
+      mold) name=bad_mold__$(basename "$spec" .softbot); cmd=(mold "$spec" -o "$out/.scratch/$name") ;;
     esac
     NO_COLOR=1 "$bin" "${cmd[@]}" >"$out/$name.stdout" 2>"$out/$name.stderr"; echo $? >"$out/$name.rc"
   done

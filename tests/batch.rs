@@ -304,7 +304,7 @@ fn the_cli_writes_one_line_per_job_in_order_with_exit_codes() {
     assert!(lines[1]["error"].as_str().expect("an error").contains("[stdin line 2:1:2]"), "{}", lines[1]);
     assert_eq!(lines[2]["met"], Value::Bool(true));
 
-    let out = softbot_batch(&["tests/bad/typo_in_name.softbot"], "{}\n");
+    let out = softbot_batch(&["tests/cases/check/typo_in_name.softbot"], "{}\n");
     assert_eq!(out.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&out.stderr).contains("typo_in_name.softbot:20:14"));
     assert!(out.stdout.is_empty());

@@ -27,7 +27,7 @@ fn check_accepts_a_bundled_spec_and_prints_its_summary() {
 
 #[test]
 fn check_rejects_a_bad_spec_with_exit_code_1() {
-    let out = softbot(&["check", "tests/bad/typo_in_name.softbot"]);
+    let out = softbot(&["check", "tests/cases/check/typo_in_name.softbot"]);
     assert_eq!(out.status.code(), Some(1));
     let e = text(&out.stderr);
     assert!(e.contains("did you mean `body.h`?"), "{e}");

@@ -137,14 +137,14 @@ proptest! {
     }
 }
 
-/// The issue's worm (tests/regressions/issue10_worm.softbot, all targets met), solved at
+/// The issue's worm (tests/cases/ok/issue10_worm.softbot, all targets met), solved at
 /// seeds 0 and 1, in bodies of 1 to 8 segments. Before the mold stage snapped the boxes it
 /// derives (cores, prints, sprues, vents, the block's halves) onto the part's faces, two vents
 /// over different segments had faces a rounding apart and the upper half had degenerate
 /// triangles.
 #[test]
 fn the_worm_of_issue_10_molds_at_every_count() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/regressions/issue10_worm.softbot");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/cases/ok/issue10_worm.softbot");
     let original = std::fs::read_to_string(path).unwrap();
     for count in 1..=8 {
         let text = original.replace("count = 6;", &format!("count = {count};"));

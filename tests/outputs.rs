@@ -213,7 +213,7 @@ fn unknown_formats_are_usage_errors() {
 #[test]
 fn a_design_with_overlapping_prisms_fails_with_exit_1_and_no_mesh() {
     let dir = scratch("overlap");
-    let out = compile("tests/bad_compile/overlapping_prisms.softbot", &dir, &[]);
+    let out = compile("tests/cases/compile/overlapping_prisms.softbot", &dir, &[]);
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     let e = text(&out.stderr);
     assert!(e.contains("softbot::geometry") && e.contains("prisms `base` and `hump`"), "{e}");

@@ -1,34 +1,27 @@
-//! Golden tests over `specs/`: every bundled spec checks clean, its summary and its resolved
-//! model match the reviewed snapshots, and it is already in canonical `softbot fmt` form.
+//! The bundled specs in `specs/`: each is already in canonical `softbot fmt` form, cites its
+//! sources, and together they cover the paper's three models and the body. Their diagnostics
+//! and outputs are golden files of the corpus (tests/cases.rs, stage `ok`).
 
-use softbot::{emit::summary::summary, frontend, syntax};
+use softbot::{frontend, syntax};
 
 fn spec_name(path: &std::path::Path) -> String {
     format!("specs/{}", path.file_name().unwrap().to_string_lossy())
 }
 
 #[test]
-fn every_spec_is_valid_and_matches_its_snapshots() {
-    insta::glob!("../specs", "*.softbot", |path| {
-        let text = std::fs::read_to_string(path).unwrap();
-        let name = spec_name(path);
-        let checked = frontend::check(&name, &text, &[]);
-        assert!(!checked.has_errors(), "{name} has errors:\n{}", checked.render(false));
-        let model = checked.model.expect("a valid spec has a model");
-        insta::assert_snapshot!("summary", summary(&model, &name));
-        insta::assert_snapshot!("model", serde_json::to_string_pretty(&model).unwrap());
-    });
-}
-
-#[test]
 fn every_spec_is_in_canonical_form() {
-    insta::glob!("../specs", "*.softbot", |path| {
-        let text = std::fs::read_to_string(path).unwrap();
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("specs");
+    let mut n = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        let text = std::fs::read_to_string(&path).unwrap();
         let (file, errors) = syntax::parse(&text);
         assert!(errors.is_empty());
         let formatted = syntax::format(&file, &text);
-        assert_eq!(formatted, text, "{} is not canonical: run `softbot fmt --write`", spec_name(path));
-    });
+        assert_eq!(formatted, text, "{} is not canonical: run `softbot fmt --write`", spec_name(&path));
+        n += 1;
+    }
+    assert!(n >= 5, "only {n} specs");
 }
 
 #[test]
