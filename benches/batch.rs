@@ -1,6 +1,6 @@
 //! Batch-mode benchmarks on the flexible hitch: what one job costs stage by stage (parsing the
 //! spec, analyzing it for a set of params, lowering, solving and reporting one target set),
-//! and the throughput of `Batch::run` on 1 and 2 threads. `cargo bench --bench batch`;
+//! and the throughput of `Batch::run` on 1 and 2 threads. `cargo bench --features bench --bench batch`;
 //! figures in docs/performance.md (the end-to-end ratios come from bench/batch.py).
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};

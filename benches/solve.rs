@@ -1,6 +1,6 @@
 //! Solver benchmarks: one evaluation of every closed-form quantity at a spec's start point
 //! (the expressions over the free variables included), and one full solve of each spec.
-//! `cargo bench --bench solve`; figures in docs/performance.md.
+//! `cargo bench --features bench --bench solve`; figures in docs/performance.md.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use softbot::model::Model;
