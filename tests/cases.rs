@@ -10,8 +10,9 @@
 //! typst-style annotation, `// Error[kind]: LINE:COL-LINE:COL message` (or `// Warning[...]`,
 //! columns in characters, the end one past the span; `path:LINE:COL-LINE:COL` for a file it
 //! imports, relative to the case), and the harness checks that the annotations are exactly the
-//! diagnostics produced, kind, place and message. `SOFTBOT_ANNOTATE=1 cargo test --test it
-//! cases` rewrites the annotations from what softbot reports (review the diff). Each case's
+//! diagnostics produced, kind, place and message. `SOFTBOT_ANNOTATE=1 cargo test --release --test it
+//! cases` (run twice: new lines move the spans below them) rewrites the annotations from what
+//! softbot reports (review the diff). Each case's
 //! rendered diagnostics are an insta snapshot in `tests/cases/<stage>/snapshots/`; a case that
 //! compiles also has snapshots of its model (`check --json`), its summary (`check`), the
 //! target-vs-achieved table with its warnings and exit code (`compile`), its report.json and
