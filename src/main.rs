@@ -237,6 +237,15 @@ struct FeaArgs {
     /// planes x = 0 and z = 0 leave, a quarter of a symmetric segment, for the same stiffness).
     #[arg(long)]
     fea_no_symmetry: bool,
+    /// Refine the whole mesh level by level until k changes by < 1 % (the path before issue 14)
+    /// instead of grading it towards the re-entrant edges where a thin prism meets a wall and
+    /// extrapolating two graded levels to a zero edge size.
+    #[arg(long)]
+    fea_no_grading: bool,
+    /// verify, --fea: the largest relative difference between FEA and the closed form that
+    /// counts as agreement (exit code 5 beyond it).
+    #[arg(long, default_value_t = softbot::fea::agreement::TOLERANCE)]
+    fea_agreement: f64,
     /// --fea-loop: the relative tolerance on the FEA stiffness.
     #[arg(long, default_value_t = 0.02)]
     fea_loop_tolerance: f64,
@@ -263,6 +272,12 @@ impl FeaArgs {
         if self.fea_no_symmetry {
             flags.push("--fea-no-symmetry".to_string());
         }
+        if self.fea_no_grading {
+            flags.push("--fea-no-grading".to_string());
+        }
+        if self.fea_agreement != softbot::fea::agreement::TOLERANCE {
+            flags.push(format!("--fea-agreement={}", self.fea_agreement));
+        }
         if fea_loop {
             flags.push(format!("--fea-loop-tolerance={}", self.fea_loop_tolerance));
             flags.push(format!("--fea-loop-iterations={}", self.fea_loop_iterations));
@@ -277,6 +292,7 @@ impl FeaArgs {
             bending: self.fea_bending,
             solid: if self.fea_whole { softbot::fea::Solid::Whole } else { softbot::fea::Solid::Body },
             symmetry: !self.fea_no_symmetry,
+            grading: !self.fea_no_grading,
             ..Default::default()
         };
         if let Some(n) = self.fea_max_nodes {
@@ -711,18 +727,24 @@ fn compile(
         eprintln!("softbot: the FEA stiffness did not converge to its target (see the FEA loop above)");
         return ExitCode::from(3);
     }
+    if let Fea::Verify(args) = &fea {
+        // verify's own exit code (src/fea/agreement.rs): does the FEA agree with the closed form?
+        // Unmet targets and a k_FEA off its target are notes.
+        if !compiled.all_met() {
+            eprintln!("softbot: note: not every target was met within its tolerance (see the notes above)");
+        }
+        for line in fea_off_target(&model, &compiled.report) {
+            eprintln!("softbot: note: {line}");
+        }
+        let off = softbot::fea::agreement::disagreements(&compiled.report.segments, args.fea_agreement);
+        for line in &off {
+            eprintln!("softbot: {line}");
+        }
+        return if off.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(5) };
+    }
     if !compiled.all_met() {
         eprintln!("softbot: not every target was met within its tolerance (see the notes above)");
         return ExitCode::from(3);
-    }
-    if matches!(fea, Fea::Verify(_)) {
-        let off = fea_off_target(&model, &compiled.report);
-        if !off.is_empty() {
-            for line in &off {
-                eprintln!("softbot: {line}");
-            }
-            return ExitCode::from(5);
-        }
     }
     ExitCode::SUCCESS
 }

@@ -18,15 +18,52 @@ use super::LevelResult;
 /// asymptotic range (or not monotone) and the extrapolation is not trusted.
 pub const ORDERS: (f64, f64) = (0.4, 4.0);
 
+/// The exponent λ of the singular strain at a re-entrant right-angled edge (a 270° wedge of
+/// material with traction-free faces, Williams 1952: `sin(3πλ/2) = λ`), `ε ∝ r^(λ−1)`.
+pub const RE_ENTRANT_LAMBDA: f64 = 0.544_483_736_782_464;
+
 /// k_axial extrapolated to a zero element size.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Extrapolation {
     /// N/m
     pub k_axial: f64,
-    /// The order `p` of `k(h) = k∞ + C hᵖ`, `h = N^(-1/3)`.
+    /// The order `p` of `k(h) = k∞ + C hᵖ`: `h = N^(-1/3)` over three levels, or `h` the
+    /// element size at the singular edges over two graded levels (`p = 2λ`, [`graded`]).
     pub order: f64,
-    /// The three levels it came from.
-    pub levels: [u32; 3],
+    /// The levels it came from.
+    pub levels: Vec<u32>,
+    /// The bending stiffnesses extrapolated the same way (graded levels with bending solved).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub k_bend_y: Option<f64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub k_bend_z: Option<f64>,
+    /// Whether this is the FEA's answer (graded levels) or only an estimate beside it.
+    pub answer: bool,
+}
+
+/// `k∞` from two graded levels whose only difference is the element size at the singular
+/// edges, `s₁ > s₂` (everything else meshed alike), with the known order `p = 2λ`: the strain
+/// energy lost to the singularity `ε ∝ r^(λ−1)` falls as `s^(2λ)` when the edges are meshed at
+/// `s` and graded away from them. `k∞ = k₂ − (k₁ − k₂) / ((s₁/s₂)^p − 1)`.
+pub fn graded_pair(s: [f64; 2], k: [f64; 2]) -> Option<f64> {
+    let p = 2.0 * RE_ENTRANT_LAMBDA;
+    (s[0] > s[1] && s[1] > 0.0).then(|| k[1] - (k[0] - k[1]) / ((s[0] / s[1]).powf(p) - 1.0))
+}
+
+/// The extrapolation of the last two of `levels` when both are graded at the singular edges
+/// ([`LevelResult::edge_size`]): the answer of the graded FEA.
+pub fn graded(levels: &[LevelResult]) -> Option<Extrapolation> {
+    let last: &[LevelResult] = levels.get(levels.len().checked_sub(2)?..)?;
+    let s = [last[0].edge_size?, last[1].edge_size?];
+    let pair = |f: fn(&LevelResult) -> Option<f64>| graded_pair(s, [f(&last[0])?, f(&last[1])?]);
+    Some(Extrapolation {
+        k_axial: pair(|l| Some(l.k_axial))?,
+        order: 2.0 * RE_ENTRANT_LAMBDA,
+        levels: vec![last[0].level, last[1].level],
+        k_bend_y: pair(|l| l.k_bend_y),
+        k_bend_z: pair(|l| l.k_bend_z),
+        answer: true,
+    })
 }
 
 /// `k∞` and `p` through three points `(h_i, k_i)`, `h₁ > h₂ > h₃`, or None when the differences
@@ -61,7 +98,14 @@ pub fn richardson(levels: &[LevelResult]) -> Option<Extrapolation> {
     let last: &[LevelResult] = levels.get(levels.len().checked_sub(3)?..)?;
     let h = [0, 1, 2].map(|i| (last[i].nodes as f64).powf(-1.0 / 3.0));
     let (k_axial, order) = three_point(h, [0, 1, 2].map(|i| last[i].k_axial))?;
-    Some(Extrapolation { k_axial, order, levels: [0, 1, 2].map(|i| last[i].level) })
+    Some(Extrapolation {
+        k_axial,
+        order,
+        levels: [0, 1, 2].map(|i| last[i].level).to_vec(),
+        k_bend_y: None,
+        k_bend_z: None,
+        answer: false,
+    })
 }
 
 #[cfg(test)]
@@ -84,5 +128,15 @@ mod tests {
         assert_eq!(three_point(h, h.map(|h: f64| 1.0 + h.powi(6))), None);
         // sizes not decreasing
         assert_eq!(three_point([0.03, 0.04, 0.05], [1.0, 2.0, 3.0]), None);
+    }
+
+    #[test]
+    fn the_re_entrant_exponent_and_the_graded_pair() {
+        let l = RE_ENTRANT_LAMBDA;
+        assert!(((1.5 * std::f64::consts::PI * l).sin() - l).abs() < 1e-12);
+        // k = 150 + 3 s^(2λ) at s = 0.1 and 0.05 mm
+        let k = [0.1, 0.05].map(|s: f64| 150.0 + 3.0 * s.powf(2.0 * l));
+        assert!((graded_pair([0.1, 0.05], k).unwrap() - 150.0).abs() < 1e-12);
+        assert_eq!(graded_pair([0.05, 0.1], k), None);
     }
 }

@@ -101,19 +101,34 @@ impl Symmetry {
 }
 
 /// A mesh-refinement level: element size `a / n_thin` around each thin prism (`a` its smaller
-/// cross-section edge) and `t / n_wall` elsewhere (`t` the thinnest wall).
+/// cross-section edge) and `t / n_wall` elsewhere (`t` the thinnest wall); graded levels also
+/// mesh the re-entrant edges where a thin prism meets a larger one at `a / n_edge`, the size
+/// growing by [`GROWTH`] per unit distance away from them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Level {
     pub index: u32,
     pub n_thin: f64,
     pub n_wall: f64,
+    /// 0: not graded.
+    pub n_edge: f64,
 }
+
+/// How fast the element size grows away from a singular edge (mm per mm): measured on the
+/// flexible hitch, 0.3 and 0.15 give the same k within 0.1 % (docs/physics.md).
+pub const GROWTH: f64 = 0.3;
 
 impl Level {
     /// Level 1 is (2, 1); each level adds 1 to `n_thin` and 1/3 to `n_wall`.
     pub fn new(index: u32) -> Level {
         let i = f64::from(index.max(1) - 1);
-        Level { index: index.max(1), n_thin: 2.0 + i, n_wall: 1.0 + i / 3.0 }
+        Level { index: index.max(1), n_thin: 2.0 + i, n_wall: 1.0 + i / 3.0, n_edge: 0.0 }
+    }
+    /// Graded level `index`: the coarse level 1 everywhere but at the singular edges, meshed at
+    /// `a / n_edge` with `n_edge = 16 · 2^(index − 1)`: successive levels differ only there, so
+    /// two of them extrapolate to a zero edge size ([`super::extrapolate::graded`]).
+    pub fn graded(index: u32) -> Level {
+        let index = index.max(1);
+        Level { index, n_edge: 16.0 * 2f64.powi(index as i32 - 1), ..Level::new(1) }
     }
 }
 
@@ -128,6 +143,37 @@ pub struct Refinement {
     pub thickness: f64,
 }
 
+/// A straight edge (mm) where a thin prism meets a larger one (a hitch's footprint on an end
+/// wall): a re-entrant edge, along which the strain is singular.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SingularEdge {
+    pub from: [f64; 3],
+    pub to: [f64; 3],
+    /// The smaller cross-section edge of the thin prism, mm.
+    pub a: f64,
+}
+
+impl SingularEdge {
+    /// A gmsh MathEval expression of the distance (mm) from `(x, y, z)` to this edge, an
+    /// axis-aligned segment: along its axis the distance outside `[from, to]`, `(|c − a| + |c − b|
+    /// − (b − a)) / 2`, across it the plain offsets.
+    fn distance(&self) -> String {
+        let terms: Vec<String> = ["x", "y", "z"]
+            .iter()
+            .enumerate()
+            .map(|(k, c)| {
+                let (a, b) = (self.from[k].min(self.to[k]), self.from[k].max(self.to[k]));
+                if b - a > 0.0 {
+                    format!("((Fabs({c}-({})) + Fabs({c}-({})) - {}) / 2)^2", num(a), num(b), num(b - a))
+                } else {
+                    format!("({c}-({}))^2", num(a))
+                }
+            })
+            .collect();
+        format!("Sqrt({})", terms.join(" + "))
+    }
+}
+
 /// The element sizes of one level.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Sizes {
@@ -136,6 +182,11 @@ pub struct Sizes {
     /// The element size away from thin prisms, mm.
     pub h: f64,
     pub refinements: Vec<Refinement>,
+    /// The re-entrant edges where a thin prism meets a larger one, meshed at `edge_size` (mm)
+    /// growing by `growth` per mm away from them (none on a level that is not graded).
+    pub edges: Vec<SingularEdge>,
+    pub edge_size: f64,
+    pub growth: f64,
 }
 
 /// The thinnest wall of the solid (mm): the least distance from a void's face to its parent's
@@ -178,7 +229,42 @@ pub fn sizes(boxes: &[SolidBox], level: Level) -> Sizes {
             })
         })
         .collect();
-    Sizes { wall, h, refinements }
+    let edges = if level.n_edge > 0.0 { singular_edges(boxes, wall) } else { Vec::new() };
+    let edge_size = edges.iter().map(|e| e.a / level.n_edge).fold(f64::INFINITY, f64::min);
+    Sizes { wall, h, refinements, edge_size: if edges.is_empty() { 0.0 } else { edge_size }, edges, growth: GROWTH }
+}
+
+/// The re-entrant edges where a thin positive box (cross-section edge below `wall`) leaves a
+/// larger one through one of its x-faces: the four sides of the thin box's footprint on that
+/// face.
+pub fn singular_edges(boxes: &[SolidBox], wall: f64) -> Vec<SingularEdge> {
+    let thin = |b: &SolidBox| b.size(1).min(b.size(2)) < wall;
+    let mut edges = Vec::new();
+    for b in boxes.iter().filter(|b| b.sign > 0.0 && thin(b)) {
+        let tol = 1e-6 * b.size(0).max(wall);
+        for c in boxes.iter().filter(|c| c.sign > 0.0 && !thin(c)) {
+            // the footprint of b on c's section
+            let (y0, y1) = (b.lo[1].max(c.lo[1]), b.hi[1].min(c.hi[1]));
+            let (z0, z1) = (b.lo[2].max(c.lo[2]), b.hi[2].min(c.hi[2]));
+            if !(y1 > y0 && z1 > z0) {
+                continue;
+            }
+            for (f, leaves) in [(c.hi[0], b.hi[0] > c.hi[0] + tol), (c.lo[0], b.lo[0] < c.lo[0] - tol)] {
+                if !(leaves && b.lo[0] <= f + tol && f - tol <= b.hi[0]) {
+                    continue;
+                }
+                for (from, to) in [
+                    ([f, y0, z0], [f, y1, z0]),
+                    ([f, y0, z1], [f, y1, z1]),
+                    ([f, y0, z0], [f, y0, z1]),
+                    ([f, y1, z0], [f, y1, z1]),
+                ] {
+                    edges.push(SingularEdge { from, to, a: b.size(1).min(b.size(2)) });
+                }
+            }
+        }
+    }
+    edges
 }
 
 fn num(v: f64) -> String {
@@ -196,8 +282,12 @@ fn num(v: f64) -> String {
 pub fn script(title: &str, boxes: &[SolidBox], sizes: &Sizes, level: Level, symmetry: Symmetry) -> String {
     let mut g = String::new();
     let _ = writeln!(g, "// {title}: generated by softbot; open in gmsh, or mesh with `gmsh -3 -format inp FILE`.");
-    let _ =
-        writeln!(g, "// Lengths in mm. Mesh level {} (n_thin {}, n_wall {}).", level.index, level.n_thin, level.n_wall);
+    let graded = if level.n_edge > 0.0 { format!(", graded: n_edge {}", level.n_edge) } else { String::new() };
+    let _ = writeln!(
+        g,
+        "// Lengths in mm. Mesh level {} (n_thin {}, n_wall {}{graded}).",
+        level.index, level.n_thin, level.n_wall
+    );
     let _ = writeln!(g, "SetFactory(\"OpenCASCADE\");");
     let _ = writeln!(g, "General.NumThreads = 1; // deterministic meshes");
     let (mut plus, mut minus) = (Vec::new(), Vec::new());
@@ -284,6 +374,13 @@ pub fn script(title: &str, boxes: &[SolidBox], sizes: &Sizes, level: Level, symm
                 let _ = writeln!(g, "Field[{id}].{axis}Max = {};", num(r.hi[k]));
             }
             let _ = writeln!(g, "Field[{id}].Thickness = {};", num(r.thickness));
+        }
+        for e in &sizes.edges {
+            let id = ids.len() + 1;
+            ids.push(id);
+            let _ = writeln!(g, "Field[{id}] = MathEval; // a re-entrant edge: graded towards it");
+            let _ =
+                writeln!(g, "Field[{id}].F = \"{} + {} * {}\";", num(sizes.edge_size), num(sizes.growth), e.distance());
         }
         let min = ids.len() + 1;
         let _ = writeln!(g, "Field[{min}] = Min;");

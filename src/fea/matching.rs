@@ -129,7 +129,8 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<(Segme
             }
             None => {
                 study = Some((r.converged, r.change, r.stop.clone()));
-                fea.min_level = r.last().level;
+                // The levels the answer came from: the last one, or the graded pair.
+                fea.min_level = r.extrapolation.as_ref().filter(|e| e.answer).map_or(r.last().level, |e| e.levels[0]);
                 fea.max_level = r.last().level;
             }
         }

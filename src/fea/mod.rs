@@ -16,6 +16,7 @@
 //! `OUTDIR/fea` only when the run completes, so Ctrl-C (see [`tools::interrupted`]) leaves
 //! neither stray processes nor partial files.
 
+pub mod agreement;
 pub mod ccx;
 pub mod extrapolate;
 pub mod geo;
@@ -138,6 +139,10 @@ pub struct Options {
     /// Mesh only the part of a mirror-symmetric solid that [`Symmetry`] allows (a quarter of
     /// every bundled design): the same stiffness from a quarter of the nodes.
     pub symmetry: bool,
+    /// Grade the mesh towards the re-entrant edges where a thin prism meets a larger one
+    /// ([`Level::graded`]) and answer with the extrapolation of two graded levels
+    /// ([`extrapolate::graded`]); a solid without such edges is refined uniformly either way.
+    pub grading: bool,
 }
 
 /// Bytes of memory ccx needs per mesh node, measured (150k nodes, ~6 GB), with a margin.
@@ -169,6 +174,7 @@ impl Default for Options {
             cores,
             solid: Solid::Body,
             symmetry: true,
+            grading: true,
         }
     }
 }
@@ -184,6 +190,9 @@ pub struct LevelResult {
     /// The shortest and longest element edge of the mesh, m.
     pub h_min: f64,
     pub h_max: f64,
+    /// The element size at the singular edges of a graded level, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub edge_size: Option<f64>,
     pub nodes: usize,
     pub elements: usize,
     /// N/m
@@ -222,8 +231,19 @@ impl FeaResult {
     pub fn last(&self) -> &LevelResult {
         self.levels.last().expect("a result has at least one level")
     }
+    /// The answer: the graded extrapolation when there is one, else the finest level's k.
     pub fn k_axial(&self) -> f64 {
-        self.last().k_axial
+        self.answer().map_or(self.last().k_axial, |e| e.k_axial)
+    }
+    /// The bending stiffnesses of the answer (N·m/rad), when bending was solved.
+    pub fn k_bend(&self) -> (Option<f64>, Option<f64>) {
+        match self.answer() {
+            Some(e) => (e.k_bend_y, e.k_bend_z),
+            None => (self.last().k_bend_y, self.last().k_bend_z),
+        }
+    }
+    fn answer(&self) -> Option<&extrapolate::Extrapolation> {
+        self.extrapolation.as_ref().filter(|e| e.answer)
     }
     pub fn seconds(&self) -> f64 {
         self.levels.iter().map(|l| l.mesh_seconds + l.solve_seconds).sum()
@@ -352,6 +372,7 @@ pub fn run_level(
         n_thin: level.n_thin,
         n_wall: level.n_wall,
         element_size: sizes.h * 1e-3,
+        edge_size: (!sizes.edges.is_empty()).then_some(sizes.edge_size * 1e-3),
         h_min: lo_e * 1e-3,
         h_max: hi_e * 1e-3,
         nodes,
@@ -379,8 +400,10 @@ pub fn analyse(
     let mut converged = false;
     let mut change = None;
     let mut best_dir: Option<PathBuf> = None;
+    let graded = options.grading && !geo::singular_edges(&job.boxes, geo::thinnest_wall(&job.boxes)).is_empty();
+    let mut extrapolation = None;
     for index in options.min_level.max(1)..=options.max_level.max(options.min_level) {
-        let level = Level::new(index);
+        let level = if graded { Level::graded(index) } else { Level::new(index) };
         let level_dir = dir.join(format!(".level{index}"));
         let Some(r) = run_level(job, tools, level, options, threads, &level_dir, progress)? else {
             let _ = std::fs::remove_dir_all(&level_dir);
@@ -399,11 +422,23 @@ pub fn analyse(
             change = Some(c);
             converged = c < options.tolerance;
         }
+        let k = r.k_axial;
         levels.push(r);
         if let Some(old) = best_dir.replace(level_dir) {
             let _ = std::fs::remove_dir_all(old);
         }
-        if converged {
+        if graded {
+            // Converged when the finest level is within the tolerance of the extrapolation.
+            extrapolation = extrapolate::graded(&levels);
+            converged = extrapolation.as_ref().is_some_and(|e| (k - e.k_axial).abs() < options.tolerance * e.k_axial);
+            if converged {
+                stop = format!(
+                    "level {index} is within {} % of the extrapolation to a zero edge size",
+                    options.tolerance * 100.0
+                );
+                break;
+            }
+        } else if converged {
             stop = format!("k changed by less than {} % at level {index}", options.tolerance * 100.0);
             break;
         }
@@ -424,7 +459,7 @@ pub fn analyse(
         }
         let _ = std::fs::remove_dir_all(&d);
     }
-    let extrapolation = extrapolate::richardson(&levels);
+    let extrapolation = extrapolation.or_else(|| extrapolate::richardson(&levels));
     let symmetry = if options.symmetry { Symmetry::of(&job.boxes) } else { Symmetry::default() };
     Ok(FeaResult { job: job.name.clone(), levels, converged, change, stop, files, extrapolation, symmetry })
 }

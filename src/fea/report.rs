@@ -86,7 +86,8 @@ pub struct FeaReport {
     pub symmetry: String,
     pub youngs_modulus: f64,
     pub poisson: f64,
-    /// k_axial by FEA at the finest level solved, N/m.
+    /// k_axial by FEA, N/m: extrapolated to a zero edge size from the last two graded levels
+    /// (`extrapolation.answer`), else the finest level's.
     pub k_axial: f64,
     /// The mesh level of `k_axial`.
     pub level: u32,
@@ -174,8 +175,8 @@ pub fn fea_report(seg: &Segment, x: &[f64], target: Option<f64>, result: &FeaRes
         ratio_series: ratio(k, closed_form.series),
         ratio_series_junction: ratio(k, closed_form.series_junction),
         bending: last.k_bend_y.is_some().then_some(BENDING),
-        k_bend_y: last.k_bend_y,
-        k_bend_z: last.k_bend_z,
+        k_bend_y: result.k_bend().0,
+        k_bend_z: result.k_bend().1,
         converged: result.converged,
         change: result.change,
         stop: result.stop.clone(),
@@ -226,11 +227,18 @@ pub fn table(segments: &[SegmentReport]) -> String {
             (Some(t), Some(e)) => format!("; target {t:.3} N/m ({:+.2} %)", 100.0 * e),
             _ => String::new(),
         };
+        let at = match &f.extrapolation {
+            Some(e) if e.answer => format!(
+                "extrapolated to a zero edge size (order {:.3}) from graded levels {}",
+                e.order,
+                e.levels.iter().map(u32::to_string).collect::<Vec<_>>().join(" and ")
+            ),
+            _ => format!("at mesh level {}", f.level),
+        };
         let _ = writeln!(
             out,
-            "  k_axial FEA {:.3} N/m at mesh level {} ({}){target}",
+            "  k_axial FEA {:.3} N/m {at} ({}){target}",
             f.k_axial,
-            f.level,
             match f.change {
                 Some(c) if f.converged => format!("converged: {:.2} % change", 100.0 * c),
                 Some(c) => format!("NOT converged: {:.2} % change; {}", 100.0 * c, f.stop),
