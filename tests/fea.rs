@@ -193,41 +193,54 @@ fn softbot(args: &[&str]) -> std::process::Output {
         .expect("the binary runs")
 }
 
+/// The converged k_axial of the flexible-hitch design (N/m), established by finer graded runs,
+/// their extrapolation and the corrections for the growth rate and the wall size
+/// (docs/physics.md, "The converged stiffness").
+const CONVERGED: f64 = 154.2;
+
 #[test]
-fn verify_writes_an_fea_entry_and_the_files() {
+fn verify_is_within_one_percent_of_the_converged_stiffness_and_exits_0_when_fea_agrees() {
     if tools().is_none() {
         return;
     }
     let dir = scratch("verify");
     let d = dir.display().to_string();
-    let out = softbot(&["verify", "specs/flexible_hitch.softbot", "--starts", "4", "--fea-max-level", "1", "-o", &d]);
+    // Default settings: graded levels 1 and 2, extrapolated to a zero edge size.
+    let out = softbot(&["verify", "specs/flexible_hitch.softbot", "--starts", "4", "-o", &d]);
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
-    // The closed form meets k_axial to 0.1 %; the FEA sees the part a few per cent stiffer, so
-    // verify exits 5 and says by how much (README: exit codes).
-    assert_eq!(out.status.code(), Some(5), "{stdout}\n{stderr}");
+    // FEA agrees with the closed form within 10 %: exit 0; the k_axial target (0.1 %) missed by
+    // FEA is a note (README: exit codes).
+    assert_eq!(out.status.code(), Some(0), "{stdout}\n{stderr}");
     assert!(
-        stderr.contains("segment hitch_segment: k_axial by FEA is") && stderr.contains("(tolerance 0.1 %)"),
+        stderr.contains("note: segment hitch_segment: k_axial by FEA is") && stderr.contains("(tolerance 0.1 %)"),
         "{stderr}"
     );
     assert!(stdout.contains("FEA of hitch_segment") && stdout.contains("closed form series+junction"), "{stdout}");
+    assert!(stdout.contains("extrapolated to a zero edge size"), "{stdout}");
     let report: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     let f = &report["segments"][0]["fea"];
     let k = f["k_axial"].as_f64().unwrap();
     let series = f["closed_form"]["series"].as_f64().unwrap();
     let junction = f["closed_form"]["series+junction"].as_f64().unwrap();
-    eprintln!("k_FEA {k}, series {series}, series+junction {junction}");
+    eprintln!("k_FEA {k}, series {series}, series+junction {junction}, converged {CONVERGED}");
     assert!((junction - 152.0).abs() < 0.1, "solved with the default model: {junction}");
     assert!(k / series < 0.8, "the paper's series form is far too stiff: {}", k / series);
-    assert!((k / junction - 1.0).abs() < 0.1, "the junction model is within 10 %: {}", k / junction);
-    // Accuracy against the converged k of this design, 152–154.5 N/m (docs/physics.md: levels
-    // 1–5 and their extrapolations): level 1 of the quarter model was measured 5.0 % above the
-    // middle of that range, as a displacement FEM on a coarse mesh must be (stiff, not soft).
-    const CONVERGED: f64 = 153.3;
-    assert!((1.02..1.08).contains(&(k / CONVERGED)), "level 1 against the converged k: {}", k / CONVERGED);
+    assert!((k / junction - 1.0).abs() < 0.05, "the junction model is within 5 %: {}", k / junction);
+    // The accuracy regression: within 1 % of the converged k, and each graded level above it
+    // (a displacement FEM is stiff), the finer one closer.
+    assert!((k / CONVERGED - 1.0).abs() < 0.01, "against the converged k: {}", k / CONVERGED);
+    assert_eq!(f["extrapolation"]["answer"], true, "{f}");
+    let levels = f["levels"].as_array().unwrap();
+    assert_eq!(levels.len(), 2, "{f}");
+    let ks: Vec<f64> = levels.iter().map(|l| l["k_axial"].as_f64().unwrap()).collect();
+    assert!(ks[0] > ks[1] && ks[1] > k, "{ks:?} then {k}");
+    let edges: Vec<f64> = levels.iter().map(|l| l["edge_size"].as_f64().unwrap()).collect();
+    assert!((edges[0] / edges[1] - 2.0).abs() < 1e-12, "{edges:?}");
     assert_eq!(f["symmetry"], "x = 0, z = 0 (a quarter meshed)");
     assert_eq!(f["levels"][0]["level"], 1);
     assert!(f["levels"][0]["nodes"].as_u64().unwrap() > 1000);
+    assert_eq!(f["level"], 2);
     assert!(f["levels"][0]["solve_seconds"].is_null(), "times only with --timings");
     for file in f["files"].as_array().unwrap() {
         assert!(dir.join(file.as_str().unwrap()).is_file(), "{file}");
@@ -237,6 +250,42 @@ fn verify_writes_an_fea_entry_and_the_files() {
     }
     let leftovers: Vec<_> = std::fs::read_dir(&dir).unwrap().filter_map(|e| e.ok()).map(|e| e.file_name()).collect();
     assert_eq!(leftovers.len(), 2, "only report.json and fea/: {leftovers:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn verify_exits_5_when_fea_disagrees_with_the_closed_form() {
+    if tools().is_none() {
+        return;
+    }
+    // The junction-solved detailed pyramidal design: a plate in bending, half as stiff as both
+    // closed forms (docs/physics.md), far outside the 10 % agreement.
+    let dir = scratch("disagree");
+    let d = dir.display().to_string();
+    let out =
+        softbot(&["verify", "specs/detailed_pyramidal.softbot", "--starts", "4", "--fea-max-level", "1", "-o", &d]);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(5), "{stderr}");
+    assert!(
+        stderr.contains("k_axial by FEA is")
+            && stderr.contains("off its closed form (series+junction")
+            && stderr.contains("agreement asked: 10 %"),
+        "{stderr}"
+    );
+    // a looser agreement asked: the same FEA agrees
+    let loose = softbot(&[
+        "verify",
+        "specs/detailed_pyramidal.softbot",
+        "--starts",
+        "4",
+        "--fea-max-level",
+        "1",
+        "--fea-agreement",
+        "0.9",
+        "-o",
+        &d,
+    ]);
+    assert_eq!(loose.status.code(), Some(0), "{}", String::from_utf8_lossy(&loose.stderr));
     let _ = std::fs::remove_dir_all(&dir);
 }
 

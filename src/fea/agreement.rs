@@ -8,9 +8,11 @@
 use crate::emit::report::SegmentReport;
 use crate::model::StiffnessModel;
 
-/// The agreement asked of the closed forms against FEA: 5 %, the accuracy the junction-aware
-/// closed forms were validated to on the hitch designs (docs/physics.md).
-pub const TOLERANCE: f64 = 0.05;
+/// The agreement asked of the closed forms against FEA: 10 %. The junction-aware closed forms
+/// were validated to −4 %…+0.1 % on the hitch designs and −7 %…−5 % on the simple pyramidal
+/// ones (docs/physics.md); a design outside their validity (the junction-solved detailed
+/// pyramidal: a plate in bending, k_FEA half the closed form) is far beyond it.
+pub const TOLERANCE: f64 = 0.10;
 
 /// One line per closed form of `segments` that FEA disagrees with by more than `tolerance`
 /// (relative to the closed form); empty when every FEA result agrees.
@@ -34,7 +36,7 @@ pub fn disagreements(segments: &[SegmentReport], tolerance: f64) -> Vec<String> 
         for (quantity, unit, fea, closed) in pairs {
             let (Some(fea), Some(closed)) = (fea, closed) else { continue };
             let off = fea / closed - 1.0;
-            if !(off.abs() <= tolerance) {
+            if off.is_nan() || off.abs() > tolerance {
                 out.push(format!(
                     "segment {}: {quantity} by FEA is {fea:.5e} {unit}, {:+.2} % off its closed form ({model}, \
                      {closed:.5e} {unit}); agreement asked: {} %",

@@ -6,9 +6,13 @@
 //! and plain refinement creeps: 1 % more accuracy costs several times the nodes. Three levels
 //! determine `k∞`, `C` and `p`, with `h = N^(-1/3)` of a level's node count `N`.
 //!
-//! It is an estimate, reported beside the answer (the finest level's k): the Delaunay meshes
-//! of successive levels are not one family, and their scatter (about 0.5 % in k, measured on
-//! the flexible hitch, docs/physics.md) moves the extrapolation by several per cent.
+//! Over uniform levels ([`richardson`]) it is an estimate, reported beside the answer (the
+//! finest level's k): the Delaunay meshes of successive levels are not one family, and their
+//! scatter (about 0.5 % in k, measured on the flexible hitch, docs/physics.md) moves the
+//! extrapolation by several per cent. Over graded levels ([`graded`]), which differ only in the
+//! element size at the singular edges, the order is known, `p = 2λ` with λ the exponent of the
+//! singularity, and two levels give the answer: on the flexible hitch the pairs of edge sizes
+//! a/16–a/32, a/32–a/64 and a/64–a/128 extrapolate to 154.97, 154.95 and 154.96 N/m.
 
 use serde::Serialize;
 

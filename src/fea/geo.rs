@@ -113,8 +113,9 @@ pub struct Level {
     pub n_edge: f64,
 }
 
-/// How fast the element size grows away from a singular edge (mm per mm): measured on the
-/// flexible hitch, 0.3 and 0.15 give the same k within 0.1 % (docs/physics.md).
+/// How fast the element size grows away from a singular edge (mm per mm). On the flexible
+/// hitch 0.15 instead of 0.3 lowers k by 0.18 % for twice the nodes (docs/physics.md): 0.3 is
+/// the cheaper side of a 1 % budget.
 pub const GROWTH: f64 = 0.3;
 
 impl Level {
