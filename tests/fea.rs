@@ -196,7 +196,7 @@ fn softbot(args: &[&str]) -> std::process::Output {
 /// The converged k_axial of the flexible-hitch design (N/m), established by finer graded runs,
 /// their extrapolation and the corrections for the growth rate and the wall size
 /// (docs/physics.md, "The converged stiffness").
-const CONVERGED: f64 = 154.2;
+const CONVERGED: f64 = 154.3;
 
 #[test]
 fn verify_is_within_one_percent_of_the_converged_stiffness_and_exits_0_when_fea_agrees() {

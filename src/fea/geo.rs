@@ -427,6 +427,23 @@ mod tests {
         assert!(g.contains("BooleanDifference{ Volume{solid()}; Delete; }{ Volume{2}; Delete; }"), "{g}");
         assert!(g.contains("Field[1].VIn = 0.5;"), "{g}");
         assert!(g.contains("Mesh.Algorithm3D = 1;"), "{g}");
+        assert!(!g.contains("MathEval"), "a uniform level is not graded: {g}");
+        // The hitch leaves the body through its +x face: the four sides of its footprint there.
+        let edges = singular_edges(&boxes, 2.0);
+        assert_eq!(edges.len(), 4);
+        assert!(edges.iter().all(|e| e.from[0] == 10.0 && e.to[0] == 10.0 && e.a == 1.0), "{edges:?}");
+        assert!(edges.contains(&SingularEdge { from: [10.0, 4.0, -0.75], to: [10.0, 5.0, -0.75], a: 1.0 }));
+        let graded = sizes(&boxes, Level::graded(2));
+        assert_eq!((graded.h, graded.edge_size, graded.edges.len()), (2.0, 1.0 / 32.0, 4));
+        let g2 = script("t", &boxes, &graded, Level::graded(2), Symmetry::default());
+        assert!(g2.contains("Field[2] = MathEval;"), "{g2}");
+        assert!(
+            g2.contains(
+                "Field[2].F = \"0.03125 + 0.3 * Sqrt((x-(10.0))^2 + ((Fabs(y-(4.0)) + Fabs(y-(5.0)) - 1.0) / 2)^2 + (z-(-0.75))^2)\";"
+            ),
+            "{g2}"
+        );
+        assert!(g2.contains("Field[6].FieldsList = {1, 2, 3, 4, 5};"), "{g2}");
     }
 
     #[test]
