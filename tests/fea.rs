@@ -205,8 +205,9 @@ fn verify_is_within_one_percent_of_the_converged_stiffness_and_exits_0_when_fea_
     }
     let dir = scratch("verify");
     let d = dir.display().to_string();
-    // Default settings: graded levels 1 and 2, extrapolated to a zero edge size.
-    let out = softbot(&["verify", "specs/flexible_hitch.softbot", "--starts", "4", "-o", &d]);
+    // Default settings (the design the converged study was made on: the default 16 starts):
+    // graded levels 1 and 2, extrapolated to a zero edge size.
+    let out = softbot(&["verify", "specs/flexible_hitch.softbot", "-o", &d]);
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     // FEA agrees with the closed form within 10 %: exit 0; the k_axial target (0.1 %) missed by
     // FEA is a note (README: exit codes).
