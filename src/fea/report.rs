@@ -12,7 +12,7 @@ use crate::physics::{self, BendAxis};
 
 /// How the FEA was set up, in words (the same for every segment).
 pub const METHOD: &str = "solid = union of the + prisms minus the - prisms (OpenCASCADE); second-order tetrahedra \
-    C3D10 (gmsh Delaunay, straight edges), refined around thin prisms; linear elasticity (CalculiX, SPOOLES)";
+    C3D10 (gmsh Delaunay, straight edges), refined around thin prisms and graded towards the re-entrant edges where they meet a wall (the answer extrapolated from two graded levels to a zero edge size); linear elasticity (CalculiX, SPOOLES)";
 pub const BOUNDARY_CONDITIONS: &str = "u_x = 0 on the x_min face and u_x = delta on the x_max face, both faces free \
     in y and z (held to planes, as in the paper's FEA), plus 3 dofs against rigid-body motion; k_axial = sum RF_x / delta";
 pub const BENDING: &str = "x_max face turned by theta about a line parallel to z (k_bend_z) or y (k_bend_y), \
