@@ -78,6 +78,15 @@ pub struct FeaArgs {
     /// planes x = 0 and z = 0 leave, a quarter of a symmetric segment, for the same stiffness).
     #[arg(long)]
     pub fea_no_symmetry: bool,
+    /// Refine the whole mesh level by level until k changes by < 1 % (the path before issue 14)
+    /// instead of grading it towards the re-entrant edges where a thin prism meets a wall and
+    /// extrapolating two graded levels to a zero edge size.
+    #[arg(long)]
+    pub fea_no_grading: bool,
+    /// verify, --fea: the largest relative difference between FEA and the closed form that
+    /// counts as agreement (exit code 5 beyond it).
+    #[arg(long, default_value_t = softbot::fea::agreement::TOLERANCE)]
+    pub fea_agreement: f64,
     /// --fea-loop: the relative tolerance on the FEA stiffness.
     #[arg(long, default_value_t = 0.02)]
     pub fea_loop_tolerance: f64,
@@ -104,6 +113,12 @@ impl FeaArgs {
         if self.fea_no_symmetry {
             flags.push("--fea-no-symmetry".to_string());
         }
+        if self.fea_no_grading {
+            flags.push("--fea-no-grading".to_string());
+        }
+        if self.fea_agreement != softbot::fea::agreement::TOLERANCE {
+            flags.push(format!("--fea-agreement={}", self.fea_agreement));
+        }
         if fea_loop {
             flags.push(format!("--fea-loop-tolerance={}", self.fea_loop_tolerance));
             flags.push(format!("--fea-loop-iterations={}", self.fea_loop_iterations));
@@ -118,6 +133,7 @@ impl FeaArgs {
             bending: self.fea_bending,
             solid: if self.fea_whole { softbot::fea::Solid::Whole } else { softbot::fea::Solid::Body },
             symmetry: !self.fea_no_symmetry,
+            grading: !self.fea_no_grading,
             ..Default::default()
         };
         if let Some(n) = self.fea_max_nodes {

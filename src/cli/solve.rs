@@ -4,7 +4,7 @@
 
 use std::path::Path;
 
-use softbot::diagnostic::{Error, ErrorKind};
+use softbot::diagnostic::{Diagnostics, Error, ErrorKind};
 
 use super::flags::{FeaArgs, SolveArgs};
 use super::progress;
@@ -159,17 +159,31 @@ pub fn run(job: Job) -> Outcome {
             .hint("see the FEA loop above; more --fea-loop-iterations or a looser --fea-loop-tolerance may reach it");
         return Err(Failure::unplaced(Exit::NotMet, vec![e]));
     }
-    if !compiled.all_met() {
-        let e = Error::unplaced(ErrorKind::Target, "not every target was met within its tolerance").hint(
+    let not_met = || {
+        Error::unplaced(ErrorKind::Target, "not every target was met within its tolerance").hint(
             "the best design is written; the notes under the table say which targets are off and what limits them",
-        );
-        return Err(Failure::unplaced(Exit::NotMet, vec![e]));
+        )
+    };
+    if let Fea::Verify(args) = &fea {
+        // verify's own exit code (src/fea/agreement.rs): does the FEA agree with the closed
+        // form? Unmet targets and a k_FEA off its target are notes.
+        let mut notes: Vec<Error> = if compiled.all_met() { Vec::new() } else { vec![not_met()] };
+        notes.extend(fea_off_target(&model, &compiled.report));
+        super::warn(&[Diagnostics::unplaced(notes.into_iter().map(Error::warning).collect())]);
+        let entries = compiled.report.segments.iter().filter_map(|s| s.fea.as_ref().map(|f| (s.name.as_str(), f)));
+        let off: Vec<Error> = softbot::fea::agreement::disagreements(entries, args.fea_agreement)
+            .into_iter()
+            .map(|line| {
+                Error::unplaced(ErrorKind::Target, line).hint(
+                    "the design is outside what the closed forms model (see the validity warnings), or the \
+                     mesh is too coarse: try a finer --fea-max-level",
+                )
+            })
+            .collect();
+        return if off.is_empty() { Ok(()) } else { Err(Failure::unplaced(Exit::FeaOffTarget, off)) };
     }
-    if matches!(fea, Fea::Verify(_)) {
-        let off = fea_off_target(&model, &compiled.report);
-        if !off.is_empty() {
-            return Err(Failure::unplaced(Exit::FeaOffTarget, off));
-        }
+    if !compiled.all_met() {
+        return Err(Failure::unplaced(Exit::NotMet, vec![not_met()]));
     }
     Ok(())
 }

@@ -34,11 +34,18 @@ pub fn table(segments: &[SegmentReport]) -> String {
             (Some(t), Some(e)) => format!("; target {t:.3} N/m ({:+.2} %)", 100.0 * e),
             _ => String::new(),
         };
+        let at = match &f.extrapolation {
+            Some(e) if e.answer => format!(
+                "extrapolated to a zero edge size (order {:.3}) from graded levels {}",
+                e.order,
+                e.levels.iter().map(u32::to_string).collect::<Vec<_>>().join(" and ")
+            ),
+            _ => format!("at mesh level {}", f.level),
+        };
         let _ = writeln!(
             out,
-            "  k_axial FEA {:.3} N/m at mesh level {} ({}){target}",
+            "  k_axial FEA {:.3} N/m {at} ({}){target}",
             f.k_axial,
-            f.level,
             match f.change {
                 Some(c) if f.converged => format!("converged: {:.2} % change", 100.0 * c),
                 Some(c) => format!("NOT converged: {:.2} % change; {}", 100.0 * c, f.stop),

@@ -9,7 +9,7 @@ use crate::physics::{self, BendAxis};
 
 /// How the FEA was set up, in words (the same for every segment).
 pub const METHOD: &str = "solid = union of the + prisms minus the - prisms (OpenCASCADE); second-order tetrahedra \
-    C3D10 (gmsh Delaunay, straight edges), refined around thin prisms; linear elasticity (CalculiX, SPOOLES)";
+    C3D10 (gmsh Delaunay, straight edges), refined around thin prisms and graded towards the re-entrant edges where they meet a wall (the answer extrapolated from two graded levels to a zero edge size); linear elasticity (CalculiX, SPOOLES)";
 pub const BOUNDARY_CONDITIONS: &str = "u_x = 0 on the x_min face and u_x = delta on the x_max face, both faces free \
     in y and z (held to planes, as in the paper's FEA), plus 3 dofs against rigid-body motion; k_axial = sum RF_x / delta";
 pub const BENDING: &str = "x_max face turned by theta about a line parallel to z (k_bend_z) or y (k_bend_y), \
@@ -83,7 +83,8 @@ pub struct FeaReport {
     pub symmetry: String,
     pub youngs_modulus: f64,
     pub poisson: f64,
-    /// k_axial by FEA at the finest level solved, N/m.
+    /// k_axial by FEA, N/m: extrapolated to a zero edge size from the last two graded levels
+    /// (`extrapolation.answer`), else the finest level's.
     pub k_axial: f64,
     /// The mesh level of `k_axial`.
     pub level: u32,
@@ -171,8 +172,8 @@ pub fn fea_report(seg: &Segment, x: &[f64], target: Option<f64>, result: &FeaRes
         ratio_series: ratio(k, closed_form.series),
         ratio_series_junction: ratio(k, closed_form.series_junction),
         bending: last.k_bend_y.is_some().then_some(BENDING),
-        k_bend_y: last.k_bend_y,
-        k_bend_z: last.k_bend_z,
+        k_bend_y: result.k_bend().0,
+        k_bend_z: result.k_bend().1,
         converged: result.converged,
         change: result.change,
         stop: result.stop.clone(),
