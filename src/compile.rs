@@ -271,8 +271,13 @@ pub fn solve_segment(
         Err(SolveError::NothingFree) => (seg.start(), None),
         Err(SolveError::Lower(e)) => return (report::segment_unsolvable(seg, &targets, &e), None, seg.start()),
     };
+    // The robust phase (issue 13): the least tolerance-sensitive design that meets the targets.
+    let solved = problem.as_ref().ok().filter(|_| solution.is_some());
+    let (x, sensitivity) = crate::emit::sensitivity::robust_design(solved, x, options.solve.robust);
     let seconds = solution.as_ref().map(|s| s.seconds);
-    let report = report::segment_lowered(seg, &targets, &x, solution.as_ref(), options.timings, problem.as_ref().ok());
+    let mut report =
+        report::segment_lowered(seg, &targets, &x, solution.as_ref(), options.timings, problem.as_ref().ok());
+    report.tolerance_sensitivity = sensitivity;
     (report, seconds, x)
 }
 

@@ -290,6 +290,10 @@ pub struct SegmentReport {
     /// The change the anchor holes make (absent when no anchor has a hole).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hole_effect: Option<HoleEffectReport>,
+    /// Each target quantity's spread under the printer's tolerance, before and after the
+    /// robust phase (absent for a design that was not solved).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub tolerance_sensitivity: Option<super::sensitivity::SensitivityReport>,
 }
 
 /// SHA-256 of `bytes` in lowercase hex, as `sha256sum` prints it.
@@ -623,6 +627,7 @@ pub fn segment_lowered(
         fea: None,
         anchors,
         hole_effect,
+        tolerance_sensitivity: None,
     }
 }
 

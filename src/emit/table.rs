@@ -169,6 +169,7 @@ fn segment(out: &mut String, s: &SegmentReport, seconds: Option<f64>) {
         );
     }
     anchors(out, s);
+    super::sensitivity::table_block(out, &s.tolerance_sensitivity);
     for n in &s.notes {
         let _ = writeln!(out, "  note: {n}");
     }

@@ -17,7 +17,7 @@ use super::qp;
 use super::StartResult;
 
 /// Inequalities `a · d >= b` for a step d from u: the rows and the unit box.
-fn step_constraints(rows: &[&Linear], u: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>) {
+pub(super) fn step_constraints(rows: &[&Linear], u: &[f64]) -> (Vec<Vec<f64>>, Vec<f64>) {
     let m = u.len();
     let mut a = Vec::with_capacity(rows.len() + 2 * m);
     let mut b = Vec::with_capacity(rows.len() + 2 * m);

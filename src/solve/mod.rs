@@ -14,6 +14,7 @@ mod gauss_newton;
 pub mod joint;
 mod problem;
 pub(crate) mod qp;
+pub mod robust;
 
 use std::time::Instant;
 
@@ -44,11 +45,19 @@ pub struct Options {
     /// Objective evaluations allowed per start (SLSQP).
     pub max_evals: usize,
     pub method: Method,
+    /// After the targets are met, the robust phase ([`robust`]): the design least sensitive to
+    /// the printer's tolerance among those that meet them (on by default; `--no-robust`).
+    #[serde(default = "robust_default")]
+    pub robust: bool,
+}
+
+fn robust_default() -> bool {
+    true
 }
 
 impl Default for Options {
     fn default() -> Options {
-        Options { starts: 16, seed: 0, max_evals: 2000, method: Method::GaussNewton }
+        Options { starts: 16, seed: 0, max_evals: 2000, method: Method::GaussNewton, robust: true }
     }
 }
 

@@ -1,0 +1,161 @@
+//! The tolerance sensitivity of a design in report.json and the table: per targeted quantity,
+//! the linearized 95th percentile of its relative change under the printer's tolerance at the
+//! first phase's design and at the robust one, against the goal, with advice in words where
+//! the goal is out of reach.
+
+use std::fmt::Write;
+
+use serde::Serialize;
+
+use crate::model::Quantity;
+use crate::physics::sensitivity::Spread;
+use crate::solve::robust::{self, Robust};
+use crate::solve::Problem;
+
+/// The statistical model, as report.json states it.
+pub const MODEL: &str = "every mold face moved along its normal by an independent uniform error in [-tolerance, \
+                         +tolerance] (joints between prisms fixed); linearized with the exact Jacobian: \
+                         sigma = tolerance / sqrt(3) * |dq/dface|, 95th percentile of |change| = 1.96 sigma";
+
+/// One quantity's spread, relative to its value.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SpreadReport {
+    pub quantity: Quantity,
+    /// At the design that first met the targets.
+    pub first_phase: f64,
+    /// At the robust design; `None` when the robust phase did not run.
+    pub robust: Option<f64>,
+    /// The goal (3.5 % for a stiffness, 1 % otherwise).
+    pub goal: f64,
+    /// The reported design's spread within the goal.
+    pub within_goal: bool,
+}
+
+/// A segment's tolerance sensitivity.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SensitivityReport {
+    pub model: &'static str,
+    /// The mold's `tolerance`, m.
+    pub tolerance: f64,
+    /// Whether the robust phase ran (it needs the targets met and linear constraints), and
+    /// how it ended.
+    pub robust_phase: Option<String>,
+    pub quantities: Vec<SpreadReport>,
+    /// In words: what limits a spread that misses its goal, or why the phase did not run.
+    pub notes: Vec<String>,
+}
+
+/// The report of a robust phase that ran.
+pub fn of_robust(r: &Robust, tolerance: f64) -> SensitivityReport {
+    build(&r.before, Some(&r.after), tolerance, Some(format!("{} steps, {}", r.iterations, r.status)), Vec::new())
+}
+
+/// The report of a design the robust phase did not move (`why`: in words).
+pub fn of_design(spreads: &[Spread], tolerance: f64, why: &str) -> SensitivityReport {
+    build(spreads, None, tolerance, None, vec![why.to_string()])
+}
+
+fn build(
+    before: &[Spread],
+    after: Option<&[Spread]>,
+    tolerance: f64,
+    robust_phase: Option<String>,
+    mut notes: Vec<String>,
+) -> SensitivityReport {
+    let quantities: Vec<SpreadReport> = before
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let a = after.map(|a| a[i].p95_relative);
+            let goal = robust::goal(b.quantity);
+            SpreadReport {
+                quantity: b.quantity,
+                first_phase: b.p95_relative,
+                robust: a,
+                goal,
+                within_goal: a.unwrap_or(b.p95_relative) <= goal,
+            }
+        })
+        .collect();
+    let missed: Vec<String> = quantities
+        .iter()
+        .filter(|q| !q.within_goal)
+        .map(|q| {
+            format!(
+                "{} {:.2} % (goal {:.1} %)",
+                q.quantity.name(),
+                100.0 * q.robust.unwrap_or(q.first_phase),
+                100.0 * q.goal
+            )
+        })
+        .collect();
+    if !missed.is_empty() && robust_phase.is_some() {
+        notes.push(format!(
+            "under ±{:.3} mm per mold face, {} still spread beyond the goal: the targets leave too little \
+             freedom to thicken the features that set them; loosen a limit or a target, or print finer \
+             (a smaller mold `tolerance`)",
+            tolerance * 1e3,
+            missed.join(", ")
+        ));
+    }
+    SensitivityReport { model: MODEL, tolerance, robust_phase, quantities, notes }
+}
+
+/// The table's block: one line per quantity, first phase → robust.
+pub fn table_block(out: &mut String, s: &Option<SensitivityReport>) {
+    let Some(s) = s else { return };
+    let _ = writeln!(
+        out,
+        "  tolerance sensitivity (±{:.3} mm per mold face, 95th percentile of |change|):",
+        s.tolerance * 1e3
+    );
+    for q in &s.quantities {
+        let robust = q.robust.map_or("-".to_string(), |r| format!("{:.3} %", 100.0 * r));
+        let _ = writeln!(
+            out,
+            "    {:<10} first phase {:>8}  robust {:>8}  goal {:.1} %{}",
+            q.quantity.name(),
+            format!("{:.3} %", 100.0 * q.first_phase),
+            robust,
+            100.0 * q.goal,
+            if q.within_goal { "" } else { "  ABOVE GOAL" }
+        );
+    }
+    for n in &s.notes {
+        let _ = writeln!(out, "  note: {n}");
+    }
+}
+
+/// The design to report from the first phase's `x` and its sensitivity: the robust phase's
+/// design when `robust` is on and the phase applies, else `x` with its spreads and why it did
+/// not move. `None` for a design that was not solved (`p` is `None`) or has no targets.
+pub fn robust_design(p: Option<&Problem>, x: Vec<f64>, robust: bool) -> (Vec<f64>, Option<SensitivityReport>) {
+    let Some(p) = p else { return (x, None) };
+    let quantities = robust::quantities(p);
+    let settings = &p.segment.mold;
+    if quantities.is_empty() {
+        return (x, None);
+    }
+    if robust {
+        if let Some(r) = robust::robust(p, &x, settings, MAX_STEPS) {
+            let report = of_robust(&r, settings.tolerance);
+            return (r.x, Some(report));
+        }
+    }
+    let Some(spreads) = robust::spreads_at(p, &x, &quantities, settings.tolerance) else { return (x, None) };
+    let why = if !robust {
+        "the robust phase is off (`--no-robust`): this is the first design that met the targets"
+    } else if p.joint.is_some() {
+        "solved jointly with its body's targets: the robust phase runs on segments solved on their own only"
+    } else if !robust::targets_held(p, &x) || p.violation(&x) > crate::solve::FEASIBILITY_TOL {
+        "the targets are not all met to 0.01 %: the robust phase starts only from a design that meets them"
+    } else if p.linear_rows().is_none() {
+        "a constraint is nonlinear: the robust phase needs linear constraints"
+    } else {
+        "the robust phase could not evaluate the sensitivity here"
+    };
+    (x, Some(of_design(&spreads, settings.tolerance, why)))
+}
+
+/// Accepted steps the robust phase may take.
+const MAX_STEPS: usize = 40;
