@@ -2,6 +2,7 @@
 //! closed forms, and the robust phase (targets held to 0.01 %, sensitivity lowered,
 //! deterministic) on every bundled spec.
 
+use softbot::compile::{self, CompileOptions};
 use softbot::frontend;
 use softbot::model::{Model, Quantity, Segment};
 use softbot::physics::sensitivity;
@@ -71,37 +72,107 @@ fn monte_carlo(seg: &Segment, x: &[f64], quantities: &[Quantity], tol: f64, samp
         .collect()
 }
 
+/// Linearized and sampled 95th percentiles agree within 10 % of each other (4000 samples: the
+/// sampled percentile's own error is about 3 %; the closed forms' curvature over ±0.1 mm adds
+/// the rest).
+const MONTE_CARLO_MARGIN: f64 = 0.10;
+
 #[test]
 fn linearized_spread_agrees_with_monte_carlo_on_every_bundled_spec() {
     for (name, seg, x) in solved() {
         let quantities: Vec<Quantity> = seg.targets.iter().map(|t| t.quantity).collect();
         let tol = seg.mold.tolerance;
         let (prisms, map) = sensitivity::at_design(&seg, &x);
+        assert!(map.count >= 30, "{name}: only {} mold faces", map.count);
         let lin = sensitivity::spreads(&seg, &prisms, &map, &quantities, tol).unwrap();
         let mc = monte_carlo(&seg, &x, &quantities, tol, 4000);
         for (s, m) in lin.iter().zip(&mc) {
             eprintln!(
-                "{name} {:?}: linearized {:.3} %, Monte Carlo {:.3} % ({} faces)",
-                s.quantity,
+                "{name} {}: linearized {:.3} %, Monte Carlo {:.3} % ({} faces)",
+                s.quantity.name(),
                 100.0 * s.p95_relative,
                 100.0 * m,
                 map.count
+            );
+            assert!(s.p95_relative > 0.0, "{name} {}: no spread", s.quantity.name());
+            assert!(
+                (s.p95_relative - m).abs() <= MONTE_CARLO_MARGIN * m,
+                "{name} {}: linearized {} against Monte Carlo {}",
+                s.quantity.name(),
+                s.p95_relative,
+                m
             );
         }
     }
 }
 
+/// The robust objective: Σ (spread / goal)² over the quantities.
+fn weighted(spreads: &[sensitivity::Spread]) -> f64 {
+    spreads.iter().map(|s| (s.p95_relative / robust::goal(s.quantity)).powi(2)).sum()
+}
+
 #[test]
-fn robust_phase_report() {
+fn robust_phase_holds_the_targets_and_lowers_the_sensitivity() {
+    let mut ran = 0;
     for (name, seg, x) in solved() {
         let p = Problem::new(&seg, seg.targets.clone()).unwrap();
+        let met = robust::targets_held(&p, &x);
         let Some(r) = robust::robust(&p, &x, &seg.mold, 40) else {
-            eprintln!("{name}: no robust phase");
+            assert!(!met, "{name}: meets its targets, yet the robust phase did not run");
             continue;
         };
-        eprintln!("{name}: {} steps, {}", r.iterations, r.status);
-        for (b, a) in r.before.iter().zip(&r.after) {
-            eprintln!("  {:?}: {:.3} % -> {:.3} %", b.quantity, 100.0 * b.p95_relative, 100.0 * a.p95_relative);
+        ran += 1;
+        let q = solve::evaluate(&seg, &r.x);
+        for t in &seg.targets {
+            let v = q.get(t.quantity).unwrap();
+            let rel = ((v - t.value) / t.value).abs();
+            eprintln!("{name} {}: {:.2e} off its target", t.quantity.name(), rel);
+            assert!(rel <= 1e-4, "{name} {}: {rel} off after the robust phase", t.quantity.name());
         }
+        assert!(p.violation(&r.x) <= solve::FEASIBILITY_TOL, "{name}: constraints violated by {}", p.violation(&r.x));
+        let (before, after) = (weighted(&r.before), weighted(&r.after));
+        eprintln!("{name}: weighted sensitivity {before:.3} -> {after:.3}, {} steps", r.iterations);
+        assert!(after < 0.99 * before, "{name}: {before} -> {after}");
+        let k = |s: &[sensitivity::Spread]| s.iter().find(|s| s.quantity == Quantity::KAxial).unwrap().p95_relative;
+        assert!(k(&r.after) < k(&r.before), "{name}: k_axial's spread did not drop");
+        // The reported spreads are those of the returned design.
+        let again = robust::spreads_at(&p, &r.x, &robust::quantities(&p), seg.mold.tolerance).unwrap();
+        assert_eq!(again, r.after);
+        // Deterministic: the same phase again gives the same design, bit for bit.
+        let twice = robust::robust(&p, &x, &seg.mold, 40).unwrap();
+        assert_eq!(twice, r, "{name}: the robust phase is not deterministic");
     }
+    assert!(ran >= 2, "the flexible hitch and the caterpillar meet their targets: the phase must run on both");
+}
+
+#[test]
+fn compile_reports_the_sensitivity_before_and_after_and_no_robust_keeps_the_first_design() {
+    let m = model("flexible_hitch.softbot");
+    let on = compile::compile(&m, "flexible_hitch.softbot", &CompileOptions::default(), &mut |_, _, _| {});
+    let s = on.report.segments[0].tolerance_sensitivity.as_ref().expect("a sensitivity block");
+    assert_eq!(s.quantities.len(), 6);
+    assert!(s.robust_phase.is_some());
+    assert!(s.quantities.iter().all(|q| q.robust.is_some() && q.first_phase > 0.0));
+    assert!(on.all_met(), "targets still met after the robust phase");
+    let json = serde_json::to_value(&on.report).unwrap();
+    let k = &json["segments"][0]["tolerance_sensitivity"]["quantities"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|q| q["quantity"] == "k_axial")
+        .unwrap()
+        .clone();
+    assert!(k["robust"].as_f64().unwrap() < k["first_phase"].as_f64().unwrap());
+    let table = softbot::emit::table::table(&on.report, &on.seconds);
+    assert!(table.contains("tolerance sensitivity"), "{table}");
+
+    let mut options = CompileOptions::default();
+    options.solve.robust = false;
+    let off = compile::compile(&m, "flexible_hitch.softbot", &options, &mut |_, _, _| {});
+    let s_off = off.report.segments[0].tolerance_sensitivity.as_ref().unwrap();
+    assert!(s_off.robust_phase.is_none() && s_off.quantities.iter().all(|q| q.robust.is_none()));
+    let first: Vec<f64> = s.quantities.iter().map(|q| q.first_phase).collect();
+    let first_off: Vec<f64> = s_off.quantities.iter().map(|q| q.first_phase).collect();
+    assert_eq!(first, first_off, "the first phase is the same design either way");
+    assert_ne!(on.report.segments[0].prisms, off.report.segments[0].prisms, "the robust phase moves the design");
 }

@@ -60,7 +60,7 @@ fn build(
     after: Option<&[Spread]>,
     tolerance: f64,
     robust_phase: Option<String>,
-    mut notes: Vec<String>,
+    notes: Vec<String>,
 ) -> SensitivityReport {
     let quantities: Vec<SpreadReport> = before
         .iter()
@@ -77,27 +77,6 @@ fn build(
             }
         })
         .collect();
-    let missed: Vec<String> = quantities
-        .iter()
-        .filter(|q| !q.within_goal)
-        .map(|q| {
-            format!(
-                "{} {:.2} % (goal {:.1} %)",
-                q.quantity.name(),
-                100.0 * q.robust.unwrap_or(q.first_phase),
-                100.0 * q.goal
-            )
-        })
-        .collect();
-    if !missed.is_empty() && robust_phase.is_some() {
-        notes.push(format!(
-            "under ±{:.3} mm per mold face, {} still spread beyond the goal: the targets leave too little \
-             freedom to thicken the features that set them; loosen a limit or a target, or print finer \
-             (a smaller mold `tolerance`)",
-            tolerance * 1e3,
-            missed.join(", ")
-        ));
-    }
     SensitivityReport { model: MODEL, tolerance, robust_phase, quantities, notes }
 }
 
@@ -138,7 +117,8 @@ pub fn robust_design(p: Option<&Problem>, x: Vec<f64>, robust: bool) -> (Vec<f64
     }
     if robust {
         if let Some(r) = robust::robust(p, &x, settings, MAX_STEPS) {
-            let report = of_robust(&r, settings.tolerance);
+            let mut report = of_robust(&r, settings.tolerance);
+            report.notes = advice(p, &r.x, &report);
             return (r.x, Some(report));
         }
     }
@@ -159,3 +139,51 @@ pub fn robust_design(p: Option<&Problem>, x: Vec<f64>, robust: bool) -> (Vec<f64
 
 /// Accepted steps the robust phase may take.
 const MAX_STEPS: usize = 40;
+
+/// In words, for each quantity that still spreads beyond its goal after the robust phase:
+/// which prisms' mold faces make most of its spread, and what would lower it (the style of
+/// [`super::advice`]).
+fn advice(p: &Problem, x: &[f64], report: &SensitivityReport) -> Vec<String> {
+    let seg = p.segment;
+    let quantities: Vec<Quantity> = report.quantities.iter().map(|q| q.quantity).collect();
+    let Some(shares) = crate::physics::sensitivity::variance_shares(seg, x, &quantities) else { return Vec::new() };
+    let declared = |i: usize| seg.prisms[seg.prisms[i].mirror_of.unwrap_or(i)].name.clone();
+    let mut notes = Vec::new();
+    for (q, shares) in report.quantities.iter().zip(shares).filter(|(q, _)| !q.within_goal) {
+        // Group mirror copies under their declared prism, then name those that make 80 %.
+        let mut by_name: Vec<(String, f64)> = Vec::new();
+        for (i, share) in shares {
+            let name = declared(i);
+            match by_name.iter_mut().find(|(n, _)| *n == name) {
+                Some(entry) => entry.1 += share,
+                None => by_name.push((name, share)),
+            }
+        }
+        by_name.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        let (mut named, mut sum) = (Vec::new(), 0.0);
+        for (name, share) in &by_name {
+            if sum >= 0.8 {
+                break;
+            }
+            named.push(format!("`{name}` ({:.0} %)", 100.0 * share));
+            sum += share;
+        }
+        let spread = 100.0 * q.robust.unwrap_or(q.first_phase);
+        let remedy = if matches!(q.quantity, Quantity::KAxial | Quantity::KBendY | Quantity::KBendZ) {
+            "the stiffness target holds the section that sets it, so a softer material (a lower E lets that \
+             section grow for the same stiffness) or a finer print (a smaller mold `tolerance`) lowers it"
+        } else {
+            "the targets hold these walls near their size, so a finer print (a smaller mold `tolerance`) or \
+             looser targets or wall limits lower it"
+        };
+        notes.push(format!(
+            "{} still spreads {spread:.2} % under ±{:.3} mm per mold face (goal {:.1} %): most of it from the mold \
+             faces of {}; {remedy}",
+            q.quantity.name(),
+            report.tolerance * 1e3,
+            100.0 * q.goal,
+            named.join(", ")
+        ));
+    }
+    notes
+}

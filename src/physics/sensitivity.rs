@@ -34,6 +34,8 @@ pub struct FaceMap {
     /// Per prism, per face `2 · axis + side` (axis 0 = x, 1 = y, 2 = z; side 0 = −, 1 = +):
     /// the mold face whose displacement moves it, or `None` for a fixed internal joint.
     pub moves: Vec<[Option<usize>; 6]>,
+    /// The prism each mold face belongs to.
+    pub owner: Vec<usize>,
 }
 
 /// The extent of a prism along axis `a` (0 = x along `l`, 1 = y along `h`, 2 = z along `w`).
@@ -134,15 +136,15 @@ pub fn mold_faces(prisms: &[PrismValues<f64>], parents: &[Option<usize>]) -> Fac
     };
     let roots: Vec<Option<usize>> = (0..6 * n).map(root).collect();
     let mut numbering = vec![usize::MAX; 6 * n];
-    let mut count = 0;
+    let mut owner = Vec::new();
     for r in roots.iter().flatten() {
         if numbering[*r] == usize::MAX {
-            numbering[*r] = count;
-            count += 1;
+            numbering[*r] = owner.len();
+            owner.push(*r / 6);
         }
     }
     let moves = (0..n).map(|i| std::array::from_fn(|k| roots[6 * i + k].map(|r| numbering[r]))).collect();
-    FaceMap { count, moves }
+    FaceMap { count: owner.len(), moves, owner }
 }
 
 /// `prisms` with every mold face moved by its displacement `delta[face]` along +axis (a face
@@ -260,6 +262,29 @@ pub fn spreads(
             .map(|((&quantity, value), row)| {
                 let sigma = tolerance / 3f64.sqrt() * row.iter().map(|v| v * v).sum::<f64>().sqrt();
                 Spread { quantity, value, sigma, p95_relative: Z95 * sigma / value.abs().max(1e-300) }
+            })
+            .collect(),
+    )
+}
+
+/// Each prism's share of each quantity's variance (its mold faces' squared Jacobian over
+/// the whole), per quantity: `(prism index, share)`, largest first, shares that sum to 1.
+pub fn variance_shares(segment: &Segment, x: &[f64], quantities: &[Quantity]) -> Option<Vec<Vec<(usize, f64)>>> {
+    let (prisms, map) = at_design(segment, x);
+    let (_, jacobian) = face_jacobian(segment, &prisms, &map, quantities)?;
+    Some(
+        jacobian
+            .iter()
+            .map(|row| {
+                let total: f64 = row.iter().map(|d| d * d).sum::<f64>().max(1e-300);
+                let mut by_prism = vec![0.0; prisms.len()];
+                for (f, d) in row.iter().enumerate() {
+                    by_prism[map.owner[f]] += d * d / total;
+                }
+                let mut shares: Vec<(usize, f64)> =
+                    by_prism.into_iter().enumerate().filter(|(_, s)| *s > 0.0).collect();
+                shares.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+                shares
             })
             .collect(),
     )
