@@ -187,11 +187,20 @@ struct SolveArgs {
     /// Number of starts (the spec's start point, then Latin-hypercube points).
     #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=100000))]
     starts: u64,
+    /// Keep the first design that meets the targets: skip the robust phase (the design least
+    /// sensitive to the printer's tolerance; docs/language.md).
+    #[arg(long)]
+    no_robust: bool,
 }
 
 impl SolveArgs {
     fn options(&self) -> softbot::solve::Options {
-        softbot::solve::Options { starts: self.starts as usize, seed: self.seed, ..Default::default() }
+        softbot::solve::Options {
+            starts: self.starts as usize,
+            seed: self.seed,
+            robust: !self.no_robust,
+            ..Default::default()
+        }
     }
 
     /// The flags as report.json's `run` records them.
@@ -204,6 +213,9 @@ impl SolveArgs {
             flags.extend(["--target".to_string(), t.clone()]);
         }
         flags.extend(["--seed".to_string(), self.seed.to_string(), "--starts".to_string(), self.starts.to_string()]);
+        if self.no_robust {
+            flags.push("--no-robust".to_string());
+        }
         flags
     }
 }
