@@ -268,7 +268,12 @@ pub fn solve_segment(
             return SolvedSegment::new(seg, &targets, &seg.start(), Outcome::Unsolvable(e), None);
         }
     };
-    SolvedSegment::new(seg, &targets, &x, outcome, problem.as_ref().ok())
+    // The robust phase (issue 13): the least tolerance-sensitive design that meets the targets.
+    let solved = problem.as_ref().ok().filter(|_| matches!(outcome, Outcome::Solved(_)));
+    let (x, sensitivity) = solve::tolerance::robust_design(solved, x, options.solve.robust);
+    let mut design = SolvedSegment::new(seg, &targets, &x, outcome, problem.as_ref().ok());
+    design.tolerance_sensitivity = sensitivity;
+    design
 }
 
 /// The design of the spec's start point, without solving (`softbot eval`).

@@ -607,6 +607,5 @@ fn compile_warns_of_what_mold_would_reject() {
     .model
     .unwrap();
     let compiled = compile::compile(&model, "spec", &CompileOptions::default(), &mut |_, _, _| {});
-    assert!(softbot::emit::outputs::moldability_warnings(&model, &compiled.designs())
-        .is_empty());
+    assert!(softbot::emit::outputs::moldability_warnings(&model, &compiled.designs()).is_empty());
 }

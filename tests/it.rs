@@ -5,9 +5,9 @@
 
 mod advice;
 mod anchors;
+mod architecture;
 mod batch;
 mod bodies;
-mod architecture;
 mod cases;
 mod cli;
 mod frontend;
@@ -17,6 +17,7 @@ mod mold_properties;
 mod molds;
 mod outputs;
 mod properties;
+mod robust;
 mod solve;
 mod specs;
 mod stiffness_model;

@@ -35,11 +35,20 @@ pub struct SolveArgs {
     /// Number of starts (the spec's start point, then Latin-hypercube points).
     #[arg(long, default_value_t = 16, value_parser = clap::value_parser!(u64).range(1..=100000))]
     pub starts: u64,
+    /// After the targets are met, move to the design least sensitive to the printer's
+    /// tolerance among those that meet them (the robust phase; docs/language.md).
+    #[arg(long)]
+    pub robust: bool,
 }
 
 impl SolveArgs {
     pub fn options(&self) -> softbot::solve::Options {
-        softbot::solve::Options { starts: self.starts as usize, seed: self.seed, ..Default::default() }
+        softbot::solve::Options {
+            starts: self.starts as usize,
+            seed: self.seed,
+            robust: self.robust,
+            ..Default::default()
+        }
     }
 
     /// The flags as report.json's `run` records them.
@@ -52,6 +61,9 @@ impl SolveArgs {
             flags.extend(["--target".to_string(), t.clone()]);
         }
         flags.extend(["--seed".to_string(), self.seed.to_string(), "--starts".to_string(), self.starts.to_string()]);
+        if self.robust {
+            flags.push("--robust".to_string());
+        }
         flags
     }
 }

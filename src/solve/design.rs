@@ -86,6 +86,9 @@ pub struct SolvedSegment {
     /// Every constraint met (to 1e-9 m for lengths) and every variable within its bounds.
     pub feasible: bool,
     pub outcome: Outcome,
+    /// Each target quantity's spread under the printer's tolerance, before and after the
+    /// robust phase (`None` for a design that was not solved on its own).
+    pub tolerance_sensitivity: Option<super::tolerance::SensitivityReport>,
 }
 
 impl SolvedSegment {
@@ -177,6 +180,7 @@ impl SolvedSegment {
             bounds,
             feasible,
             outcome,
+            tolerance_sensitivity: None,
         }
     }
 

@@ -15,6 +15,8 @@ mod gauss_newton;
 pub mod joint;
 mod problem;
 pub(crate) mod qp;
+pub mod robust;
+pub mod tolerance;
 
 use std::time::Instant;
 
@@ -45,11 +47,17 @@ pub struct Options {
     /// Objective evaluations allowed per start (SLSQP).
     pub max_evals: usize,
     pub method: Method,
+    /// After the targets are met, the robust phase ([`robust`]): the design least sensitive to
+    /// the printer's tolerance among those that meet them (off by default; `--robust`). Off
+    /// because on the bundled specs it trades spreads rather than lowering them all, and it
+    /// moves constrained features onto their limits (docs/language.md).
+    #[serde(default)]
+    pub robust: bool,
 }
 
 impl Default for Options {
     fn default() -> Options {
-        Options { starts: 16, seed: 0, max_evals: 2000, method: Method::GaussNewton }
+        Options { starts: 16, seed: 0, max_evals: 2000, method: Method::GaussNewton, robust: false }
     }
 }
 
