@@ -62,6 +62,23 @@ pub struct MoldReport {
     pub silicone: SiliconeReport,
     /// What the mold does not do that the user should know.
     pub notes: Vec<String>,
+    /// For one piece of a part cast as bonded halves: which piece, and the bond plane.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub bond: Option<BondReport>,
+}
+
+/// The piece of a bonded part a mold casts (docs/molds.md, "Bonded halves").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BondReport {
+    /// The segment or body the piece belongs to.
+    pub of: String,
+    /// `bottom` (the part below the bond plane) or `top` (above it, cast turned over).
+    pub piece: &'static str,
+    /// Height of the bond plane in the part's frame, m.
+    pub plane: f64,
+    /// Whether this mold's frame is the part's turned over about the x axis through the plane
+    /// (y → 2 plane − y, z → −z).
+    pub turned: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -160,7 +177,7 @@ fn size(b: &Aabb) -> [f64; 3] {
 /// The report entry of `mold`, cast in a material of `density` (kg/m³), for a part with
 /// `anchor_holes` SMA anchor holes (per copy times copies).
 pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
-    let mut notes = Vec::new();
+    let mut notes = mold.notes.clone();
     if anchor_holes > 0 {
         notes.push(format!(
             "the {anchor_holes} SMA anchor holes are not formed by the mold: pierce them after demolding (report.json \
@@ -186,7 +203,13 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
     MoldReport {
         name: mold.name.clone(),
         parting: mold.parting,
-        parting_from: if mold.parting_from_spec { "spec" } else { "widest section" },
+        parting_from: if mold.parting_from_spec {
+            "spec"
+        } else if mold.bond.is_some() {
+            "bond plane"
+        } else {
+            "widest section"
+        },
         block_size: size(&mold.block),
         wall: mold.settings.wall,
         clearance: mold.settings.clearance,
@@ -245,6 +268,12 @@ pub fn report(mold: &Mold, density: f64, anchor_holes: usize) -> MoldReport {
             total_g: total * density * 1e3,
         },
         notes,
+        bond: mold.bond.as_ref().map(|b| BondReport {
+            of: b.of.clone(),
+            piece: b.piece,
+            plane: b.plane,
+            turned: b.turned,
+        }),
     }
 }
 

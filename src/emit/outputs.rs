@@ -214,8 +214,10 @@ pub fn molds(
     let mut out = Vec::new();
     let mut errors = Vec::new();
     for (seg, x) in model.segments.iter().zip(designs).filter(|(s, _)| wanted(&s.name)) {
-        match geometry::mold::mold(&seg.name, seg.span, seg, x, 1, &seg.mold) {
-            Ok(m) => out.push((m, seg.material.density, holes(seg))),
+        match geometry::mold::molds(&seg.name, seg.span, seg, x, 1, &seg.mold) {
+            Ok(ms) => out.extend(
+                ms.into_iter().enumerate().map(|(i, m)| (m, seg.material.density, if i == 0 { holes(seg) } else { 0 })),
+            ),
             Err(mut e) => errors.append(&mut e),
         }
     }
@@ -230,8 +232,11 @@ pub fn molds(
             .map(|(&s, dx)| (&model.segments[s], designs[s].as_slice(), dx))
             .collect();
         let density = model.segments[body.segment].material.density;
-        match geometry::mold::mold_copies(&body.name, body.span, &copies, &body.mold) {
-            Ok(m) => out.push((m, density, order.iter().map(|&s| holes(&model.segments[s])).sum())),
+        let body_holes: usize = order.iter().map(|&s| holes(&model.segments[s])).sum();
+        match geometry::mold::molds_copies(&body.name, body.span, &copies, &body.mold) {
+            Ok(ms) => {
+                out.extend(ms.into_iter().enumerate().map(|(i, m)| (m, density, if i == 0 { body_holes } else { 0 })))
+            }
             Err(mut e) => errors.append(&mut e),
         }
     }

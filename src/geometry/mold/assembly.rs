@@ -6,7 +6,7 @@ use super::*;
 /// (the cones stay within their pockets); the block's cells that no part holds (beside the key
 /// pockets and the bolt holes) are exactly
 /// the cast part's cells plus the sprue's and vents'; and they form one region reached from
-/// the sprue.
+/// a sprue.
 pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb]) -> Result<(), String> {
     let mut extra: Vec<Aabb> = vec![mold.block];
     extra.extend(mold.sprues.iter().copied());
@@ -78,17 +78,19 @@ pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb]) -> 
             expected * 1e9
         ));
     }
-    // Connected from the main sprue's top.
-    let sprue = mold.sprues[0];
+    // Every region of it reached from a sprue's top.
     let mut seen = vec![false; cavity.len()];
     let mut stack: Vec<usize> = Vec::new();
-    let (si, sj, sk) = (labels.range(0, sprue.lo[0], sprue.hi[0]), n1 - 1, labels.range(2, sprue.lo[2], sprue.hi[2]));
-    for i in si.0..si.1 {
-        for k in sk.0..sk.1 {
-            let c = (i * n1 + sj) * n2 + k;
-            if cavity[c] {
-                seen[c] = true;
-                stack.push(c);
+    for sprue in &mold.sprues {
+        let (si, sj, sk) =
+            (labels.range(0, sprue.lo[0], sprue.hi[0]), n1 - 1, labels.range(2, sprue.lo[2], sprue.hi[2]));
+        for i in si.0..si.1 {
+            for k in sk.0..sk.1 {
+                let c = (i * n1 + sj) * n2 + k;
+                if cavity[c] && !seen[c] {
+                    seen[c] = true;
+                    stack.push(c);
+                }
             }
         }
     }
@@ -116,7 +118,7 @@ pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb]) -> 
         }
     }
     if cavity.iter().zip(&seen).any(|(&c, &s)| c && !s) {
-        return Err("the cavity is not one region reached from the sprue".into());
+        return Err("a region of the cavity is reached from no sprue".into());
     }
     Ok(())
 }

@@ -209,11 +209,13 @@ pub const SPRUE_AREA: f64 = 0.25;
 /// The sprues and vents: a sprue on the largest trapped region (nearest the middle among
 /// equals; the first returned) and on every trapped region of at least [`SPRUE_AREA`] of its
 /// area, each with a vent at the far end of its region when there is room; a vent on every
-/// other trapped region.
+/// other trapped region. With `every`, every trapped region gets a sprue (the islands of a
+/// bonded piece's bond face, which nothing inside the mold joins).
 pub(super) fn channels(
     regions: &[TopRegion],
     s: &MoldSettings,
     clear: &mut Clearance,
+    every: bool,
 ) -> Option<(Vec<Channel>, Vec<Channel>)> {
     let trapped: Vec<&TopRegion> = regions.iter().filter(|r| r.trapped).collect();
     let middle = |r: &TopRegion| r.cells.iter().map(|c| (0.5 * (c[0] + c[1])).abs()).fold(f64::INFINITY, f64::min);
@@ -221,7 +223,7 @@ pub(super) fn channels(
         .iter()
         .copied()
         .max_by(|a, b| a.area.total_cmp(&b.area).then_with(|| middle(b).total_cmp(&middle(a))))?;
-    let poured = |r: &TopRegion| std::ptr::eq(r, main) || r.area >= SPRUE_AREA * main.area;
+    let poured = |r: &TopRegion| every || std::ptr::eq(r, main) || r.area >= SPRUE_AREA * main.area;
     let first = Channel::best(main, s.sprue, centroid(main), clear)?;
     clear.add(&first);
     let mut sprues = vec![first];

@@ -38,6 +38,7 @@
 //! main sprue (beside the keys' small closed clearance gaps).
 
 mod assembly;
+mod bonded;
 mod channels;
 mod clamps;
 mod cores;
@@ -46,6 +47,7 @@ mod labels;
 mod plane;
 mod walls;
 
+pub use bonded::Bond;
 pub use channels::Channel;
 pub use clamps::BOLT_PITCH;
 pub use keys::{Frustum, PIN_BASE, PIN_TOP};
@@ -220,6 +222,10 @@ pub struct Mold {
     pub cast_volume: f64,
     /// Sprue and vents above the part, m³.
     pub channel_volume: f64,
+    /// The piece of a bonded part this mold casts; `None`: the whole part in one mold.
+    pub bond: Option<Bond>,
+    /// What the user should know of how the part was split (or why it was not).
+    pub notes: Vec<String>,
 }
 
 impl Mold {
@@ -231,7 +237,7 @@ impl Mold {
 
 /// A prism box of the part with what the mold needs to know of it.
 #[derive(Debug, Clone)]
-struct Piece {
+pub(super) struct Piece {
     b: Aabb,
     positive: bool,
     open_x: bool,
@@ -278,14 +284,75 @@ pub fn mold(
     mold_copies(name, span, &copies, settings)
 }
 
-/// The mold of a body of copies `(segment, design, centre x)` laid end to end (one copy: the
-/// segment itself), named `name`, declared at `span`.
+/// The molds that cast `count` copies of `seg` at design `x` (see [`molds_copies`]).
+pub fn molds(
+    name: &str,
+    span: Span,
+    seg: &Segment,
+    x: &[f64],
+    count: u32,
+    settings: &MoldSettings,
+) -> Result<Vec<Mold>, Vec<Error>> {
+    let count = count.max(1);
+    let copies: Vec<(&Segment, &[f64], f64)> = (0..count).map(|i| (seg, x, copy_shift(i, count, seg.length))).collect();
+    molds_copies(name, span, &copies, settings)
+}
+
+/// The molds that cast a body of copies `(segment, design, centre x)` (one copy: the segment
+/// itself): where a bond plane opens its voids and the spec sets no `parting`, the molds of
+/// its bottom and top pieces (see [`bonded`]), named `NAME.bottom` and `NAME.top`; else the
+/// one two-part mold of [`mold_copies`].
+pub fn molds_copies(
+    name: &str,
+    span: Span,
+    copies: &[(&Segment, &[f64], f64)],
+    settings: &MoldSettings,
+) -> Result<Vec<Mold>, Vec<Error>> {
+    let pieces = pieces_of(copies);
+    let anchors: Vec<[f64; 2]> = copies
+        .iter()
+        .flat_map(|(seg, x, _)| super::anchors::layout(seg, &seg.prism_values(x)).anchors)
+        .map(|a| a.hole.map_or([a.position[1]; 2], |h| [h.aabb.lo[1], h.aabb.hi[1]]))
+        .collect();
+    let plane = if settings.parting.is_some() { None } else { bonded::bond_plane(&pieces, &anchors, settings) };
+    let Some(y) = plane else {
+        return build(name, span, &pieces, settings, None).map(|m| vec![m]);
+    };
+    let mut out = Vec::new();
+    for (piece, turned) in [("bottom", false), ("top", true)] {
+        let (side, bosses) = bonded::side(&pieces, y, turned);
+        let bond = Bond { of: name.to_string(), piece, plane: y, turned };
+        match build(&format!("{name}.{piece}"), span, &side, settings, Some((bond, bosses))) {
+            Ok(m) => out.push(m),
+            Err(e) => {
+                // The one closed mold, with a note why the part is not bonded.
+                let mut m = build(name, span, &pieces, settings, None)?;
+                m.notes.push(format!(
+                    "not cast as bonded halves at y = {:.3} mm: the {piece} piece cannot be molded ({})",
+                    y * 1e3,
+                    e.first().map_or(String::new(), |e| e.message.clone())
+                ));
+                return Ok(vec![m]);
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// The one two-part mold of a body of copies `(segment, design, centre x)` laid end to end
+/// (one copy: the segment itself), named `name`, declared at `span`: the whole part in one
+/// block, its closed voids formed by lost cores.
 pub fn mold_copies(
     name: &str,
     span: Span,
     copies: &[(&Segment, &[f64], f64)],
     settings: &MoldSettings,
 ) -> Result<Mold, Vec<Error>> {
+    build(name, span, &pieces_of(copies), settings, None)
+}
+
+/// The prism boxes of a body of copies, named for the mold's files and messages.
+fn pieces_of(copies: &[(&Segment, &[f64], f64)]) -> Vec<Piece> {
     let values: Vec<Vec<PrismValues<f64>>> = copies.iter().map(|(seg, x, _)| seg.prism_values(x)).collect();
     let placed: Vec<(&[PrismValues<f64>], f64)> =
         values.iter().zip(copies).map(|(v, (_, _, dx))| (v.as_slice(), *dx)).collect();
@@ -309,7 +376,7 @@ pub fn mold_copies(
             }
         })
         .collect();
-    build(name, span, &pieces, settings)
+    pieces
 }
 
 /// A prism's name as part of a file name: `foot_cavity[-z]` → `foot_cavity_mz`.
@@ -317,7 +384,16 @@ fn file_safe(name: &str) -> String {
     name.replace("[-x-z]", "_mxmz").replace("[-x]", "_mx").replace("[-z]", "_mz").replace(['[', ']'], "_")
 }
 
-fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<Mold, Vec<Error>> {
+/// The two-part mold of `pieces`; with `bond`, of one piece of a bonded part, its parting
+/// plane on the piece's bond face and the lid carrying `bosses` (the voids the bond opens).
+fn build(
+    name: &str,
+    span: Span,
+    pieces: &[Piece],
+    s: &MoldSettings,
+    bond: Option<(Bond, Vec<Aabb>)>,
+) -> Result<Mold, Vec<Error>> {
+    let bosses: Vec<Aabb> = bond.as_ref().map_or(Vec::new(), |(_, b)| b.clone());
     check_settings(name, span, s).map_err(|e| vec![e])?;
     let envelope: Vec<Aabb> = pieces.iter().filter(|p| p.positive).map(|p| p.b).collect();
     let Some(bounds) = bounding(&envelope) else {
@@ -363,7 +439,21 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     let occupied: Vec<Aabb> = envelope.iter().copied().chain(core_boxes.iter().copied()).collect();
     let open_ranges: Vec<(String, [f64; 2])> =
         open_cores.iter().map(|c| (c.name.clone(), [c.boxes[0].lo[1], c.boxes[0].hi[1]])).collect();
-    let parting = parting_plane(name, span, s, &envelope, &occupied, &open_ranges).map_err(|e| vec![e])?;
+    let parting = match &bond {
+        None => parting_plane(name, span, s, &envelope, &occupied, &open_ranges).map_err(|e| vec![e])?,
+        Some((b, _)) => {
+            let filled: Vec<Aabb> = occupied.iter().chain(&bosses).copied().collect();
+            bonded::check_tray(b.plane, &filled).map_err(|why| {
+                vec![mold_error(
+                    span,
+                    format!("the {} piece of `{}` cannot be cast: {why}", b.piece, b.of),
+                    "this part",
+                    "set `mold { parting = ...; }` to cast the part in one two-part mold".into(),
+                )]
+            })?;
+            b.plane
+        }
+    };
 
     // The block and its halves.
     let block = Aabb { lo: [0, 1, 2].map(|k| bounds.lo[k] - s.wall), hi: [0, 1, 2].map(|k| bounds.hi[k] + s.wall) };
@@ -373,7 +463,8 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     upper_box.lo[1] = parting;
 
     // Sprue and vents.
-    let tops = top_regions(&envelope, &all_voids, &core_boxes);
+    let covered: Vec<Aabb> = core_boxes.iter().chain(&bosses).copied().collect();
+    let tops = top_regions(&envelope, &all_voids, &covered);
     let mut clear = Clearance {
         features: envelope
             .iter()
@@ -384,7 +475,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
             .collect(),
         gap: s.printed_wall,
     };
-    let Some((mut sprue_channels, mut vent_channels)) = channels(&tops, s, &mut clear) else {
+    let Some((mut sprue_channels, mut vent_channels)) = channels(&tops, s, &mut clear, bond.is_some()) else {
         return Err(vec![mold_error(
             at(s.spans.sprue, s, span),
             format!("`{name}` has no top surface to pour into"),
@@ -395,7 +486,7 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
 
     let mut sprues: Vec<Aabb> = sprue_channels.iter().map(|c| c.column(block.hi[1])).collect();
     let mut vents: Vec<Aabb> = vent_channels.iter().map(|v| v.column(block.hi[1])).collect();
-    let fixed: Vec<Aabb> = design.iter().chain(&core_boxes).copied().collect();
+    let fixed: Vec<Aabb> = design.iter().chain(&core_boxes).chain(&bosses).copied().collect();
     boolean::snap_onto(
         &fixed,
         &mut sprues.iter_mut().chain(vents.iter_mut()).chain([&mut lower_box, &mut upper_box]).collect::<Vec<_>>(),
@@ -406,16 +497,20 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
     let (parting, block) = (lower_box.hi[1], Aabb { lo: lower_box.lo, hi: upper_box.hi });
 
     // Registration keys at the four corners of the wall band.
-    let keys = keys(&bounds, parting, s);
+    let mut keys = keys(&bounds, parting, s);
+    // A key beside a bonded piece's bond face can come within a rounding of the part's faces.
+    boolean::snap_onto(&fixed, &mut keys.iter_mut().flat_map(|k| [&mut k.boss, &mut k.pocket]).collect::<Vec<_>>());
     keys_fit(name, span, &keys, parting, block.hi[1], s).map_err(|e| vec![e])?;
 
     let bolts = clamps::bolt_holes(&bounds, &block, s);
     let cut: Vec<Aabb> =
         envelope.iter().copied().chain(core_boxes.iter().copied()).chain(bolts.iter().copied()).collect();
-    let lower =
-        Part { positive: std::iter::once(lower_box).chain(keys.iter().map(|k| k.boss)).collect(), voids: cut.clone() };
+    let lower = Part {
+        positive: std::iter::once(lower_box).chain(keys.iter().map(|k| k.boss)).collect(),
+        voids: cut.iter().chain(&bosses).copied().collect(),
+    };
     let upper = Part {
-        positive: vec![upper_box],
+        positive: std::iter::once(upper_box).chain(bosses.iter().copied()).collect(),
         voids: cut
             .iter()
             .copied()
@@ -506,6 +601,8 @@ fn build(name: &str, span: Span, pieces: &[Piece], s: &MoldSettings) -> Result<M
         part_volume,
         cast_volume,
         channel_volume,
+        bond: bond.map(|(b, _)| b),
+        notes: Vec::new(),
     };
     assembly_check(&mold, &envelope, &all_voids).map_err(|why| {
         vec![Error::new(ErrorKind::Geometry, span, format!("internal error building the mold of `{name}`: {why}"))
