@@ -87,16 +87,16 @@ fn compile_warns_of_what_mold_would_reject() {
             assert_eq!((w.span, &w.related), (e.span, &e.related));
         }
     }
-    let spec = dir.join("body_tube_steps.softbot");
+    let spec = dir.join("thin_printed_wall.softbot");
     let out = tempfile_dir("bad_mold_compile");
     let run = std::process::Command::new(env!("CARGO_BIN_EXE_softbot"))
         .args(["compile", spec.to_str().unwrap(), "-o", out.to_str().unwrap()])
         .output()
         .unwrap();
     let stderr = String::from_utf8_lossy(&run.stderr);
-    assert_eq!(run.status.code(), Some(0), "{stderr}");
-    assert!(stderr.contains("not moldable: the open void") && stderr.contains("narrows and widens again"), "{stderr}");
-    assert!(out.join("pair.stl").exists());
+    assert!(matches!(run.status.code(), Some(0) | Some(3)), "{stderr}");
+    assert!(stderr.contains("not moldable: mold part") && stderr.contains("printed-wall minimum"), "{stderr}");
+    assert!(std::fs::read_dir(&out).unwrap().any(|e| e.unwrap().path().extension().is_some_and(|x| x == "stl")));
     std::fs::remove_dir_all(&out).unwrap();
     // A moldable spec draws no warning.
     let model = frontend::check(

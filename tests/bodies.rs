@@ -186,9 +186,21 @@ fn the_mixed_body_meshes_as_one_checked_solid_and_molds() {
     }
     let molds =
         outputs::molds(&model, &designs, &["caterpillar_mixed".to_string()]).unwrap_or_else(|e| panic!("{e:?}"));
-    assert_eq!(molds.len(), 1);
-    // One sprue over each of the six copies.
-    let report = softbot::emit::mold::report(&molds[0].0, molds[0].1, molds[0].2);
+    // Cast as bonded halves: the bottom piece (hitches whole) and the top piece, turned over.
+    assert_eq!(molds.len(), 2);
+    let names: Vec<&str> = molds.iter().map(|m| m.0.name.as_str()).collect();
+    assert_eq!(names, ["caterpillar_mixed.bottom", "caterpillar_mixed.top"]);
+    let (bottom, top) = (&molds[0].0, &molds[1].0);
+    let mesh_volume = solid.measured.mass;
+    assert!(bottom.cast_volume + top.cast_volume > 0.0);
+    assert!(
+        (bottom.part_volume + top.part_volume - mesh_volume).abs() < 1e-9 * mesh_volume,
+        "the two pieces are the part: {} + {} vs {mesh_volume}",
+        bottom.part_volume,
+        top.part_volume
+    );
+    // One sprue over each of the six copies of the top piece, whose copies nothing joins.
+    let report = softbot::emit::mold::report(&molds[1].0, molds[1].1, molds[1].2);
     assert_eq!(report.sprues.len(), 6, "{:?}", report.sprues);
     let mut fed: Vec<usize> = report
         .sprues
