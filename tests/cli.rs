@@ -265,13 +265,13 @@ fn mold_writes_every_part_of_the_caterpillar_and_does_so_byte_for_byte_again() {
     let out = softbot(&["mold", "specs/caterpillar.softbot", "-o", d, "--starts", "4"]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let table = text(&out.stdout);
-    assert!(table.contains("Mold of caterpillar: parting plane at y = "), "{table}");
+    assert!(table.contains("Mold of caterpillar.bottom: parting plane at y = "), "{table}");
     assert!(table.contains("silicone to mix: "), "{table}");
     let first = files_in(&dir);
     let report: serde_json::Value = serde_json::from_slice(&first["report.json"]).unwrap();
     let molds = report["molds"].as_array().unwrap();
     let names: Vec<&str> = molds.iter().map(|m| m["name"].as_str().unwrap()).collect();
-    assert_eq!(names, ["hitch_segment", "caterpillar"]);
+    assert_eq!(names, ["hitch_segment.bottom", "hitch_segment.top", "caterpillar.bottom", "caterpillar.top"]);
     for m in molds {
         let parts = m["parts"].as_array().unwrap();
         assert_eq!(parts[0]["role"], "lower");
@@ -289,11 +289,16 @@ fn mold_writes_every_part_of_the_caterpillar_and_does_so_byte_for_byte_again() {
         assert!((s["total_volume"].as_f64().unwrap() - total).abs() <= 1e-15);
         assert!((s["total_g"].as_f64().unwrap() - total * 1070.0 * 1e3).abs() < 1e-9);
     }
-    // The 4-segment body: 12 closed voids, each with a lost core; a sprue on every segment's
-    // top (none fills only through its hitches), each with a vent at its far end.
-    let body = &molds[1];
-    assert_eq!(body["parts"].as_array().unwrap().len(), 2 + 12);
-    assert_eq!(body["print_holes"].as_array().unwrap().len(), 12);
+    // The 4-segment body as bonded halves: the bond plane opens the 4 cavities (no core), the
+    // 8 foot cavities keep a core each, in the bottom piece; the top piece (turned over) has
+    // a sprue on every segment's piece, each with a vent at its far end.
+    let bottom = &molds[2];
+    assert_eq!(bottom["parts"].as_array().unwrap().len(), 2 + 8);
+    assert_eq!(bottom["print_holes"].as_array().unwrap().len(), 8);
+    assert_eq!(bottom["bond"]["piece"], "bottom");
+    let body = &molds[3];
+    assert_eq!(body["bond"]["piece"], "top");
+    assert_eq!(body["parts"].as_array().unwrap().len(), 2);
     let sprues = body["sprues"].as_array().unwrap();
     assert_eq!(sprues.len(), 4);
     let mut xs: Vec<f64> = sprues.iter().map(|s| s["at"][0].as_f64().unwrap()).collect();
@@ -305,6 +310,7 @@ fn mold_writes_every_part_of_the_caterpillar_and_does_so_byte_for_byte_again() {
     }
     assert_eq!(body["vents"].as_array().unwrap().len(), 4);
     assert_eq!(molds[0]["sprues"].as_array().unwrap().len(), 1);
+    assert_eq!(bottom["bond"]["plane"], body["bond"]["plane"]);
     // No compile outputs but report.json, no temporary files.
     assert!(first.keys().all(|f| f == "report.json" || f.contains(".mold.")), "{:?}", first.keys());
     let again = softbot(&["mold", "specs/caterpillar.softbot", "-o", d, "--starts", "4"]);
@@ -323,9 +329,12 @@ fn compile_mold_writes_the_compile_outputs_and_the_molds() {
     for f in ["hitch_segment.stl", "hitch_segment.glb", "hitch_segment.scad", "hitch_segment.py", "report.json"] {
         assert!(files.contains_key(f), "{f} missing");
     }
-    assert!(files.contains_key("hitch_segment.mold.lower.stl") && files.contains_key("hitch_segment.mold.upper.scad"));
+    assert!(
+        files.contains_key("hitch_segment.bottom.mold.lower.stl")
+            && files.contains_key("hitch_segment.top.mold.upper.scad")
+    );
     let report: serde_json::Value = serde_json::from_slice(&files["report.json"]).unwrap();
-    assert_eq!(report["molds"].as_array().unwrap().len(), 1);
+    assert_eq!(report["molds"].as_array().unwrap().len(), 2);
     // Without --mold the report has no `molds`.
     let plain = out_dir("compile-plain");
     let out = softbot(&["compile", "specs/flexible_hitch.softbot", "-o", plain.to_str().unwrap(), "--starts", "2"]);
@@ -343,8 +352,8 @@ fn mold_only_molds_the_named_parts_and_rejects_unknown_names() {
     let out = softbot(&["mold", "specs/caterpillar.softbot", "-o", d, "--starts", "2", "--only", "hitch_segment"]);
     assert_eq!(out.status.code(), Some(0), "{}", text(&out.stderr));
     let files = files_in(&dir);
-    assert!(files.keys().any(|f| f.starts_with("hitch_segment.mold.")));
-    assert!(!files.keys().any(|f| f.starts_with("caterpillar.mold.")), "{:?}", files.keys());
+    assert!(files.keys().any(|f| f.starts_with("hitch_segment.bottom.mold.")));
+    assert!(!files.keys().any(|f| f.starts_with("caterpillar.")), "{:?}", files.keys());
     let out = softbot(&["mold", "specs/caterpillar.softbot", "-o", d, "--only", "caterpilar"]);
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
