@@ -43,8 +43,51 @@ fn molds(model: &Model) -> Vec<Mold> {
         out.push(mold::mold_copies(&body.name, body.span, &copies, &body.mold).unwrap_or_else(|e| {
             panic!("{}: {}", body.name, e.iter().map(|e| e.message.clone()).collect::<Vec<_>>().join("; "))
         }));
+        out.extend(bonded(mold::molds_copies(&body.name, body.span, &copies, &body.mold), &body.name));
+    }
+    for seg in &model.segments {
+        out.extend(bonded(mold::molds(&seg.name, seg.span, seg, &seg.start(), 1, &seg.mold), &seg.name));
     }
     out
+}
+
+/// The bonded pieces' molds among `molds` (the default where a bond plane opens the voids),
+/// so that every check below runs on them as on the one-block molds.
+fn bonded(molds: Result<Vec<Mold>, Vec<softbot::diagnostic::Error>>, name: &str) -> Vec<Mold> {
+    let molds = molds.unwrap_or_else(|e| panic!("{name}: {}", e[0].message));
+    molds.into_iter().filter(|m| m.bond.is_some()).collect()
+}
+
+#[test]
+fn bonded_pieces_are_the_part_and_share_one_bond_plane() {
+    for spec_name in SPECS {
+        let model = spec(spec_name);
+        for seg in &model.segments {
+            let pieces = mold::molds(&seg.name, seg.span, seg, &seg.start(), 1, &seg.mold).unwrap();
+            let whole = mold::mold(&seg.name, seg.span, seg, &seg.start(), 1, &seg.mold).unwrap();
+            if pieces.len() == 1 {
+                assert!(pieces[0].bond.is_none());
+                continue;
+            }
+            let (bottom, top) = (&pieces[0], &pieces[1]);
+            let (b, t) = (bottom.bond.as_ref().unwrap(), top.bond.as_ref().unwrap());
+            assert_eq!((b.piece, t.piece, b.plane), ("bottom", "top", t.plane));
+            // The two pieces are the design, and each lid's bosses leave no lost core behind for
+            // a void the plane crosses: fewer cores than the one-block mold.
+            let sum = bottom.part_volume + top.part_volume;
+            assert!((sum - whole.part_volume).abs() < 1e-9 * whole.part_volume, "{}: {sum}", seg.name);
+            let cores = |m: &Mold| m.parts.iter().filter(|p| matches!(p.role, Role::Core | Role::LostCore)).count();
+            assert!(cores(bottom) + cores(top) < cores(&whole), "{}", seg.name);
+            // The plane cuts no prism thinner than the part's thickest cut: it lies on the
+            // hitch's face, never through it, and keeps silicone_feature from the anchors.
+            for p in seg.prism_values(&seg.start()).iter().filter(|p| p.sign > 0.0) {
+                let (lo, hi) = (p.yc - 0.5 * p.h, p.yc + 0.5 * p.h);
+                if lo < b.plane - 1e-12 && b.plane + 1e-12 < hi {
+                    assert!(p.h.min(p.w) > 5e-3, "{}: the bond plane cuts a {} mm prism", seg.name, p.h.min(p.w) * 1e3);
+                }
+            }
+        }
+    }
 }
 
 const SPECS: [&str; 5] = [
@@ -188,7 +231,8 @@ fn parts_are_laid_flat_with_the_parting_face_up() {
             assert!(lo[2].abs() < 1e-12, "{} {}", m.name, p.name);
             let expected = match p.role {
                 Role::Lower => Some(m.parting - m.block.lo[1] + 1.25 * m.settings.key),
-                Role::Upper => Some(m.block.hi[1] - m.parting),
+                // A bonded piece's lid carries its bosses below the plane, up on the bed.
+                Role::Upper => Some(m.block.hi[1] - p.mesh.bounds().unwrap().0[1].min(m.parting)),
                 _ => None,
             };
             if let Some(h) = expected {
