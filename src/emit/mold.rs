@@ -382,6 +382,12 @@ pub fn scad(mold: &Mold, part: &MoldPart, spec: &str) -> String {
         let _ = writeln!(o, "    {},", boxed(b));
     }
     o.push_str("];\n");
+    // A bonded piece's lid: the voids the bond plane opens, boxes of the upper half below it.
+    o.push_str("// The lid's bosses (the voids the bond plane opens): [[x0, y0, z0], [x1, y1, z1]].\nbosses = [\n");
+    for b in mold.parts.iter().filter(|p| p.role == Role::Upper).flat_map(|p| p.boxes.positive.iter().skip(1)) {
+        let _ = writeln!(o, "    {},", boxed(b));
+    }
+    o.push_str("];\n");
     let _ = writeln!(o, "bounds = {};", boxed(&mold.bounds));
     o.push_str("block = [bounds[0] - [wall, wall, wall], bounds[1] + [wall, wall, wall]];\n");
     o.push_str("socket = wall / 2; // how far cores and prints reach into the mold\n\n");
@@ -481,12 +487,14 @@ module lower_half() {
                 for (c = keys_at) box(square_box(c, key / 2, parting + key / 2));
             }
             cut();
+            for (b = bosses) box(b);
             for (c = bolts_at) bolt_hole(c);
         }
         for (c = keys_at) cone(c, parting + key / 2, pin_base * key, pin_tip * key);
     }
 }
 module upper_half() {
+    for (b = bosses) box(b);
     difference() {
         box(upper_block());
         cut();

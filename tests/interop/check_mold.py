@@ -134,13 +134,22 @@ def check_assembly(label, glb, mold):
     )
     open_top = [p for p in open_top if not a_bolt_hole(p)]
     gaps = [p for p in pieces if p not in open_top and p not in through]
+    # A bonded piece's copies may be islands that nothing in the mold joins (the top piece of a
+    # body): each must then open at a sprue of its own. A one-block mold's cavity is one region.
+    regions = len(mold["sprues"]) if mold.get("bond") else 1
+    sprues = [np.array(s["at"]) * 1e3 for s in mold["sprues"]]
+
+    def fed(p):
+        b = np.array(p.bounding_box())
+        return any(b[0] <= s[0] <= b[3] and b[2] <= s[2] <= b[5] for s in sprues)
+
     report(
-        len(open_top) == 1 and all(in_a_pocket(p) for p in gaps),
-        f"{label}: the cavity is one region open at the sprues ({len(open_top)}), "
+        1 <= len(open_top) <= regions and all(fed(p) for p in open_top) and all(in_a_pocket(p) for p in gaps),
+        f"{label}: the cavity is {len(open_top)} region(s), each open at a sprue ({len(sprues)}), "
         f"the {len(gaps)} other gaps are the keys' clearances",
     )
-    if len(open_top) == 1:
-        v = open_top[0].volume()
+    if open_top:
+        v = sum(p.volume() for p in open_top)
         report(rel(v, silicone) < 1e-6, f"{label}: the cavity holds {v:.4f} mm^3, the silicone to mix {silicone:.4f} mm^3")
 
 
