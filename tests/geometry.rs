@@ -3,6 +3,7 @@
 //! closed forms to 1e-9, and with the exact cell decomposition for any overlap.
 
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 use softbot::compile::{self, CompileOptions};
 use softbot::geometry::{self, boolean, cells, check, mass, Aabb, Part};
 use softbot::model::{Model, PrismValues};
@@ -278,7 +279,7 @@ fn overlaps(a: &Aabb, b: &Aabb) -> bool {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/geometry.proptest-regressions"))), ..ProptestConfig::default() })]
 
     /// Any union of boxes minus any union of voids, overlapping, touching or flush: the mesh
     /// is valid (unless the solid touches itself only along an edge or at a corner, which the
@@ -382,7 +383,7 @@ fn outer_shells(mesh: &geometry::Mesh) -> usize {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 96, failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/geometry.proptest-regressions"))), ..ProptestConfig::default() })]
 
     /// Random designs, some in pieces, some with feet: the connectivity check's pieces are the
     /// mesh's outer shells, counted independently from its triangles; and a design whose

@@ -7,6 +7,7 @@
 //! error. A bounded number of cases keeps CI short (`PROPTEST_CASES` raises it).
 
 use proptest::prelude::*;
+use proptest::test_runner::FileFailurePersistence;
 use softbot::compile::{self, CompileOptions};
 use softbot::diagnostic::Diagnostics;
 use softbot::geometry::{self, check};
@@ -104,7 +105,7 @@ fn no_internal(errors: &[softbot::diagnostic::Error], text: &str, stage: &str) -
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 48, failure_persistence: Some(Box::new(FileFailurePersistence::Direct("tests/mold_properties.proptest-regressions"))), ..ProptestConfig::default() })]
 
     #[test]
     fn random_bodies_mold_or_fail_with_a_user_diagnostic(w in worm()) {
@@ -174,5 +175,30 @@ fn the_worm_of_issue_10_molds_at_every_count() {
                 }
             }
         }
+    }
+}
+
+/// A worm the proptest above found (3 copies, fixed dimensions): before the mold stage snapped
+/// its keys' bosses and pockets onto the part's faces, the upper half had two vertices 1 ulp
+/// apart at x = -16.46 mm and a degenerate triangle between them ("internal error").
+#[test]
+fn a_worm_whose_keys_were_a_rounding_off_the_part_molds() {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/mold_properties/keys_a_rounding_apart.softbot");
+    let text = std::fs::read_to_string(path).unwrap();
+    let checked = frontend::check("keys_a_rounding_apart.softbot", &text, &[]);
+    let model = checked.model.clone().unwrap_or_else(|| panic!("{}", checked.render(false)));
+    let compiled =
+        compile::compile(&model, "keys_a_rounding_apart.softbot", &CompileOptions::default(), &mut |_, _, _| {});
+    let designs = compiled.designs();
+    match softbot::emit::outputs::molds(&model, &designs, &[]) {
+        Ok(molds) => {
+            for (m, _, _) in &molds {
+                for p in &m.parts {
+                    check::check(&p.mesh).unwrap_or_else(|d| panic!("{} {}: {d}", m.name, p.name));
+                }
+            }
+        }
+        Err(errors) => no_internal(&errors, &text, "mold").unwrap(),
     }
 }
