@@ -30,5 +30,6 @@ pub mod geometry;
 pub mod model;
 pub mod physics;
 pub mod semantic;
+pub mod smoothing;
 pub mod solve;
 pub mod syntax;

@@ -91,6 +91,10 @@ enum Command {
         fea_loop: bool,
         #[command(flatten)]
         fea_args: FeaArgs,
+        /// Smooth bodies (docs/smoothing.md): round every edge to at most RADIUS (e.g. 1.5mm),
+        /// re-solve so the smooth solid meets the targets, and write it as the STL and GLB.
+        #[arg(long, value_name = "RADIUS")]
+        smooth: Option<String>,
     },
     /// Solve every segment, then verify its stiffness by FEA (gmsh + CalculiX): k_FEA beside the
     /// closed forms and the target; report.json and the FEA files in OUTDIR.
@@ -340,7 +344,15 @@ fn main() -> ExitCode {
             fea_loop,
             fea_args,
             simulation,
+            smooth,
         } => {
+            let smooth = match smooth.as_deref().map(parse_radius).transpose() {
+                Ok(r) => r,
+                Err(e) => {
+                    eprintln!("error: --smooth {}: {e}", smooth.unwrap_or_default());
+                    return ExitCode::from(2);
+                }
+            };
             let simulation = match simulation.settings() {
                 Ok(s) => s,
                 Err(e) => {
@@ -364,6 +376,7 @@ fn main() -> ExitCode {
                 molds: mold,
                 mold_only: Vec::new(),
                 simulation,
+                smooth,
             };
             let run = Run {
                 command: "compile",
@@ -374,6 +387,7 @@ fn main() -> ExitCode {
                     anchor_holes.then(|| vec!["--anchor-holes".to_string()]),
                     fea.then(|| vec!["--fea".to_string()]),
                     fea_loop.then(|| vec!["--fea-loop".to_string()]),
+                    smooth.map(|r| vec![format!("--smooth={}mm", r * 1e3)]),
                 ]
                 .into_iter()
                 .flatten()
@@ -540,6 +554,16 @@ fn fea_failed(errors: &[softbot::diagnostic::Error]) -> ExitCode {
     }
 }
 
+/// A `--smooth` radius: a positive length with its unit (`1.5mm`), in m.
+fn parse_radius(text: &str) -> Result<f64, String> {
+    match softbot::semantic::eval_fixed(text) {
+        Ok((v, dim)) if dim == softbot::model::Dim::LENGTH && v > 0.0 && v.is_finite() => Ok(v),
+        Ok((_, dim)) if dim == softbot::model::Dim::LENGTH => Err("the radius must be positive".to_string()),
+        Ok(_) => Err("expected a length with its unit, e.g. --smooth 1.5mm".to_string()),
+        Err(e) => Err(format!("{} (expected a length, e.g. --smooth 1.5mm)", e.message)),
+    }
+}
+
 #[allow(clippy::too_many_arguments)]
 fn compile(
     path: &Path,
@@ -671,9 +695,17 @@ fn compile(
         seed: args.seed,
         starts: args.starts as usize,
     });
+    if let Some(radius) = outputs.smooth {
+        softbot::smoothing::apply(&model, &mut compiled, radius, &options);
+    }
     // Later stages read a free segment length at its solved value.
     let model = model.at_solution(&softbot::emit::outputs::designs(&model, &compiled));
     print!("{}", softbot::emit::table::table(&compiled.report, &compiled.seconds));
+    for s in &compiled.report.segments {
+        if let Some(smooth) = &s.smooth {
+            print!("\n{}", softbot::emit::smooth::table(&s.name, smooth));
+        }
+    }
     if !matches!(fea, Fea::Off) {
         print!("\n{}", softbot::fea::report::table(&compiled.report.segments));
     }

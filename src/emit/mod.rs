@@ -10,6 +10,7 @@ pub mod outputs;
 pub mod report;
 pub mod scad;
 pub mod script;
+pub mod smooth;
 pub mod stl;
 pub mod summary;
 pub mod table;

@@ -70,6 +70,8 @@ pub struct OutputOptions {
     pub mold_only: Vec<String>,
     /// Friction, SMA force and damping written into the MJCF files.
     pub simulation: super::mjcf::Simulation,
+    /// `--smooth R`: the STL and GLB carry the smooth solids at the smooth designs (m).
+    pub smooth: Option<f64>,
 }
 
 impl Default for OutputOptions {
@@ -82,6 +84,7 @@ impl Default for OutputOptions {
             molds: false,
             mold_only: Vec::new(),
             simulation: super::mjcf::Simulation::default(),
+            smooth: None,
         }
     }
 }
@@ -288,7 +291,11 @@ pub fn write(
         files.push(html(&compiled.report));
     }
     if options.formats.iter().any(|f| f.needs_geometry()) || options.molds {
-        let designs = designs(model, compiled);
+        let designs = if options.smooth.is_some() {
+            crate::smoothing::designs(model, compiled)
+        } else {
+            designs(model, compiled)
+        };
         let built =
             geometry::build_with(model, &designs, geometry::BuildOptions { anchor_holes: options.anchor_holes })
                 .and_then(|geometry| {
@@ -301,7 +308,10 @@ pub fn write(
                     Ok((geometry, molds, mjcf))
                 });
         match built {
-            Ok((geometry, molds, mjcf)) => {
+            Ok((mut geometry, molds, mjcf)) => {
+                if options.smooth.is_some() {
+                    crate::smoothing::substitute(&mut geometry, crate::smoothing::meshes(model, compiled, &designs));
+                }
                 if !options.molds {
                     warnings = moldability_warnings(model, &designs);
                 }

@@ -290,6 +290,9 @@ pub struct SegmentReport {
     /// The change the anchor holes make (absent when no anchor has a hole).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub hole_effect: Option<HoleEffectReport>,
+    /// The smooth solid (`compile --smooth`, docs/smoothing.md); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub smooth: Option<super::smooth::SmoothReport>,
 }
 
 /// SHA-256 of `bytes` in lowercase hex, as `sha256sum` prints it.
@@ -623,6 +626,7 @@ pub fn segment_lowered(
         fea: None,
         anchors,
         hole_effect,
+        smooth: None,
     }
 }
 

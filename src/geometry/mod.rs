@@ -32,6 +32,7 @@ pub mod joints;
 pub mod mass;
 pub mod mesh;
 pub mod mold;
+pub mod smooth;
 
 pub use boolean::{Aabb, Part};
 pub use check::{Defect, Topology};

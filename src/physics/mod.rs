@@ -25,6 +25,7 @@
 
 pub mod body;
 mod dual;
+pub mod smooth;
 pub mod split;
 pub mod validity;
 

@@ -14,6 +14,7 @@ mod gauss_newton;
 pub mod joint;
 mod problem;
 pub(crate) mod qp;
+pub mod smooth;
 
 use std::time::Instant;
 

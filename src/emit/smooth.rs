@@ -1,0 +1,166 @@
+//! The smooth solid in report.json and the table (issue 12): rough and smooth side by side.
+//!
+//! `smooth` in a segment's report: the requested radius, the radius each prism got, the
+//! mesh (spacing, triangles, largest angle between neighbouring facets), the smooth solve's
+//! error history, its design, and per target the rough model's value (at the rough
+//! solution, the report's `quantities`) beside the smooth solid's (at the smooth design,
+//! from the emitted mesh).
+
+use std::fmt::Write;
+
+use serde::Serialize;
+
+use crate::emit::table::show;
+use crate::model::{Quantity, Segment, Target};
+use crate::physics::Quantities;
+use crate::solve::smooth::{SmoothSolution, SMOOTH_TOLERANCE};
+
+/// The radius one prism got.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PrismRadius {
+    pub name: String,
+    /// m
+    pub radius: f64,
+}
+
+/// One targeted quantity, rough beside smooth.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SmoothRow {
+    pub quantity: Quantity,
+    pub target: f64,
+    /// The rough model at its own solution.
+    pub rough: Option<f64>,
+    pub rough_error: Option<f64>,
+    /// The smooth solid at the smooth design (from its mesh).
+    pub smooth: Option<f64>,
+    pub smooth_error: Option<f64>,
+}
+
+/// A design variable of the smooth design.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SmoothVariable {
+    pub name: String,
+    pub value: f64,
+}
+
+/// The smooth solid of a segment.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SmoothReport {
+    /// The requested radius (an upper bound), m; also the concave fillets' radius.
+    pub radius: f64,
+    /// The radius of the rims where a void opens through a face, m.
+    pub rim_radius: f64,
+    pub radii: Vec<PrismRadius>,
+    /// The meshing grid's spacing, m.
+    pub grid_spacing: f64,
+    pub triangles: usize,
+    /// The largest angle between the normals of two facets sharing an edge, degrees.
+    pub max_facet_angle: f64,
+    /// The smooth solid's worst relative target error before the first correction and after
+    /// each re-solve.
+    pub iterations: Vec<f64>,
+    /// Every targeted smooth quantity within [`SMOOTH_TOLERANCE`] of its target.
+    pub converged: bool,
+    /// The mesh's mass properties (kg, m, kg m², about the centre of mass).
+    pub mass: f64,
+    pub com: [f64; 3],
+    pub inertia_tensor: [[f64; 3]; 3],
+    pub k_axial: Option<f64>,
+    pub rows: Vec<SmoothRow>,
+    pub variables: Vec<SmoothVariable>,
+}
+
+fn rel(v: Option<f64>, t: f64) -> Option<f64> {
+    v.map(|v| (v - t).abs() / t.abs().max(f64::MIN_POSITIVE))
+}
+
+/// The report of a smooth solve of `seg` for `targets`; `rough` the rough model's
+/// quantities at its own solution.
+pub fn report(seg: &Segment, targets: &[Target], rough: &Quantities<f64>, solved: &SmoothSolution) -> SmoothReport {
+    let e = &solved.evaluation;
+    let q = &e.quantities;
+    let rows = targets
+        .iter()
+        .map(|t| {
+            let (r, s) = (rough.get(t.quantity), q.get(t.quantity));
+            SmoothRow {
+                quantity: t.quantity,
+                target: t.value,
+                rough: r,
+                rough_error: rel(r, t.value),
+                smooth: s,
+                smooth_error: rel(s, t.value),
+            }
+        })
+        .collect();
+    SmoothReport {
+        radius: e.solid.radius,
+        rim_radius: e.solid.rim,
+        radii: seg
+            .prisms
+            .iter()
+            .zip(&e.solid.radii)
+            .map(|(p, &r)| PrismRadius { name: p.name.clone(), radius: r })
+            .collect(),
+        grid_spacing: e.solid.spacing,
+        triangles: e.solid.mesh.triangles.len(),
+        max_facet_angle: crate::geometry::smooth::max_facet_angle(&e.solid.mesh),
+        iterations: solved.history.clone(),
+        converged: solved.converged,
+        mass: q.mass,
+        com: q.com,
+        inertia_tensor: q.inertia,
+        k_axial: q.k_axial.ok(),
+        rows,
+        variables: seg
+            .variables
+            .iter()
+            .zip(&solved.x)
+            .map(|(v, &x)| SmoothVariable { name: v.name.clone(), value: x })
+            .collect(),
+    }
+}
+
+/// The table's smooth block of one segment.
+pub fn table(name: &str, s: &SmoothReport) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "segment {name} — smooth (radius {:.3} mm, rims {:.3} mm; mesh {:.4} mm grid, {} triangles, facets meet at ≤ {:.1}°)",
+        s.radius * 1e3,
+        s.rim_radius * 1e3,
+        s.grid_spacing * 1e3,
+        s.triangles,
+        s.max_facet_angle
+    );
+    let history: Vec<String> = s.iterations.iter().map(|e| format!("{:.2e}", e)).collect();
+    let _ = writeln!(
+        out,
+        "  {} after {} re-solves (worst error {}; tolerance {SMOOTH_TOLERANCE:.0e})",
+        if s.converged { "converged" } else { "NOT converged" },
+        s.iterations.len().saturating_sub(1),
+        history.join(" → ")
+    );
+    let _ = writeln!(
+        out,
+        "  {:<10} {:>18} {:>18} {:>10} {:>18} {:>10}",
+        "quantity", "target", "rough", "error", "smooth", "error"
+    );
+    for r in &s.rows {
+        let v = |x: Option<f64>| x.map_or_else(|| "—".to_string(), |x| show(r.quantity, x));
+        let e = |x: Option<f64>| x.map_or_else(|| "—".to_string(), |x| format!("{:.4} %", 100.0 * x));
+        let _ = writeln!(
+            out,
+            "  {:<10} {:>18} {:>18} {:>10} {:>18} {:>10}",
+            r.quantity.name(),
+            show(r.quantity, r.target),
+            v(r.rough),
+            e(r.rough_error),
+            v(r.smooth),
+            e(r.smooth_error)
+        );
+    }
+    let radii: Vec<String> = s.radii.iter().map(|p| format!("{} {:.3}", p.name, p.radius * 1e3)).collect();
+    let _ = writeln!(out, "  radii (mm): {}", radii.join(", "));
+    out
+}

@@ -1,0 +1,222 @@
+//! Smooth bodies (issue 12): the solved prisms with every edge rounded, as a mesh.
+//!
+//! The input is plain data, [`Piece`]s (signed boxes with their parents), so any shape that
+//! can be given as boxes feeds it. Every edge is rounded:
+//!
+//! * convex edges of a box by removing material: each box is a [`sdf::RoundedBox`] of its own
+//!   radius, the requested radius capped by half its smallest side (a feature thinner than
+//!   2·r gets the largest radius it holds) and, for a box with voids, by each void's radius
+//!   plus the void's thinnest wall, so a wall stays at least as thick round a corner as along
+//!   its faces (`r_parent ≤ r_void + t`: concentric corners give exactly `t`, a larger void
+//!   radius more);
+//! * concave edges between positive boxes (foot under body, hitch into end wall, segment into
+//!   segment) by adding a circular fillet of the requested radius ([`sdf::fillet_union`]);
+//! * voids are subtracted hard (a smooth subtraction would thin the walls); where a void
+//!   opens through a face its rim is rounded by a circular fillet of at most half the
+//!   thinnest wall, which removes material only within that distance of both surfaces, so no
+//!   wall gets thinner. A void open along x is extended past its parent's ends so it cuts
+//!   through them cleanly.
+//!
+//! The field is meshed by [`nets`] (surface nets, vertices projected onto the surface) at a
+//! grid spacing of a fraction of the smallest radius; the mesh's own divergence-theorem mass
+//! properties are the smooth solid's (see `physics::smooth`).
+
+pub mod nets;
+pub mod sdf;
+
+use crate::geometry::{mass, Mesh};
+use crate::model::{PrismValues, Segment};
+use crate::physics::MassProperties;
+
+/// Grid cells per smallest radius: the default tessellation.
+pub const CELLS_PER_RADIUS: f64 = 4.0;
+
+/// The largest grid spacing, as a fraction of the requested radius (so a solid whose radii
+/// are all capped small is not meshed absurdly finely).
+pub const FINEST_FRACTION: f64 = 0.25;
+
+/// One signed box of the rough model, in metres.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Piece {
+    pub name: String,
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+    /// Material (`+`) or a void (`-`).
+    pub positive: bool,
+    /// For a void: the index of the piece it is cut from.
+    pub parent: Option<usize>,
+    /// A void that runs the full length of its parent along x.
+    pub open_x: bool,
+    /// A foot (and a void in one): it carries no axial load.
+    pub foot: bool,
+}
+
+impl Piece {
+    fn size(&self, k: usize) -> f64 {
+        self.hi[k] - self.lo[k]
+    }
+}
+
+/// The pieces of segment `seg` at prism values `values`, shifted by `dx` along x, their
+/// parents offset by `first` (the index of this segment's first piece in a body's list).
+pub fn pieces_of(seg: &Segment, values: &[PrismValues<f64>], dx: f64, first: usize) -> Vec<Piece> {
+    seg.prisms
+        .iter()
+        .zip(values)
+        .map(|(p, v)| Piece {
+            name: p.name.clone(),
+            lo: [v.xc - 0.5 * v.l + dx, v.yc - 0.5 * v.h, v.zc - 0.5 * v.w],
+            hi: [v.xc + 0.5 * v.l + dx, v.yc + 0.5 * v.h, v.zc + 0.5 * v.w],
+            positive: v.sign > 0.0,
+            parent: p.parent.map(|i| i + first),
+            open_x: p.open_x,
+            foot: v.foot,
+        })
+        .collect()
+}
+
+/// The load-carrying pieces: every piece but the feet and the voids cut from them.
+pub fn carrying(pieces: &[Piece]) -> Vec<Piece> {
+    let keep: Vec<bool> = pieces.iter().map(|p| !p.foot && !matches!(p.parent, Some(q) if pieces[q].foot)).collect();
+    let mut index = vec![usize::MAX; pieces.len()];
+    let mut out = Vec::new();
+    for (i, p) in pieces.iter().enumerate() {
+        if keep[i] {
+            index[i] = out.len();
+            out.push(p.clone());
+        }
+    }
+    for p in &mut out {
+        p.parent = p.parent.map(|q| index[q]);
+    }
+    out
+}
+
+/// Where the sections of the smooth solid of `pieces` change shape along x: every box's
+/// faces, and the same moved in by its radius and out by the fillet radius.
+pub fn section_breaks(pieces: &[Piece], radii: &[f64], fillet: f64) -> Vec<f64> {
+    let mut xs: Vec<f64> = pieces
+        .iter()
+        .zip(radii)
+        .flat_map(|(p, &r)| [p.lo[0], p.hi[0], p.lo[0] + r, p.hi[0] - r, p.lo[0] - fillet, p.hi[0] + fillet])
+        .collect();
+    let (lo, hi) = pieces
+        .iter()
+        .filter(|p| p.positive)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| (a.min(p.lo[0]), b.max(p.hi[0])));
+    xs.retain(|&x| x >= lo && x <= hi);
+    xs.sort_by(f64::total_cmp);
+    xs.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * (hi - lo));
+    xs
+}
+
+/// The thinnest wall between void `v` and its parent: the distance between their faces on
+/// every side but the open ends.
+pub fn thinnest_wall(pieces: &[Piece], v: usize) -> Option<f64> {
+    let void = &pieces[v];
+    let parent = &pieces[void.parent?];
+    (0..3)
+        .filter(|&k| !(k == 0 && void.open_x))
+        .flat_map(|k| [void.lo[k] - parent.lo[k], parent.hi[k] - void.hi[k]])
+        .min_by(f64::total_cmp)
+}
+
+/// The radius each piece gets for a requested `radius` (see the module doc).
+pub fn radii(pieces: &[Piece], radius: f64) -> Vec<f64> {
+    let half_smallest = |p: &Piece| {
+        let sides = if p.open_x { [p.size(1), p.size(2), f64::INFINITY] } else { [p.size(0), p.size(1), p.size(2)] };
+        0.5 * sides.into_iter().fold(f64::INFINITY, f64::min)
+    };
+    let mut r: Vec<f64> = pieces.iter().map(|p| radius.min(half_smallest(p)).max(0.0)).collect();
+    for v in 0..pieces.len() {
+        if let (false, Some(parent), Some(wall)) = (pieces[v].positive, pieces[v].parent, thinnest_wall(pieces, v)) {
+            r[parent] = r[parent].min(r[v] + wall.max(0.0));
+        }
+    }
+    r
+}
+
+/// The smooth solid's field for a requested `radius`, with the radius each piece got.
+pub fn field(pieces: &[Piece], radius: f64) -> (sdf::SmoothField, Vec<f64>) {
+    let r = radii(pieces, radius);
+    let walls: Vec<f64> =
+        (0..pieces.len()).filter(|&v| !pieces[v].positive).filter_map(|v| thinnest_wall(pieces, v)).collect();
+    let rim = walls.iter().fold(radius, |m, &w| m.min(0.5 * w)).max(0.0);
+    let mut positive = Vec::new();
+    let mut voids = Vec::new();
+    for (p, &ri) in pieces.iter().zip(&r) {
+        let mut b = sdf::RoundedBox { lo: p.lo, hi: p.hi, radius: ri };
+        if p.positive {
+            positive.push(b);
+        } else {
+            if p.open_x {
+                // Past the parent's ends by more than any rounding, so the ends are cut through.
+                let parent = p.parent.map_or(p, |i| &pieces[i]);
+                b.lo[0] = b.lo[0].min(parent.lo[0]) - 2.0 * radius - b.radius;
+                b.hi[0] = b.hi[0].max(parent.hi[0]) + 2.0 * radius + b.radius;
+            }
+            voids.push(b);
+        }
+    }
+    (sdf::SmoothField { positive, voids, fillet: radius, rim }, r)
+}
+
+/// A meshed smooth solid.
+#[derive(Debug, Clone)]
+pub struct SmoothSolid {
+    pub mesh: Mesh,
+    /// The radius each piece got, m (in the order of the pieces).
+    pub radii: Vec<f64>,
+    /// The requested radius (and the concave fillets' radius), m.
+    pub radius: f64,
+    /// The rims' radius, m.
+    pub rim: f64,
+    /// The grid spacing, m.
+    pub spacing: f64,
+    /// The mesh's mass properties at density 1.
+    pub measured: MassProperties<f64>,
+}
+
+/// The grid spacing for pieces with radii `radii` of a requested `radius`.
+pub fn spacing(radii: &[f64], rim: f64, radius: f64) -> f64 {
+    let smallest = radii.iter().copied().chain([rim]).filter(|&r| r > 0.0).fold(radius, f64::min);
+    (smallest / CELLS_PER_RADIUS).max(FINEST_FRACTION * radius / CELLS_PER_RADIUS)
+}
+
+/// Round `pieces` with `radius` and mesh the result (grid spacing `h`, or [`spacing`]'s).
+pub fn smooth(pieces: &[Piece], radius: f64, h: Option<f64>) -> SmoothSolid {
+    let (field, radii) = field(pieces, radius);
+    let h = h.unwrap_or_else(|| spacing(&radii, field.rim, radius));
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in pieces.iter().filter(|p| p.positive) {
+        for k in 0..3 {
+            lo[k] = lo[k].min(p.lo[k]);
+            hi[k] = hi[k].max(p.hi[k]);
+        }
+    }
+    let grid = nets::Grid::covering(lo, hi, 2.0 * h, h);
+    let mesh = nets::mesh(&|p| field.distance(p), &grid);
+    let measured = mass::mass_properties(&mesh);
+    SmoothSolid { mesh, radii, radius, rim: field.rim, spacing: h, measured }
+}
+
+/// The largest angle between the normals of two triangles sharing an edge, in degrees.
+pub fn max_facet_angle(mesh: &Mesh) -> f64 {
+    let mut edges: Vec<(u32, u32, usize)> = Vec::with_capacity(3 * mesh.triangles.len());
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        for e in 0..3 {
+            let (a, b) = (tri[e], tri[(e + 1) % 3]);
+            edges.push((a.min(b), a.max(b), t));
+        }
+    }
+    edges.sort_unstable();
+    let mut worst: f64 = 0.0;
+    for pair in edges.windows(2) {
+        if (pair[0].0, pair[0].1) == (pair[1].0, pair[1].1) {
+            let (n, m) = (mesh.normal(pair[0].2), mesh.normal(pair[1].2));
+            let cos = (n[0] * m[0] + n[1] * m[1] + n[2] * m[2]).clamp(-1.0, 1.0);
+            worst = worst.max(cos.acos().to_degrees());
+        }
+    }
+    worst
+}

@@ -1,0 +1,141 @@
+//! Signed distance of a smooth body: rounded boxes, joined by a circular fillet (material
+//! added in every concave edge) and cut by rounded voids with a hard subtraction (walls keep
+//! their thickness), the rims where a void opens through a face rounded by a circular
+//! intersection fillet no larger than half the thinnest wall.
+//!
+//! Negative inside, positive outside, metres. Every operation here is 1-Lipschitz, so the
+//! value bounds the distance to the surface (the mesher relies on that to skip far cells).
+
+/// An axis-aligned box with every edge rounded to `radius` (material removed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RoundedBox {
+    pub lo: [f64; 3],
+    pub hi: [f64; 3],
+    /// m, at most half the box's smallest side.
+    pub radius: f64,
+}
+
+impl RoundedBox {
+    /// The exact signed distance from `p`.
+    pub fn distance(&self, p: [f64; 3]) -> f64 {
+        let mut outside = 0.0;
+        let mut inside = f64::NEG_INFINITY;
+        for k in 0..3 {
+            let c = 0.5 * (self.lo[k] + self.hi[k]);
+            let half = 0.5 * (self.hi[k] - self.lo[k]) - self.radius;
+            let q = (p[k] - c).abs() - half;
+            outside += q.max(0.0) * q.max(0.0);
+            inside = inside.max(q);
+        }
+        outside.sqrt() + inside.min(0.0) - self.radius
+    }
+
+    /// The distance from `p` is at least this (cheap cull: the plain box's distance bound).
+    pub fn lower_bound(&self, p: [f64; 3]) -> f64 {
+        let mut outside = 0.0;
+        for k in 0..3 {
+            let q = (self.lo[k] - p[k]).max(p[k] - self.hi[k]).max(0.0);
+            outside += q * q;
+        }
+        outside.sqrt()
+    }
+}
+
+/// The union of `a` and `b` with a circular fillet of radius `k` in the concave edge where
+/// they meet (hg_sdf's `fOpUnionRound`): material is only ever added.
+pub fn fillet_union(a: f64, b: f64, k: f64) -> f64 {
+    if k <= 0.0 {
+        return a.min(b);
+    }
+    let u = [(k - a).max(0.0), (k - b).max(0.0)];
+    k.max(a.min(b)) - (u[0] * u[0] + u[1] * u[1]).sqrt()
+}
+
+/// The intersection of `a` and `b` with its convex edges rounded to radius `k`
+/// (`fOpIntersectionRound`): material is removed only within `k` of both surfaces.
+pub fn round_intersection(a: f64, b: f64, k: f64) -> f64 {
+    if k <= 0.0 {
+        return a.max(b);
+    }
+    let u = [(a + k).max(0.0), (b + k).max(0.0)];
+    (-k).min(a.max(b)) + (u[0] * u[0] + u[1] * u[1]).sqrt()
+}
+
+/// The smooth solid: positive rounded boxes filleted together, minus the voids.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SmoothField {
+    pub positive: Vec<RoundedBox>,
+    pub voids: Vec<RoundedBox>,
+    /// The fillet radius of concave edges between positive boxes, m.
+    pub fillet: f64,
+    /// The radius of the rims where a void opens through the outer surface, m.
+    pub rim: f64,
+}
+
+impl SmoothField {
+    /// The signed distance (bound) at `p`.
+    pub fn distance(&self, p: [f64; 3]) -> f64 {
+        // A box whose plain box is at least max(current, fillet) away leaves the filleted
+        // union unchanged, exactly; likewise a void at least max(rim, −material) away.
+        let mut material = f64::INFINITY;
+        for b in &self.positive {
+            if material.is_finite() && b.lower_bound(p) >= material.max(self.fillet) {
+                continue;
+            }
+            let d = b.distance(p);
+            material = if material.is_finite() { fillet_union(material, d, self.fillet) } else { d };
+        }
+        let mut void = f64::INFINITY;
+        for b in &self.voids {
+            if b.lower_bound(p) >= void.min(self.rim.max(-material)) {
+                continue;
+            }
+            void = void.min(b.distance(p));
+        }
+        if void.is_finite() {
+            round_intersection(material, -void, self.rim)
+        } else {
+            material
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rounded_box_distance_is_exact_on_axes_faces_and_corners() {
+        let b = RoundedBox { lo: [-1.0, -2.0, -3.0], hi: [1.0, 2.0, 3.0], radius: 0.5 };
+        assert!((b.distance([0.0, 0.0, 0.0]) + 1.0).abs() < 1e-15);
+        assert!((b.distance([3.0, 0.0, 0.0]) - 2.0).abs() < 1e-15);
+        // Beyond the corner: distance to the corner sphere of radius 0.5 centred at (0.5, 1.5, 2.5).
+        let p = [2.0, 3.0, 4.0];
+        let expect = (3.0f64 * 1.5 * 1.5).sqrt() - 0.5;
+        assert!((b.distance(p) - expect).abs() < 1e-14);
+    }
+
+    #[test]
+    fn fillet_union_adds_material_only_and_fills_a_right_angle_with_a_quarter_circle() {
+        // Two half-spaces x < 0 and y < 0: their union's concave edge along z.
+        let k = 1.0;
+        for &(x, y) in &[(0.3, 0.3), (2.0, -1.0), (-0.5, 0.7), (1.5, 1.5)] {
+            let (a, b) = (x, y);
+            assert!(fillet_union(a, b, k) <= a.min(b) + 1e-15);
+        }
+        // The fillet surface is the circle of radius k centred at (k, k): at 45° it passes
+        // through (k − k/√2, k − k/√2).
+        let s = k - k / 2f64.sqrt();
+        assert!(fillet_union(s, s, k).abs() < 1e-15);
+    }
+
+    #[test]
+    fn round_intersection_leaves_a_wall_thicker_than_twice_the_radius_untouched() {
+        // Material x < 0 minus void x < -3 (a wall 3 thick): with k = 1.5 nothing changes inside.
+        for i in 0..=30 {
+            let x = -3.0 + 0.1 * f64::from(i);
+            let (a, b) = (x, -(x + 3.0));
+            assert!((round_intersection(a, b, 1.5) - a.max(b)).abs() < 1e-15, "{x}");
+        }
+    }
+}
