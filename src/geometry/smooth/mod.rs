@@ -31,6 +31,11 @@ use crate::physics::MassProperties;
 /// Grid cells per smallest radius: the default tessellation.
 pub const CELLS_PER_RADIUS: f64 = 4.0;
 
+/// Grid cells per fillet radius: where a fillet meets a rounded edge (a foot's top edges
+/// under the body) the surface bends faster than on either, so the fillets need a finer grid
+/// (4 cells per radius gave 28.5° between facets there, tests/smooth/small.softbot).
+pub const CELLS_PER_FILLET: f64 = 6.0;
+
 /// The largest grid spacing, as a fraction of the requested radius (so a solid whose radii
 /// are all capped small is not meshed absurdly finely).
 pub const FINEST_FRACTION: f64 = 0.25;
@@ -180,7 +185,7 @@ pub struct SmoothSolid {
 /// The grid spacing for pieces with radii `radii` of a requested `radius`.
 pub fn spacing(radii: &[f64], rim: f64, radius: f64) -> f64 {
     let smallest = radii.iter().copied().chain([rim]).filter(|&r| r > 0.0).fold(radius, f64::min);
-    (smallest / CELLS_PER_RADIUS).max(FINEST_FRACTION * radius / CELLS_PER_RADIUS)
+    (smallest / CELLS_PER_RADIUS).min(radius / CELLS_PER_FILLET).max(FINEST_FRACTION * radius / CELLS_PER_RADIUS)
 }
 
 /// Round `pieces` with `radius` and mesh the result (grid spacing `h`, or [`spacing`]'s).
