@@ -20,10 +20,10 @@ impl RoundedBox {
     pub fn distance(&self, p: [f64; 3]) -> f64 {
         let mut outside = 0.0;
         let mut inside = f64::NEG_INFINITY;
-        for k in 0..3 {
+        for (k, &pk) in p.iter().enumerate() {
             let c = 0.5 * (self.lo[k] + self.hi[k]);
             let half = 0.5 * (self.hi[k] - self.lo[k]) - self.radius;
-            let q = (p[k] - c).abs() - half;
+            let q = (pk - c).abs() - half;
             outside += q.max(0.0) * q.max(0.0);
             inside = inside.max(q);
         }
@@ -33,8 +33,8 @@ impl RoundedBox {
     /// The distance from `p` is at least this (cheap cull: the plain box's distance bound).
     pub fn lower_bound(&self, p: [f64; 3]) -> f64 {
         let mut outside = 0.0;
-        for k in 0..3 {
-            let q = (self.lo[k] - p[k]).max(p[k] - self.hi[k]).max(0.0);
+        for (k, &pk) in p.iter().enumerate() {
+            let q = (self.lo[k] - pk).max(pk - self.hi[k]).max(0.0);
             outside += q * q;
         }
         outside.sqrt()
