@@ -33,8 +33,9 @@ pub const CELLS_PER_RADIUS: f64 = 4.0;
 
 /// Grid cells per fillet radius: where a fillet meets a rounded edge (a foot's top edges
 /// under the body) the surface bends faster than on either, so the fillets need a finer grid
-/// (4 cells per radius gave 28.5° between facets there, tests/smooth/small.softbot).
-pub const CELLS_PER_FILLET: f64 = 6.0;
+/// (4 cells per radius gave 28.5° between facets there, tests/smooth/small.softbot; 6 gave
+/// 20.07° on a random design, tests/smooth.proptest-regressions).
+pub const CELLS_PER_FILLET: f64 = 7.0;
 
 /// The largest grid spacing, as a fraction of the requested radius (so a solid whose radii
 /// are all capped small is not meshed absurdly finely).
