@@ -88,6 +88,20 @@ pub fn simulation(settings: &[(&str, Option<&str>)]) -> Result<Simulation, Error
     Ok(s)
 }
 
+/// A `--smooth` radius: a positive length with its unit (`1.5mm`), in m.
+pub fn smooth_radius(text: &str) -> Result<f64, Error> {
+    let bad = |why: String| {
+        Error::unplaced(ErrorKind::Input, format!("--smooth {text}: {why}"))
+            .hint("give the largest rounding radius as a length with its unit, e.g. --smooth 1.5mm")
+    };
+    match crate::semantic::eval_fixed(text) {
+        Ok((v, dim)) if dim == crate::model::Dim::LENGTH && v > 0.0 && v.is_finite() => Ok(v),
+        Ok((_, dim)) if dim == crate::model::Dim::LENGTH => Err(bad("the radius must be positive".to_string())),
+        Ok((_, dim)) => Err(bad(format!("this is {}, not a length", dim.describe()))),
+        Err(e) => Err(bad(e.message)),
+    }
+}
+
 /// A `-D NAME=LO..HI:N` sweep where `command` cannot run one.
 pub fn sweep_not_here(command: &str) -> Error {
     Error::unplaced(

@@ -45,5 +45,6 @@ pub mod physics;
 pub mod pipeline;
 pub mod semantic;
 pub mod shape;
+pub mod smoothing;
 pub mod solve;
 pub mod syntax;

@@ -28,6 +28,7 @@ const ORDER: &[&str] = &[
     "frontend",   // parse + analyse with imports and the check-time warnings of later stages
     "compile",    // the solve arrow with `--target` overrides, and the report built from it
     "input",      // the checks on the CLI's other inputs (`--target`, `--only`, formats, ...)
+    "smoothing",  // the smooth solid re-solved to meet the targets (`compile --smooth`)
     "pipeline",   // one function per arrow, and FEA in the loop
     "batch",      // many jobs of one spec
 ];

@@ -18,6 +18,7 @@ mod molds;
 mod outputs;
 mod properties;
 mod robust;
+mod smooth;
 mod solve;
 mod specs;
 mod stiffness_model;

@@ -49,6 +49,10 @@ pub struct Args {
     fea_loop: bool,
     #[command(flatten)]
     fea_args: FeaArgs,
+    /// Smooth bodies (docs/smoothing.md): round every edge to at most RADIUS (e.g. 1.5mm),
+    /// re-solve so the smooth solid meets the targets, and write it as the STL and GLB.
+    #[arg(long, value_name = "RADIUS")]
+    smooth: Option<String>,
 }
 
 pub fn run(args: Args) -> Outcome {
@@ -67,7 +71,10 @@ pub fn run(args: Args) -> Outcome {
         fea_loop,
         fea_args,
         simulation,
+        smooth,
     } = args;
+    let smooth =
+        smooth.as_deref().map(softbot::input::smooth_radius).transpose().map_err(super::bad_input(Exit::Usage))?;
     let simulation = softbot::input::simulation(&simulation.settings()).map_err(super::bad_input(Exit::Usage))?;
     let solve = softbot::solve::Options { method: method.method(), ..solve_args.options() };
     let formats = softbot::input::formats(&format).map_err(super::bad_input(Exit::Usage))?;
@@ -89,6 +96,7 @@ pub fn run(args: Args) -> Outcome {
             anchor_holes.then(|| vec!["--anchor-holes".to_string()]),
             fea.then(|| vec!["--fea".to_string()]),
             fea_loop.then(|| vec!["--fea-loop".to_string()]),
+            smooth.map(|r| vec![format!("--smooth={}mm", r * 1e3)]),
         ]
         .into_iter()
         .flatten()
@@ -103,5 +111,15 @@ pub fn run(args: Args) -> Outcome {
     } else {
         Fea::Off
     };
-    super::solve::run(Job { path: &spec, out: &out, args: &solve_args, solve, outputs: &outputs, timings, fea, run })
+    super::solve::run(Job {
+        path: &spec,
+        out: &out,
+        args: &solve_args,
+        solve,
+        outputs: &outputs,
+        timings,
+        fea,
+        run,
+        smooth,
+    })
 }

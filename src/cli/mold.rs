@@ -42,5 +42,6 @@ pub fn run(args: Args) -> super::Outcome {
         timings: false,
         fea: Fea::Off,
         run: Run { command: "mold", flags },
+        smooth: None,
     })
 }

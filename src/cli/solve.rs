@@ -34,6 +34,8 @@ pub struct Job<'a> {
     pub timings: bool,
     pub fea: Fea,
     pub run: Run,
+    /// `compile --smooth`: the largest rounding radius, m.
+    pub smooth: Option<f64>,
 }
 
 /// FEA errors (a missing tool, a failed run, Ctrl-C): exit 4, or 130 for Ctrl-C.
@@ -56,7 +58,7 @@ fn command_line(run: &Run, fea: &Fea) -> String {
 }
 
 pub fn run(job: Job) -> Outcome {
-    let Job { path, out, args, solve, outputs, timings, fea, run } = job;
+    let Job { path, out, args, solve, outputs, timings, fea, run, smooth } = job;
     if let Some(grid) =
         softbot::frontend::sweep::grid(&args.define).map_err(|d| Failure::new(Exit::Invalid, vec![d]))?
     {
@@ -105,6 +107,9 @@ pub fn run(job: Job) -> Outcome {
         bar.finish();
         c
     };
+    if let Some(radius) = smooth {
+        compiled = softbot::pipeline::smooth(&model, compiled, radius, &path.display().to_string(), &options);
+    }
     if let Fea::Verify(args) = &fea {
         let spinner = progress::Spinner::new();
         let r = softbot::pipeline::verify_compiled(
@@ -132,6 +137,11 @@ pub fn run(job: Job) -> Outcome {
     // Later stages read a free segment length at its solved value.
     let model = model.at_solution(&compiled.designs());
     print!("{}", softbot::emit::table::table(&compiled.report, &compiled.seconds));
+    for s in &compiled.report.segments {
+        if let Some(smooth) = &s.smooth {
+            print!("\n{}", softbot::emit::smooth::table(&s.name, smooth));
+        }
+    }
     if !matches!(fea, Fea::Off) {
         print!("\n{}", softbot::emit::fea_table::table(&compiled.report.segments));
     }

@@ -37,5 +37,6 @@ pub fn run(args: Args) -> super::Outcome {
         timings,
         fea: Fea::Verify(fea_args),
         run,
+        smooth: None,
     })
 }

@@ -14,6 +14,7 @@ pub mod report;
 pub mod scad;
 pub mod script;
 pub mod sensitivity;
+pub mod smooth;
 pub mod stl;
 pub mod summary;
 pub mod table;

@@ -295,6 +295,9 @@ pub struct SegmentReport {
     /// robust phase (absent for a design that was not solved).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub tolerance_sensitivity: Option<super::sensitivity::SensitivityReport>,
+    /// The smooth solid (`compile --smooth`, docs/smoothing.md); absent otherwise.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub smooth: Option<super::smooth::SmoothReport>,
 }
 
 /// SHA-256 of `bytes` in lowercase hex, as `sha256sum` prints it.
@@ -562,6 +565,19 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentR
         Outcome::JointUnsolvable => (false, feasible),
         Outcome::Solved(_) | Outcome::Evaluated => (met, feasible),
     };
+    // The smooth solid (`compile --smooth`), beside the rough one; a target it misses makes
+    // the segment's targets unmet.
+    let smooth = design.smooth.as_ref().map(|s| super::smooth::report(seg, targets, q, s));
+    let met = match &design.smooth {
+        Some(s) if !targets.iter().all(|t| solve::check_target(t, &s.evaluation.quantities).met) => {
+            notes.push(format!(
+                "the smooth solid (radius {:.3} mm) misses a target beyond its tolerance (see `smooth`)",
+                s.evaluation.solid.radius * 1e3
+            ));
+            false
+        }
+        _ => met,
+    };
 
     SegmentReport {
         name: seg.name.clone(),
@@ -585,6 +601,7 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentR
         anchors,
         hole_effect,
         tolerance_sensitivity: design.tolerance_sensitivity.clone(),
+        smooth,
     }
 }
 

@@ -33,6 +33,7 @@ pub mod joints;
 pub mod mass;
 pub mod mesh;
 pub mod mold;
+pub mod smooth;
 pub mod stage;
 
 pub use boolean::{Aabb, Part};

@@ -22,6 +22,7 @@ use crate::frontend::{self, Checked, Parsed};
 use crate::geometry;
 use crate::geometry::stage::{Built, StageOptions};
 use crate::model::Model;
+use crate::smoothing;
 use crate::solve::design::SolvedDesign;
 
 /// Parse: the spec's text (named `name`; imports are read relative to it) → its syntax tree
@@ -40,6 +41,15 @@ pub fn analyse(parsed: &Parsed, defines: &[String]) -> Checked {
 /// body targets jointly. `progress(segment or body, done, total)`.
 pub fn solve(model: &Model, options: &CompileOptions, progress: &mut dyn FnMut(&str, usize, usize)) -> SolvedDesign {
     compile::solve_lowered(model, &compile::lower(model), options, progress)
+}
+
+/// Smooth: re-solve every solved segment so that its smooth solid of radius `radius` (m)
+/// meets the targets (`compile --smooth`, docs/smoothing.md), and render the report again
+/// with rough and smooth side by side.
+pub fn smooth(model: &Model, compiled: Compiled, radius: f64, spec_name: &str, options: &CompileOptions) -> Compiled {
+    let mut design = compiled.design;
+    smoothing::apply(model, &mut design, radius, options);
+    Compiled::new(model, design, spec_name, options.timings)
 }
 
 /// Build geometry: the watertight meshes of every solved segment and body, each checked
@@ -100,9 +110,20 @@ pub fn emit(
         mold_only: options.mold_only.clone(),
     };
     let needed = options.formats.iter().any(|f| f.needs_geometry()) || options.molds;
-    let built = needed.then(|| build_geometry(model, &compiled.design, &stage));
-    let designs = compiled.designs();
-    outputs::write(&model.at_solution(&designs), &compiled.report, &designs, built, spec, out, options)
+    // A smooth segment's files are written at its smooth design, its STL and GLB carry the
+    // smooth solid (docs/smoothing.md).
+    let smooth = smoothing::any(&compiled.design);
+    let designs = if smooth { smoothing::designs(&compiled.design) } else { compiled.designs() };
+    let at = model.at_solution(&designs);
+    let built = needed.then(|| {
+        geometry::stage::build(&at, &designs, &stage).map(|mut built| {
+            if smooth {
+                smoothing::substitute(&mut built.geometry, smoothing::meshes(model, &compiled.design, &designs));
+            }
+            built
+        })
+    });
+    outputs::write(&at, &compiled.report, &designs, built, spec, out, options)
 }
 
 /// parse → analyse → solve → emit (in memory): a spec's text to its checked model (with its

@@ -89,6 +89,8 @@ pub struct SolvedSegment {
     /// Each target quantity's spread under the printer's tolerance, before and after the
     /// robust phase (`None` for a design that was not solved on its own).
     pub tolerance_sensitivity: Option<super::tolerance::SensitivityReport>,
+    /// The smooth solid's design and quantities (`compile --smooth`, [`super::smooth`]).
+    pub smooth: Option<super::smooth::SmoothSolution>,
 }
 
 impl SolvedSegment {
@@ -181,6 +183,7 @@ impl SolvedSegment {
             feasible,
             outcome,
             tolerance_sensitivity: None,
+            smooth: None,
         }
     }
 

@@ -16,6 +16,7 @@ pub mod joint;
 mod problem;
 pub(crate) mod qp;
 pub mod robust;
+pub mod smooth;
 pub mod tolerance;
 
 use std::time::Instant;
