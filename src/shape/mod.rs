@@ -18,7 +18,7 @@
 //! shape that is not a box implements the same trait: its mass properties by closed form, its
 //! section as a function of x (with [`Shape::x_faces`] at every change of slope, so each slice
 //! between faces is smooth), and a mesh of its own in geometry (boxes go through the exact
-//! box-cell mesher; see docs/architecture-registries.md, "Adding a shape").
+//! box-cell mesher; see docs/architecture.md, "Adding a shape").
 
 pub mod cuboid;
 

@@ -106,7 +106,7 @@ def check_mesh(label, mesh, volume, com, scale):
     report(d <= REL_MESH * size, f"{label}: centre of mass {np.round(c, 6).tolist()} mm vs softbot {np.round(com, 6).tolist()} (off {d:.1e} mm)")
 
 
-def admesh(label, stl, volume):
+def admesh(label, stl, volume, tolerance=REL_ADMESH):
     out = subprocess.run(["admesh", str(stl)], capture_output=True, text=True)
     text = out.stdout + out.stderr
     if out.returncode != 0:
@@ -121,7 +121,7 @@ def admesh(label, stl, volume):
     bad = {k: fields.get(k) for k in clean if fields.get(k, -1) != 0}
     report(not bad, f"{label}: admesh fixes nothing ({', '.join(f'{k} {int(fields.get(k, -1))}' for k in clean)})")
     v = fields.get("Volume")
-    ok = v is not None and rel(v, volume) <= REL_ADMESH
+    ok = v is not None and rel(v, volume) <= tolerance
     report(ok, f"{label}: admesh volume {v} mm^3 vs softbot {volume:.6f}, {int(fields.get('Number of parts', -1))} shell(s)")
 
 

@@ -62,6 +62,18 @@ for spec in specs/*.softbot; do
   NODE_PATH="$TOOLS/node_modules" node tests/interop/validate_gltf.js "$out/$name.mold"/*.glb | tee -a "$log" || true
   "$VENV/bin/python" tests/interop/check_mold.py "$out/$name.mold" | tee -a "$log" || true
 done
+# Smooth bodies (issue 12): the smooth STL and GLB of a small spec in trimesh, admesh and the
+# glTF validator, against the report's smooth mass properties (tests/interop/check_smooth.py).
+rc=0
+"$bin" compile tests/smooth/small.softbot -o "$out/smooth" --smooth 1mm --format stl,glb,json >"$out/smooth.log" 2>&1 || rc=$?
+if [ "$rc" = 0 ]; then
+  echo "ok   tests/smooth/small.softbot: softbot compile --smooth 1mm exited 0" | tee -a "$log"
+  NODE_PATH="$TOOLS/node_modules" node tests/interop/validate_gltf.js "$out/smooth"/*.glb | tee -a "$log" || true
+  "$VENV/bin/python" tests/interop/check_smooth.py "$out/smooth" | tee -a "$log" || true
+else
+  cat "$out/smooth.log"
+  echo "FAIL tests/smooth/small.softbot: softbot compile --smooth 1mm exited $rc" | tee -a "$log"
+fi
 passed=$(grep -c '^ok ' "$log" || true)
 failed=$(grep -c '^FAIL' "$log" || true)
 echo "interop checks took $((SECONDS - start)) s"
