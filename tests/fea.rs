@@ -198,6 +198,12 @@ fn softbot(args: &[&str]) -> std::process::Output {
 /// (docs/physics.md, "The converged stiffness").
 const CONVERGED: f64 = 154.3;
 
+/// Rendered diagnostics with miette's line wrapping undone (the `│` gutter and the breaks), so
+/// a message can be looked for whole.
+fn unwrapped(rendered: &str) -> String {
+    rendered.replace('│', " ").split_whitespace().collect::<Vec<_>>().join(" ")
+}
+
 #[test]
 fn verify_is_within_one_percent_of_the_converged_stiffness_and_exits_0_when_fea_agrees() {
     if tools().is_none() {
@@ -210,10 +216,11 @@ fn verify_is_within_one_percent_of_the_converged_stiffness_and_exits_0_when_fea_
     let out = softbot(&["verify", "specs/flexible_hitch.softbot", "-o", &d]);
     let (stdout, stderr) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
     // FEA agrees with the closed form within 10 %: exit 0; the k_axial target (0.1 %) missed by
-    // FEA is a note (README: exit codes).
+    // FEA is a note, a warning diagnostic (README: exit codes).
     assert_eq!(out.status.code(), Some(0), "{stdout}\n{stderr}");
+    let said = unwrapped(&stderr);
     assert!(
-        stderr.contains("note: segment hitch_segment: k_axial by FEA is") && stderr.contains("(tolerance 0.1 %)"),
+        said.contains("⚠ segment hitch_segment: k_axial by FEA is") && said.contains("(tolerance 0.1 %)"),
         "{stderr}"
     );
     assert!(stdout.contains("FEA of hitch_segment") && stdout.contains("closed form series+junction"), "{stdout}");
@@ -267,10 +274,11 @@ fn verify_exits_5_when_fea_disagrees_with_the_closed_form() {
         softbot(&["verify", "specs/detailed_pyramidal.softbot", "--starts", "4", "--fea-max-level", "1", "-o", &d]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(5), "{stderr}");
+    let said = unwrapped(&stderr);
     assert!(
-        stderr.contains("k_axial by FEA is")
-            && stderr.contains("off its closed form (series+junction")
-            && stderr.contains("agreement asked: 10 %"),
+        said.contains("× segment detailed_pyramidal: k_axial by FEA is")
+            && said.contains("off its closed form (series+junction")
+            && said.contains("agreement asked: 10 %"),
         "{stderr}"
     );
     // a looser agreement asked: the same FEA agrees
