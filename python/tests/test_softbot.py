@@ -34,7 +34,7 @@ def test_check_returns_the_resolved_model_in_si():
 
 def test_errors_raise_spec_error_with_file_line_and_column():
     with pytest.raises(softbot.SpecError) as e:
-        softbot.check(ROOT / "tests" / "bad" / "typo_in_name.softbot")
+        softbot.check(ROOT / "tests" / "cases" / "check" / "typo_in_name.softbot")
     assert "typo_in_name.softbot:20:14" in str(e.value)
     assert "did you mean `body.h`?" in str(e.value)
     with pytest.raises(softbot.SpecError) as e:
@@ -108,7 +108,7 @@ def test_bad_jobs_give_error_results_and_the_batch_goes_on():
     assert "the spec has no parameter `Q`" in results[3]["error"]
     assert [r.get("line") for r in results] == [None, 2, 3, 4, None]
     with pytest.raises(softbot.SpecError):
-        softbot.batch(ROOT / "tests" / "bad" / "typo_in_name.softbot", [{}])
+        softbot.batch(ROOT / "tests" / "cases" / "check" / "typo_in_name.softbot", [{}])
 
 
 def test_batch_threads_do_not_change_results_and_timings_are_optional():
