@@ -307,6 +307,20 @@ pub fn sha256_hex(bytes: &[u8]) -> String {
 }
 
 impl QuantitiesReport {
+    /// The closed-form quantities `q` as the report gives them (principal moments added, a
+    /// stiffness that is not a number left out).
+    pub fn of(q: &physics::Quantities<f64>) -> QuantitiesReport {
+        QuantitiesReport {
+            mass: q.mass,
+            com: q.com,
+            inertia_tensor: q.inertia,
+            principal_inertia: physics::principal_moments(&q.inertia),
+            k_axial: q.k_axial.ok(),
+            k_bend_y: q.k_bend_y.ok(),
+            k_bend_z: q.k_bend_z.ok(),
+        }
+    }
+
     /// The reported value of quantity `q` (`None`: a stiffness that is not a number): one arm
     /// per closed form of the quantity table, so a quantity computed a new way needs its field.
     pub fn get(&self, q: Quantity) -> Option<f64> {
@@ -413,15 +427,7 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentR
 
     let (entries, mean_rel_error, all_met) = target_reports(targets, q);
 
-    let quantities = q.mass.is_finite().then(|| QuantitiesReport {
-        mass: q.mass,
-        com: q.com,
-        inertia_tensor: q.inertia,
-        principal_inertia: physics::principal_moments(&q.inertia),
-        k_axial: q.k_axial.ok(),
-        k_bend_y: q.k_bend_y.ok(),
-        k_bend_z: q.k_bend_z.ok(),
-    });
+    let quantities = q.mass.is_finite().then(|| QuantitiesReport::of(q));
     if let Err(e) = q.k_axial {
         notes.push(format!("axial stiffness is not defined: {e}"));
     }
@@ -714,15 +720,7 @@ mod tests {
         };
         let prisms = [b(0.01, 0.02, 0.03, 0.0, 0.005), b(0.004, 0.01, 0.02, 0.025, 0.003)];
         let q = physics::quantities(&prisms, 1070.0, 1e5);
-        let r = QuantitiesReport {
-            mass: q.mass,
-            com: q.com,
-            inertia_tensor: q.inertia,
-            principal_inertia: physics::principal_moments(&q.inertia),
-            k_axial: q.k_axial.ok(),
-            k_bend_y: q.k_bend_y.ok(),
-            k_bend_z: q.k_bend_z.ok(),
-        };
+        let r = QuantitiesReport::of(&q);
         for quantity in Quantity::ALL {
             assert_eq!(r.get(quantity), q.get(quantity), "{}", quantity.name());
             assert!(r.get(quantity).is_some_and(|v| v != 0.0), "{}", quantity.name());

@@ -279,9 +279,14 @@ pub fn mold(
     count: u32,
     settings: &MoldSettings,
 ) -> Result<Mold, Vec<Error>> {
-    let count = count.max(1);
-    let copies: Vec<(&Segment, &[f64], f64)> = (0..count).map(|i| (seg, x, copy_shift(i, count, seg.length))).collect();
+    let copies = copies_of(seg, x, count);
     mold_copies(name, span, &copies, settings)
+}
+
+/// `count` (at least one) copies of `seg` at design `x`, centred on their body's middle.
+fn copies_of<'a>(seg: &'a Segment, x: &'a [f64], count: u32) -> Vec<(&'a Segment, &'a [f64], f64)> {
+    let count = count.max(1);
+    (0..count).map(|i| (seg, x, copy_shift(i, count, seg.length))).collect()
 }
 
 /// The molds that cast `count` copies of `seg` at design `x` (see [`molds_copies`]).
@@ -293,8 +298,7 @@ pub fn molds(
     count: u32,
     settings: &MoldSettings,
 ) -> Result<Vec<Mold>, Vec<Error>> {
-    let count = count.max(1);
-    let copies: Vec<(&Segment, &[f64], f64)> = (0..count).map(|i| (seg, x, copy_shift(i, count, seg.length))).collect();
+    let copies = copies_of(seg, x, count);
     molds_copies(name, span, &copies, settings)
 }
 
