@@ -2,9 +2,8 @@
 //! laid out at their solved lengths, its mass properties and stiffness, whether its copies
 //! meet face to face, its body targets, its anchors and springs, and the joint solve's note.
 
-use super::report::{
-    body_targets, AnchorReport, BodyAnchorReport, BodyReport, CopyReport, SegmentReport, SpringReport,
-};
+use super::report::{body_targets, BodyAnchorReport, BodyReport, CopyReport, SpringReport};
+use crate::geometry::anchors::Placed;
 use crate::model::{Body, Model, PrismValues, Quantity};
 use crate::physics;
 use crate::solve::design::{JointSolve, SolvedSegment};
@@ -34,14 +33,9 @@ pub fn body_prisms(model: &Model, body: &Body, designs: &[SolvedSegment]) -> (Ve
     (offsets, prisms)
 }
 
-/// The body reports of `model` (at the solved lengths) from its solved segments, their
-/// reports (for the anchors) and each body's joint solve.
-pub fn bodies(
-    model: &Model,
-    designs: &[SolvedSegment],
-    segments: &[SegmentReport],
-    joints: &[Option<JointSolve>],
-) -> Vec<BodyReport> {
+/// The body reports of `model` (at the solved lengths) from its solved segments and each
+/// body's joint solve.
+pub fn bodies(model: &Model, designs: &[SolvedSegment], joints: &[Option<JointSolve>]) -> Vec<BodyReport> {
     model
         .bodies
         .iter()
@@ -119,7 +113,7 @@ pub fn bodies(
                 notes.push(format!("the material outside the feet is in {carrying} pieces: no load path along x"));
             }
             let inertia = mp.inertia;
-            let (anchors, springs) = body_anchors(model, &order, &offsets, segments);
+            let (anchors, springs) = body_anchors(model, &order, &offsets, designs);
             let undefined = physics::SliceError { x0: 0.0, x1: 0.0, area: 0.0 };
             let quantities = physics::Quantities {
                 mass: mp.mass,
@@ -185,17 +179,18 @@ fn body_anchors(
     model: &Model,
     order: &[usize],
     offsets: &[f64],
-    segments: &[SegmentReport],
+    designs: &[SolvedSegment],
 ) -> (Vec<BodyAnchorReport>, Vec<SpringReport>) {
-    let name = |i: usize, a: &AnchorReport| format!("{}_{}/{}", model.segments[order[i]].name, i + 1, a.name);
-    let at = |i: usize, a: &AnchorReport| [a.position[0] + offsets[i], a.position[1], a.position[2]];
+    let placed = |s: usize| designs[s].anchors.as_ref().map_or(&[][..], |a| &a.layout.anchors[..]);
+    let name = |i: usize, a: &Placed| format!("{}_{}/{}", model.segments[order[i]].name, i + 1, a.name);
+    let at = |i: usize, a: &Placed| [a.position[0] + offsets[i], a.position[1], a.position[2]];
     let mut out = Vec::new();
     let mut springs = Vec::new();
     for (i, &s) in order.iter().enumerate() {
-        for a in &segments[s].anchors {
+        for a in placed(s) {
             out.push(BodyAnchorReport { name: name(i, a), position: at(i, a) });
             let Some(&next) = order.get(i + 1) else { continue };
-            if let Some(b) = segments[next].anchors.iter().find(|b| b.name == a.name) {
+            if let Some(b) = placed(next).iter().find(|b| b.name == a.name) {
                 let (p, q) = (at(i, a), at(i + 1, b));
                 let rest_length = (0..3).map(|k| (q[k] - p[k]).powi(2)).sum::<f64>().sqrt();
                 springs.push(SpringReport { from: name(i, a), to: name(i + 1, b), rest_length });

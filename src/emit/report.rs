@@ -8,7 +8,7 @@ use serde::{Serialize, Serializer};
 use crate::model::{BendAxis, ClosedForm, ConstraintKind, Quantity, Relation, Segment, Target, Tolerance};
 use crate::physics;
 use crate::solve::design::{Outcome, Side, SolvedSegment};
-use crate::solve::{self, LowerError};
+use crate::solve::{check_target, LowerError, MAX_VARIABLES};
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Report {
@@ -140,19 +140,8 @@ pub struct HoleReport {
     pub size: Option<[f64; 3]>,
 }
 
-/// What cutting every anchor hole changes (closed forms of the prisms and the hole boxes; the
-/// meshes cut with `--anchor-holes` are checked against the same numbers).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct HoleEffectReport {
-    /// m³, all holes together
-    pub volume: f64,
-    /// kg (negative)
-    pub mass_change: f64,
-    /// m
-    pub com_change: [f64; 3],
-    /// kg m², with holes minus without, principal moments in ascending order
-    pub principal_inertia_change: [f64; 3],
-}
+/// What cutting every anchor hole changes (computed with the anchors' layout, in geometry).
+pub use crate::geometry::anchors::HoleEffect as HoleEffectReport;
 
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct MaterialReport {
@@ -359,7 +348,7 @@ fn target_reports(
     let mut ordered: Vec<&Target> = targets.iter().collect();
     ordered.sort_by_key(|t| t.quantity);
     for t in ordered {
-        let c = solve::check_target(t, q);
+        let c = check_target(t, q);
         if let Some(e) = c.rel_error {
             sum += e;
             count += 1;
@@ -415,7 +404,7 @@ fn unsolvable_note(seg: &Segment, e: &LowerError) -> String {
             format!("no design satisfies the constraints: these equalities contradict each other: {}", names.join(", "))
         }
         LowerError::TooManyVariables(n) => {
-            format!("{n} free variables; the solver handles at most {}", solve::MAX_VARIABLES)
+            format!("{n} free variables; the solver handles at most {}", MAX_VARIABLES)
         }
     }
 }
@@ -494,8 +483,7 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentR
         .collect();
 
     // The closed forms' assumptions.
-    let parents: Vec<Option<usize>> = seg.prisms.iter().map(|p| p.parent).collect();
-    for v in physics::check_assumptions(prism_values, &parents) {
+    for v in &design.assumptions {
         let name = |i: usize| seg.prisms.get(i).map_or("?".to_string(), |p| p.name.clone());
         let what = match v.kind {
             physics::ViolationKind::Overlap => format!("prisms `{}` and `{}` overlap", name(v.a), name(v.b)),
@@ -507,7 +495,7 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentR
         notes.push(format!("{what} by {} mm^3: the closed forms count that volume twice, so the quantities above are not those of the solid", crate::numbers::fixed(v.volume * 1e9, 3)));
     }
 
-    notes.extend(stiffness_validity_notes(seg, prism_values));
+    notes.extend(stiffness_validity_notes(seg, &design.validity));
 
     let solver = solution.map(|s| SolverReport {
         method: s.method.describe(),
@@ -538,24 +526,11 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentR
         });
     }
     let met = all_met && feasible;
-    let (anchors, hole_effect, anchor_notes) = anchor_reports(seg, prism_values);
+    let (anchors, hole_effect, anchor_notes) = anchor_reports(seg, design.anchors.as_ref());
     notes.extend(anchor_notes);
-    if solution.is_some() && feasible && !all_met {
+    if let Some(advice) = &design.advice {
         let off = off_targets(&entries);
-        let mut limits: Vec<super::advice::Limit> = constraints
-            .iter()
-            .enumerate()
-            .filter(|(_, c)| c.active)
-            .map(|(index, c)| super::advice::Limit::Constraint { index, multiplier: c.multiplier.unwrap_or(0.0) })
-            .collect();
-        limits.extend(variables.iter().enumerate().filter_map(|(var, v)| {
-            v.at_bound.map(|b| super::advice::Limit::Bound {
-                var,
-                upper: b == "upper",
-                multiplier: v.multiplier.unwrap_or(0.0),
-            })
-        }));
-        notes.push(format!("targets not met: {}; {}", off.join(", "), super::advice::advise(seg, targets, x, limits)));
+        notes.push(format!("targets not met: {}; {}", off.join(", "), super::advice::words(seg, advice)));
     }
     // A segment that could not be solved is neither met nor (when its constraints cannot be
     // lowered) feasible, whatever its start point gives.
@@ -571,7 +546,7 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentR
     // the segment's targets unmet.
     let smooth = design.smooth.as_ref().map(|s| super::smooth::report(seg, targets, q, s));
     let met = match &design.smooth {
-        Some(s) if !targets.iter().all(|t| solve::check_target(t, &s.evaluation.quantities).met) => {
+        Some(s) if !targets.iter().all(|t| check_target(t, &s.evaluation.quantities).met) => {
             notes.push(format!(
                 "the smooth solid (radius {} mm) misses a target beyond its tolerance (see `smooth`)",
                 crate::numbers::fixed(s.evaluation.solid.radius * 1e3, 3)
@@ -607,20 +582,17 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentR
     }
 }
 
-/// The anchors of `seg` at the design `prism_values`, what their holes change, and notes on
-/// anchors that fail their checks (the diagnostics come from `compile`'s geometry stage).
+/// The anchors of `seg` at the design (`anchors`: their layout, from the solve stage), what
+/// their holes change, and notes on anchors that fail their checks (the diagnostics come from
+/// `compile`'s geometry stage).
 fn anchor_reports(
     seg: &Segment,
-    prism_values: &[crate::model::PrismValues<f64>],
+    anchors: Option<&crate::geometry::anchors::AtDesign>,
 ) -> (Vec<AnchorReport>, Option<HoleEffectReport>, Vec<String>) {
-    use crate::geometry::{anchors, snapped};
-    if seg.anchors.is_empty()
-        || prism_values.iter().any(|p| ![p.h, p.w, p.l, p.xc, p.yc, p.zc].iter().all(|v| v.is_finite()))
-    {
+    let Some(at) = anchors else {
         return (Vec::new(), None, Vec::new());
-    }
-    let (prisms, _) = snapped(prism_values, &[0.0]);
-    let layout = anchors::layout(seg, &prisms);
+    };
+    let layout = &at.layout;
     let notes = layout.errors.iter().map(|e| format!("anchor check: {}", e.message)).collect();
     let reports = seg
         .anchors
@@ -645,28 +617,16 @@ fn anchor_reports(
             }),
         })
         .collect();
-    let holes = layout.hole_boxes();
-    let effect = (!holes.is_empty() && layout.errors.is_empty()).then(|| {
-        let (without, with) = anchors::hole_effect(&prisms, &holes, seg.material.density);
-        let volume = holes.iter().map(|b| (0..3).map(|k| b.hi[k] - b.lo[k]).product::<f64>()).sum();
-        let (p0, p1) = (physics::principal_moments(&without.inertia), physics::principal_moments(&with.inertia));
-        HoleEffectReport {
-            volume,
-            mass_change: with.mass - without.mass,
-            com_change: [0, 1, 2].map(|k| with.com[k] - without.com[k]),
-            principal_inertia_change: [0, 1, 2].map(|k| p1[k] - p0[k]),
-        }
-    });
-    (reports, effect, notes)
+    (reports, at.effect, notes)
 }
 
 /// Warnings, before any FEA, where the solved design leaves the stiffness closed forms'
 /// validity (src/physics/validity.rs), naming the prisms.
-fn stiffness_validity_notes(seg: &Segment, prisms: &[crate::model::PrismValues<f64>]) -> Vec<String> {
+fn stiffness_validity_notes(seg: &Segment, outside: &[physics::validity::Outside]) -> Vec<String> {
     use physics::validity::{OutsideKind, MAX_SECTION_RATIO, MAX_SPAN_RATIO};
     let names = |ids: &[usize]| ids.iter().map(|&i| format!("`{}`", seg.prisms[i].name)).collect::<Vec<_>>().join(" ");
-    physics::validity::check(prisms)
-        .into_iter()
+    outside
+        .iter()
         .map(|v| {
             let at = format!("between x = {}..{} mm ({}) and {}..{} mm ({})", crate::numbers::fixed(v.x[0] * 1e3, 2), crate::numbers::fixed(v.x[1] * 1e3, 2),
                 names(&v.first), crate::numbers::fixed(v.x[1] * 1e3, 2), crate::numbers::fixed(v.x[2] * 1e3, 2),

@@ -49,7 +49,7 @@ impl Hole {
 }
 
 /// The anchors of a segment at the design and what is wrong with them.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Layout {
     pub anchors: Vec<Placed>,
     /// Diagnostics pointing at the anchors (one per declared anchor at most).
@@ -320,6 +320,54 @@ pub fn hole_effect(
     let mut cut = prisms.to_vec();
     cut.extend(holes.iter().map(void_prism));
     (without, physics::mass_properties(&cut, density))
+}
+
+/// What cutting every anchor hole changes: closed forms of the prisms and the hole boxes (the
+/// meshes cut with `--anchor-holes` are checked against the same numbers).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct HoleEffect {
+    /// m³, all holes together
+    pub volume: f64,
+    /// kg (negative)
+    pub mass_change: f64,
+    /// m
+    pub com_change: [f64; 3],
+    /// kg m², with holes minus without, principal moments in ascending order
+    pub principal_inertia_change: [f64; 3],
+}
+
+/// A segment's anchors at a solved design: their layout on the snapped boxes the mesher uses
+/// (positions, holes, what is wrong with them) and, when every hole could be placed, what the
+/// holes change.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AtDesign {
+    pub layout: Layout,
+    pub effect: Option<HoleEffect>,
+}
+
+/// The anchors of `seg` at the design `prism_values`; `None` when it has none or a prism is
+/// not finite.
+pub fn at_design(seg: &Segment, prism_values: &[PrismValues<f64>]) -> Option<AtDesign> {
+    if seg.anchors.is_empty()
+        || prism_values.iter().any(|p| ![p.h, p.w, p.l, p.xc, p.yc, p.zc].iter().all(|v| v.is_finite()))
+    {
+        return None;
+    }
+    let (prisms, _) = super::snapped(prism_values, &[0.0]);
+    let layout = layout(seg, &prisms);
+    let holes = layout.hole_boxes();
+    let effect = (!holes.is_empty() && layout.errors.is_empty()).then(|| {
+        let (without, with) = hole_effect(&prisms, &holes, seg.material.density);
+        let volume = holes.iter().map(|b| (0..3).map(|k| b.hi[k] - b.lo[k]).product::<f64>()).sum();
+        let (p0, p1) = (physics::principal_moments(&without.inertia), physics::principal_moments(&with.inertia));
+        HoleEffect {
+            volume,
+            mass_change: with.mass - without.mass,
+            com_change: [0, 1, 2].map(|k| with.com[k] - without.com[k]),
+            principal_inertia_change: [0, 1, 2].map(|k| p1[k] - p0[k]),
+        }
+    });
+    Some(AtDesign { layout, effect })
 }
 
 /// A box as a void prism.

@@ -2,10 +2,12 @@
 //!
 //! [`SolvedSegment`] is one segment at its design point: the free variables, the prisms they
 //! give, the closed-form quantities, every constraint's status with the KKT multipliers of the
-//! active ones, every variable's bound status, and how the solver ended ([`Outcome`], an error
-//! kept as a value until emit renders it). Nothing here is text: the report, the table and the
+//! active ones, every variable's bound status, how the solver ended ([`Outcome`], an error
+//! kept as a value until emit renders it) and, when it misses its targets, the advice on what
+//! limits it ([`super::advice`]). Nothing here is text: the report, the table and the
 //! notes are rendered from these values by [`crate::emit`].
 
+use super::advice::{Hold, Limit};
 use super::{multipliers, ActiveRow, LowerError, Problem, Row, Solution, ACTIVE_TOL, FEASIBILITY_TOL};
 use crate::model::{Dim, PrismValues, Relation, Segment, Target};
 use crate::physics::Quantities;
@@ -91,6 +93,18 @@ pub struct SolvedSegment {
     pub tolerance_sensitivity: Option<super::tolerance::SensitivityReport>,
     /// The smooth solid's design and quantities (`compile --smooth`, [`super::smooth`]).
     pub smooth: Option<super::smooth::SmoothSolution>,
+    /// What limits a solved, feasible design that misses its targets, and how far to move
+    /// each limit ([`super::advice`]); `None` otherwise.
+    pub advice: Option<super::advice::Advice>,
+    /// The SMA anchors at the design: where each is, its hole, what the holes change
+    /// ([`crate::geometry::anchors::at_design`]); `None` when the segment has none.
+    pub anchors: Option<crate::geometry::anchors::AtDesign>,
+    /// The closed forms' assumptions the prisms at `x` break (overlaps, voids outside their
+    /// parents), in [`crate::physics::check_assumptions`]'s order.
+    pub assumptions: Vec<crate::physics::Violation>,
+    /// Where the design leaves the stiffness closed forms' validity
+    /// ([`crate::physics::validity::check`]).
+    pub validity: Vec<crate::physics::validity::Outside>,
 }
 
 impl SolvedSegment {
@@ -150,7 +164,7 @@ impl SolvedSegment {
             .collect();
         let feasible = constraints.iter().all(|c| c.violation * 1e3 <= FEASIBILITY_TOL)
             && seg.variables.iter().zip(x).all(|(v, xi)| *xi >= v.min - 1e-12 && *xi <= v.max + 1e-12);
-        let bounds = seg
+        let bounds: Vec<BoundStatus> = seg
             .variables
             .iter()
             .enumerate()
@@ -173,17 +187,27 @@ impl SolvedSegment {
                 BoundStatus { at, multiplier }
             })
             .collect();
+        let quantities = super::evaluate(seg, x);
+        let met = targets.iter().all(|t| super::check_target(t, &quantities).met);
+        let advice = (outcome.solution().is_some() && feasible && !met)
+            .then(|| super::advice::advise(seg, targets, x, limits(&constraints, &bounds)));
+        let prisms = seg.prism_values(x);
+        let parents: Vec<Option<usize>> = seg.prisms.iter().map(|p| p.parent).collect();
         SolvedSegment {
             targets: targets.to_vec(),
             x: x.to_vec(),
-            prisms: seg.prism_values(x),
-            quantities: super::evaluate(seg, x),
+            anchors: crate::geometry::anchors::at_design(seg, &prisms),
+            assumptions: crate::physics::check_assumptions(&prisms, &parents),
+            validity: crate::physics::validity::check(&prisms),
+            prisms,
+            quantities,
             constraints,
             bounds,
             feasible,
             outcome,
             tolerance_sensitivity: None,
             smooth: None,
+            advice,
         }
     }
 
@@ -196,6 +220,24 @@ impl SolvedSegment {
     pub fn seconds(&self) -> Option<f64> {
         self.solution().map(|s| s.seconds)
     }
+}
+
+/// The limits of a design for its advice: its active constraints, then its variables at a
+/// bound, each with its multiplier (0 when it has none).
+fn limits(constraints: &[ConstraintStatus], bounds: &[BoundStatus]) -> Vec<Limit> {
+    let mut limits: Vec<Limit> = constraints
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.active)
+        .map(|(index, c)| Limit { hold: Hold::Constraint { index }, multiplier: c.multiplier.unwrap_or(0.0) })
+        .collect();
+    limits.extend(bounds.iter().enumerate().filter_map(|(var, b)| {
+        b.at.map(|side| Limit {
+            hold: Hold::Bound { var, upper: side == Side::Upper },
+            multiplier: b.multiplier.unwrap_or(0.0),
+        })
+    }));
+    limits
 }
 
 /// How the joint solve of a body with body targets ended.

@@ -10,6 +10,7 @@
 //! the paper's fmincon and the Python reference (scipy) use for this problem; with exact
 //! gradients it converges in tens of iterations (figures in docs/performance.md).
 
+pub mod advice;
 pub mod design;
 mod gauss_newton;
 pub mod joint;
