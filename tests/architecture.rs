@@ -207,3 +207,151 @@ fn the_scanner_finds_every_form_of_a_crate_path() {
     assert_eq!(crate_paths("$crate::x; notcrate::y"), Vec::<Vec<String>>::new());
     assert_eq!(code("use a; // crate::emit"), "use a; ");
 }
+
+/// What emit may name of the solve stage: the solved design's plain data (every item of
+/// `solve::design`, the advice's, tolerance's and smooth solve's data types, the target check
+/// and the solver's constants), never its machinery — the QP, Gauss–Newton, the problem
+/// lowering, the optimizers, the multipliers, the closed forms' evaluator. Emit renders
+/// values; anything it needs computed belongs on `SolvedSegment`.
+const EMIT_MAY_USE_OF_SOLVE: &[&str] = &[
+    "design",
+    "advice::Advice",
+    "advice::Effect",
+    "advice::Hold",
+    "advice::Move",
+    "advice::OutOfReach",
+    "tolerance::SensitivityReport",
+    "tolerance::SpreadReport",
+    "tolerance::MODEL",
+    "smooth::SmoothSolution",
+    "smooth::SMOOTH_TOLERANCE",
+    "check_target",
+    "TargetCheck",
+    "LowerError",
+    "MAX_VARIABLES",
+];
+
+/// The paths a `use` tree (or a path written out in code) starting at `text` names in full:
+/// `a::{b, c::{d, e}}` gives `a::b`, `a::c::d`, `a::c::e`; `a;` gives `a`.
+fn use_tree(text: &str, at: &mut usize) -> Vec<Vec<String>> {
+    let b = text.as_bytes();
+    let skip = |at: &mut usize| {
+        while *at < b.len() && (b[*at] as char).is_whitespace() {
+            *at += 1;
+        }
+    };
+    skip(at);
+    if b.get(*at) == Some(&b'{') {
+        *at += 1;
+        let mut out = Vec::new();
+        loop {
+            skip(at);
+            match b.get(*at) {
+                None => break,
+                Some(b'}') => {
+                    *at += 1;
+                    break;
+                }
+                Some(b',') => *at += 1,
+                _ => {
+                    let before = *at;
+                    out.extend(use_tree(text, at));
+                    if *at == before {
+                        *at += 1; // not a path (`*`): skip it
+                    }
+                }
+            }
+        }
+        return out;
+    }
+    let start = *at;
+    while *at < b.len() && ((b[*at] as char).is_alphanumeric() || b[*at] == b'_') {
+        *at += 1;
+    }
+    if *at == start {
+        return Vec::new();
+    }
+    let ident = text[start..*at].to_string();
+    if text[*at..].starts_with("::") {
+        *at += 2;
+        let rest = use_tree(text, at);
+        if !rest.is_empty() {
+            return rest.into_iter().map(|p| std::iter::once(ident.clone()).chain(p).collect()).collect();
+        }
+    }
+    vec![vec![ident]]
+}
+
+/// Every path of the solve stage that `code` names, as `solve::a::b` after the `crate::`.
+fn solve_paths(code: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut from = 0;
+    while let Some(i) = code[from..].find("crate::") {
+        let start = from + i;
+        from = start + "crate::".len();
+        if code[..start].chars().last().is_some_and(|c| c.is_alphanumeric() || c == '_' || c == '$') {
+            continue;
+        }
+        let mut at = from;
+        for path in use_tree(code, &mut at) {
+            if path.first().is_some_and(|m| m == "solve") {
+                out.push(path.join("::"));
+            }
+        }
+    }
+    out
+}
+
+/// Whether emit may name `path` (`solve::…`) of the solve stage.
+fn emit_may_use(path: &str) -> bool {
+    let Some(item) = path.strip_prefix("solve::") else { return false };
+    EMIT_MAY_USE_OF_SOLVE.iter().any(|a| item == *a || item.strip_prefix(a).is_some_and(|r| r.starts_with("::")))
+}
+
+#[test]
+fn emit_renders_values_and_never_reaches_into_the_solver() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
+    let mut files = Vec::new();
+    sources(&src.join("emit"), &mut files);
+    assert!(files.len() > 10, "the scan read emit's files");
+    let mut forbidden = Vec::new();
+    for file in &files {
+        let text = std::fs::read_to_string(file).unwrap();
+        let body = text.split("#[cfg(test)]").next().unwrap_or_default();
+        // Code only, with the lines joined, so a `use` tree over several lines is read whole.
+        let code: String = body.lines().map(|l| format!("{}\n", code(l))).collect();
+        for path in solve_paths(&code) {
+            if !emit_may_use(&path) {
+                let name = file.strip_prefix(&src).unwrap().display();
+                forbidden.push(format!("src/{name}: emit names `{path}` of the solver's machinery"));
+            }
+        }
+    }
+    assert!(
+        forbidden.is_empty(),
+        "emit only renders values (docs/architecture.md): what it needs computed belongs on the solved design \
+         (solve::design::SolvedSegment):\n{}",
+        forbidden.join("\n")
+    );
+}
+
+#[test]
+fn the_emit_rule_reads_every_form_of_a_solve_path() {
+    let paths = |code: &str| solve_paths(code);
+    assert_eq!(paths("use crate::solve;"), vec!["solve"]);
+    assert_eq!(paths("use crate::solve::{self, LowerError};"), vec!["solve::self", "solve::LowerError"]);
+    assert_eq!(
+        paths("use crate::solve::{\n    design::{Outcome, Side},\n    qp,\n};"),
+        vec!["solve::design::Outcome", "solve::design::Side", "solve::qp"]
+    );
+    assert_eq!(paths("use crate::{numbers, solve::gauss_newton::step};"), vec!["solve::gauss_newton::step"]);
+    assert_eq!(paths("let s = crate::solve::qp::solve(&h);"), vec!["solve::qp::solve"]);
+    assert!(!emit_may_use("solve"), "the module itself gives every item");
+    assert!(!emit_may_use("solve::self"));
+    assert!(!emit_may_use("solve::qp::solve"));
+    assert!(!emit_may_use("solve::Problem"));
+    assert!(!emit_may_use("solve::smooth::solve"));
+    assert!(!emit_may_use("solve::designer"));
+    assert!(emit_may_use("solve::design::SolvedSegment"));
+    assert!(emit_may_use("solve::advice::Effect"));
+}
