@@ -5,6 +5,7 @@
 
 use crate::diagnostic::{Error, ErrorKind, Span};
 use crate::emit::{self, report::Report};
+use crate::fea::report::FeaReport;
 use crate::model::{Body, Dim, Model, Quantity, Segment, Target, Tolerance, DEFAULT_TOLERANCE};
 use crate::semantic;
 use crate::solve::design::{JointSolve, Outcome, SolvedDesign, SolvedSegment};
@@ -115,20 +116,35 @@ pub fn unknown_segments(model: &Model, overrides: &[TargetOverride]) -> Vec<Stri
         .collect()
 }
 
-/// A compiled spec: its solved design (plain data), the report rendered from it, and the
-/// wall-clock seconds of each segment's solve.
+/// A compiled spec: its solved design (plain data), each segment's FEA entry when the FEA ran,
+/// the report rendered from them, and the wall-clock seconds of each segment's solve.
 #[derive(Debug, Clone)]
 pub struct Compiled {
     pub design: SolvedDesign,
+    /// One per segment (`None`: not analysed); empty when no FEA ran.
+    pub fea: Vec<Option<FeaReport>>,
     pub report: Report,
     pub seconds: Vec<Option<f64>>,
+    /// Whether the report keeps the solver's wall-clock seconds.
+    pub timings: bool,
 }
 
 impl Compiled {
     /// `design` rendered into its report by [`emit::build::report`].
     pub fn new(model: &Model, design: SolvedDesign, spec_name: &str, timings: bool) -> Compiled {
-        let report = emit::build::report(model, &design, spec_name, timings);
-        Compiled { seconds: design.seconds(), design, report }
+        Compiled::with_fea(model, design, Vec::new(), spec_name, timings)
+    }
+
+    /// `design` and its FEA entries `fea` rendered into their report by [`emit::build::report`].
+    pub fn with_fea(
+        model: &Model,
+        design: SolvedDesign,
+        fea: Vec<Option<FeaReport>>,
+        spec_name: &str,
+        timings: bool,
+    ) -> Compiled {
+        let report = emit::build::report(model, &design, &fea, spec_name, timings);
+        Compiled { seconds: design.seconds(), design, fea, report, timings }
     }
 
     /// Every segment solved, feasible and within its targets' tolerances, and every body's
@@ -288,5 +304,5 @@ pub fn evaluate_design(model: &Model) -> SolvedDesign {
 
 /// The report of the spec's start point, without solving (`softbot eval`).
 pub fn evaluate(model: &Model, spec_name: &str) -> Report {
-    emit::build::report(model, &evaluate_design(model), spec_name, false)
+    emit::build::report(model, &evaluate_design(model), &[], spec_name, false)
 }

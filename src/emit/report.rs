@@ -5,6 +5,7 @@
 use serde::ser::SerializeMap;
 use serde::{Serialize, Serializer};
 
+use crate::fea::report::{FeaReport, LoopReport};
 use crate::model::{BendAxis, ClosedForm, ConstraintKind, Quantity, Relation, Segment, Target, Tolerance};
 use crate::physics;
 use crate::solve::design::{Outcome, Side, SolvedSegment};
@@ -273,7 +274,7 @@ pub struct SegmentReport {
     /// The finite-element check of the stiffness (`softbot verify`, `compile --fea`,
     /// `--fea-loop`); absent otherwise.
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub fea: Option<crate::fea::report::FeaReport>,
+    pub fea: Option<FeaReport>,
     /// The SMA anchors at the design, mirror copies included (absent when there are none).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub anchors: Vec<AnchorReport>,
@@ -409,9 +410,11 @@ fn unsolvable_note(seg: &Segment, e: &LowerError) -> String {
     }
 }
 
-/// The report of segment `seg` at its solved design: rendered from the values, nothing
-/// computed again but the notes' words (`timings`: the solver's seconds kept).
-pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentReport {
+/// The report of segment `seg` at its solved design and its FEA entry (`None`: not
+/// analysed): rendered from the values, nothing computed again but the notes' words
+/// (`timings`: the solver's seconds kept). After `--fea-loop` (the entry's `fea_loop`), the
+/// stiffnesses the loop matched are judged by their FEA values against the real targets.
+pub fn segment(seg: &Segment, design: &SolvedSegment, fea: Option<&FeaReport>, timings: bool) -> SegmentReport {
     let (targets, x, q, prism_values) = (&design.targets, &design.x, &design.quantities, &design.prisms);
     let solution = design.solution();
     let mut notes = Vec::new();
@@ -556,6 +559,12 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentR
         _ => met,
     };
 
+    let mut entries = entries;
+    let (mut mean_rel_error, mut met) = (mean_rel_error, met);
+    if let Some(l) = fea.and_then(|f| f.fea_loop.as_ref()) {
+        (mean_rel_error, met) = judged_by_fea(seg, l, &mut entries, &mut notes, feasible);
+    }
+
     SegmentReport {
         name: seg.name.clone(),
         material: MaterialReport {
@@ -574,12 +583,55 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, timings: bool) -> SegmentR
         constraints,
         solver,
         notes,
-        fea: None,
+        fea: fea.cloned(),
         anchors,
         hole_effect,
         tolerance_sensitivity: design.tolerance_sensitivity.clone(),
         smooth,
     }
+}
+
+/// The targets `--fea-loop` matched by FEA (k_axial, and k_bend_y / k_bend_z when they are
+/// targets) judged by the loop's last step `l` against the real targets; the mean error and
+/// whether the segment is met again from `entries`; the advice dropped when every target is
+/// then met, and a note on how k_axial was judged.
+fn judged_by_fea(
+    seg: &Segment,
+    l: &LoopReport,
+    entries: &mut [(String, TargetReport)],
+    notes: &mut Vec<String>,
+    feasible: bool,
+) -> (Option<f64>, bool) {
+    let Some(step) = l.iterations.last() else { return (None, false) };
+    let tolerance = l.tolerance;
+    let judged = std::iter::once((Quantity::KAxial.name(), l.target, step.k_fea, step.rel_error))
+        .chain(step.bending.iter().map(|b| (b.quantity, b.target, b.k_fea, b.rel_error)));
+    for (quantity, target, k_fea, rel_error) in judged {
+        if let Some((_, t)) = entries.iter_mut().find(|(n, _)| n == quantity) {
+            t.target = target;
+            t.achieved = Some(k_fea);
+            t.rel_error = Some(rel_error.abs());
+            t.tolerance_kind = "relative";
+            t.tolerance = tolerance;
+            t.met = rel_error.abs() <= tolerance;
+        }
+    }
+    let errors: Vec<f64> = entries.iter().filter_map(|(_, t)| t.rel_error).collect();
+    let mean_rel_error = (!errors.is_empty()).then(|| errors.iter().sum::<f64>() / errors.len() as f64);
+    let all_met = entries.iter().all(|(_, t)| t.met);
+    notes.retain(|n| !(n.starts_with("targets not met") && all_met));
+    notes.push(format!(
+        "k_axial is matched by FEA (--fea-loop): its target {} N/m is judged against k_FEA = {} N/m (mesh level {}) \
+         within {} %; the closed form ({}) gives {} N/m here, solved for the corrected target {} N/m",
+        l.target,
+        crate::numbers::fixed(step.k_fea, 3),
+        step.level,
+        100.0 * tolerance,
+        seg.stiffness_model.name(),
+        crate::numbers::fixed(step.k_model, 3),
+        crate::numbers::fixed(step.solved_for, 3)
+    ));
+    (mean_rel_error, all_met && feasible)
 }
 
 /// The anchors of `seg` at the design (`anchors`: their layout, from the solve stage), what

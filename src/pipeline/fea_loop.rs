@@ -18,8 +18,7 @@ use std::path::Path;
 
 use crate::compile::{targets_for, CompileOptions, Compiled};
 use crate::diagnostic::{Error, ErrorKind, Span};
-use crate::emit::report::{segment as segment_report, SegmentReport};
-use crate::fea::report::{self, LoopReport, LoopStep, MatchedStep};
+use crate::fea::report::{self, FeaReport, LoopReport, LoopStep, MatchedStep};
 use crate::fea::{analyse, tools, Job, Options, Staging, Tools};
 use crate::model::{Model, Quantity, Segment, Target};
 use crate::solve::design::{Outcome, SolvedDesign, SolvedSegment};
@@ -98,10 +97,10 @@ struct Shared<'a> {
     progress: &'a (dyn Fn(&str, &str) + Sync),
 }
 
-/// The loop for one segment. Returns its report and whether the FEA stiffness met its target.
-/// One segment through the loop: its design (solved for the corrected k_axial target), its
-/// report with k_axial judged by FEA, whether that converged, and the seconds it took.
-type LoopedSegment = (SolvedSegment, SegmentReport, bool, Option<f64>);
+/// One segment through the loop: its design (solved for the corrected targets), its last FEA
+/// entry with the loop's steps (`fea_loop`, from which emit judges the matched targets),
+/// whether that converged, and the seconds it took.
+type LoopedSegment = (SolvedSegment, FeaReport, bool, Option<f64>);
 
 fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<LoopedSegment, Error> {
     let Shared { options, settings, tools, versions, staging, progress } = *sh;
@@ -257,51 +256,16 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<Looped
         format!("{account}; matched by FEA too: {}", each.join("; "))
     };
 
-    // The report of what was solved (the adjusted target, so the constraints' multipliers mean
-    // what they say), with k_axial's entry judged by FEA against the real target.
+    // The design of what was solved (the adjusted targets, so the constraints' multipliers mean
+    // what they say); its report judges the matched targets by the FEA entry's loop.
     let adjusted = adjusted_targets(targets, step.solved_for, &bend_solved_for);
     let design = SolvedSegment::lowering(seg, &adjusted, &sol.x, Outcome::Solved(sol.clone()));
-    let mut s = segment_report(seg, &design, options.timings);
     let tolerance = settings.tolerance;
-    if let Some((_, t)) = s.targets.0.iter_mut().find(|(n, _)| n == Quantity::KAxial.name()) {
-        t.target = kt;
-        t.achieved = Some(step.k_fea);
-        t.rel_error = Some(step.rel_error.abs());
-        t.tolerance_kind = "relative";
-        t.tolerance = tolerance;
-        t.met = step.rel_error.abs() <= tolerance;
-    }
-    for b in &step.bending {
-        if let Some((_, t)) = s.targets.0.iter_mut().find(|(n, _)| n == b.quantity) {
-            t.target = b.target;
-            t.achieved = Some(b.k_fea);
-            t.rel_error = Some(b.rel_error.abs());
-            t.tolerance_kind = "relative";
-            t.tolerance = tolerance;
-            t.met = b.rel_error.abs() <= tolerance;
-        }
-    }
-    let errors: Vec<f64> = s.targets.0.iter().filter_map(|(_, t)| t.rel_error).collect();
-    s.mean_rel_error = (!errors.is_empty()).then(|| errors.iter().sum::<f64>() / errors.len() as f64);
-    let all_met = s.targets.0.iter().all(|(_, t)| t.met);
-    s.met = all_met && s.feasible;
-    s.notes.retain(|n| !(n.starts_with("targets not met") && all_met));
-    s.notes.push(format!(
-        "k_axial is matched by FEA (--fea-loop): its target {kt} N/m is judged against k_FEA = {} N/m (mesh level {}) \
-         within {} %; the closed form ({}) gives {} N/m here, solved for the corrected target {} N/m",
-        crate::numbers::fixed(step.k_fea, 3),
-        step.level,
-        100.0 * tolerance,
-        seg.stiffness_model.name(),
-        crate::numbers::fixed(step.k_model, 3),
-        crate::numbers::fixed(step.solved_for, 3)
-    ));
     let prefix = format!("fea/{}", last.job);
     let cx = report::Context { solid: fea.solid, tools: versions, files_prefix: &prefix, timings: options.timings };
     let mut f = report::fea_report(seg, &sol.x, Some(kt), &last, cx);
     f.fea_loop = Some(LoopReport { target: kt, tolerance, converged, iterations: steps, account });
-    s.fea = Some(f);
-    Ok((design, s, converged, Some(seconds)))
+    Ok((design, f, converged, Some(seconds)))
 }
 
 /// `compile --fea-loop`: every segment solved with its k_axial matched by FEA. Returns the
@@ -319,7 +283,7 @@ pub fn compile_loop(
     let versions = tools.versions();
     let staging = Staging::new(out).map_err(|e| vec![e])?;
     let mut designs = Vec::new();
-    let mut segments = Vec::new();
+    let mut entries = Vec::new();
     let mut seconds = Vec::new();
     let mut all = true;
     let mut errors = Vec::new();
@@ -327,10 +291,10 @@ pub fn compile_loop(
     for seg in &model.segments {
         let targets = targets_for(seg, &options.targets);
         match segment_loop(seg, &targets, &shared) {
-            Ok((d, s, met, t)) => {
+            Ok((d, f, met, t)) => {
                 all &= met;
                 designs.push(d);
-                segments.push(s);
+                entries.push(Some(f));
                 seconds.push(t);
             }
             Err(e) if e.kind == ErrorKind::Interrupted => return Err(vec![e]),
@@ -341,9 +305,7 @@ pub fn compile_loop(
         return Err(errors);
     }
     staging.commit().map_err(|e| vec![e])?;
-    // The report is built from the designs, with each segment's entry the loop's own.
+    // The report is rendered from the designs and the loop's FEA entries.
     let design = SolvedDesign { segments: designs, joints: vec![None; model.bodies.len()] };
-    let mut report = crate::emit::build::report(model, &design, spec_name, options.timings);
-    report.segments = segments;
-    Ok((Compiled { design, report, seconds }, all))
+    Ok((Compiled { seconds, ..Compiled::with_fea(model, design, entries, spec_name, options.timings) }, all))
 }

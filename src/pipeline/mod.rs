@@ -53,9 +53,9 @@ pub fn smooth(
     spec_name: &str,
     options: &CompileOptions,
 ) -> Compiled {
-    let mut design = compiled.design;
+    let (mut design, fea) = (compiled.design, compiled.fea);
     smoothing::apply(model, &mut design, radius, options);
-    Compiled::new(model, design, spec_name, options.timings)
+    Compiled::with_fea(model, design, fea, spec_name, options.timings)
 }
 
 /// Build geometry: the watertight meshes of every solved segment and body, each checked
@@ -78,7 +78,8 @@ pub fn verify(
     crate::fea::verify(model, &design.segments, options, out, timings, progress)
 }
 
-/// [`verify`] a compiled spec and put each segment's FEA entry into its report.
+/// [`verify`] a compiled spec: its FEA entries (a segment not analysed keeps the one it had),
+/// and the report rendered again with them.
 pub fn verify_compiled(
     model: &Model,
     compiled: &mut Compiled,
@@ -88,11 +89,16 @@ pub fn verify_compiled(
     progress: &(dyn Fn(&str, &str) + Sync),
 ) -> Result<(), Vec<Error>> {
     let entries = verify(model, &compiled.design, options, out, timings, progress)?;
-    for (segment, fea) in compiled.report.segments.iter_mut().zip(entries) {
-        if fea.is_some() {
-            segment.fea = fea;
+    let mut fea = std::mem::take(&mut compiled.fea);
+    fea.resize(entries.len(), None);
+    for (had, entry) in fea.iter_mut().zip(entries) {
+        if entry.is_some() {
+            *had = entry;
         }
     }
+    let (design, spec) = (std::mem::take(&mut compiled.design), compiled.report.spec.clone());
+    let seconds = std::mem::take(&mut compiled.seconds);
+    *compiled = Compiled { seconds, ..Compiled::with_fea(model, design, fea, &spec, compiled.timings) };
     Ok(())
 }
 

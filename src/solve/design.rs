@@ -253,7 +253,7 @@ pub enum JointSolve {
 
 /// The solve stage's output for a whole spec: every segment's design, in the model's order,
 /// and each body's joint solve (`None`: the body has no body targets).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct SolvedDesign {
     pub segments: Vec<SolvedSegment>,
     pub joints: Vec<Option<JointSolve>>,
