@@ -110,7 +110,14 @@ fn the_smooth_solid_is_meshed_from_its_b_rep_and_a_small_rounding_gives_the_box_
 
 fn hitch_block() -> Job {
     use softbot::fea::geo::SolidBox;
-    let b = |name: &str, lo: [f64; 3], hi: [f64; 3]| SolidBox { name: name.into(), sign: 1.0, lo, hi, parent: None };
+    let b = |name: &str, lo: [f64; 3], hi: [f64; 3]| SolidBox {
+        name: name.into(),
+        shape: softbot::shape::ShapeKind::Box,
+        sign: 1.0,
+        lo,
+        hi,
+        parent: None,
+    };
     Job {
         name: "block".into(),
         boxes: vec![
@@ -228,6 +235,7 @@ fn the_bending_closed_form_is_within_five_percent_of_graded_fea_on_a_hollow_hitc
     job.name = "hollow-block".into();
     job.boxes.push(softbot::fea::geo::SolidBox {
         name: "cavity".into(),
+        shape: softbot::shape::ShapeKind::Box,
         sign: -1.0,
         lo: [-3.0, 3.0, -1.0],
         hi: [3.0, 5.0, 1.0],

@@ -8,13 +8,15 @@
 
 use std::fmt::Write;
 
-use crate::model::PrismValues;
+use crate::model::{Prism, PrismValues};
 use crate::shape::ShapeKind;
 
-/// An axis-aligned box of the solid, in mm.
+/// A primitive of the solid by its bounding box, in mm, and its shape (whose row of the
+/// function table writes its gmsh statement from that box).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolidBox {
     pub name: String,
+    pub shape: ShapeKind,
     /// +1 material, −1 a void.
     pub sign: f64,
     pub lo: [f64; 3],
@@ -24,12 +26,14 @@ pub struct SolidBox {
 }
 
 impl SolidBox {
-    pub fn from_prism(name: &str, p: &PrismValues<f64>, parent: Option<usize>) -> SolidBox {
+    /// Prism `prism` of a segment at the design `p`.
+    pub fn from_prism(prism: &Prism, p: &PrismValues<f64>, parent: Option<usize>) -> SolidBox {
         let mm = 1e3;
         let c = [p.xc * mm, p.yc * mm, p.zc * mm];
         let d = [p.l.abs() * mm, p.h.abs() * mm, p.w.abs() * mm];
         SolidBox {
-            name: name.to_string(),
+            name: prism.name.clone(),
+            shape: prism.shape,
             sign: p.sign,
             lo: [c[0] - d[0] / 2.0, c[1] - d[1] / 2.0, c[2] - d[2] / 2.0],
             hi: [c[0] + d[0] / 2.0, c[1] + d[1] / 2.0, c[2] + d[2] / 2.0],
@@ -307,7 +311,7 @@ pub fn script(
     let (mut plus, mut minus) = (Vec::new(), Vec::new());
     for (i, b) in boxes.iter().enumerate().filter(|_| brep.is_none()) {
         let id = i + 1;
-        let solid = (ShapeKind::Box.info().gmsh)(id, b.lo.map(num), [0, 1, 2].map(|k| num(b.size(k))));
+        let solid = (b.shape.info().gmsh)(id, b.lo.map(num), [0, 1, 2].map(|k| num(b.size(k))));
         let _ = writeln!(g, "{solid} // {} {}", if b.sign > 0.0 { "+" } else { "-" }, b.name);
         if b.sign > 0.0 {
             plus.push(id);
@@ -405,7 +409,7 @@ mod tests {
     use super::*;
 
     fn bx(name: &str, sign: f64, lo: [f64; 3], hi: [f64; 3], parent: Option<usize>) -> SolidBox {
-        SolidBox { name: name.into(), sign, lo, hi, parent }
+        SolidBox { name: name.into(), shape: ShapeKind::Box, sign, lo, hi, parent }
     }
 
     #[test]

@@ -95,9 +95,7 @@ impl Job {
         let index = |old: usize| keep.iter().position(|&k| k == old);
         let boxes = keep
             .iter()
-            .map(|&i| {
-                SolidBox::from_prism(&segment.prisms[i].name, &values[i], segment.prisms[i].parent.and_then(index))
-            })
+            .map(|&i| SolidBox::from_prism(&segment.prisms[i], &values[i], segment.prisms[i].parent.and_then(index)))
             .collect();
         let suffix = if solid == Solid::Whole { "-whole" } else { "" };
         Job {
@@ -141,6 +139,7 @@ impl Job {
         let (l, h, w) = (l * 1e3, h * 1e3, w * 1e3);
         let b = SolidBox {
             name: name.into(),
+            shape: crate::shape::ShapeKind::Box,
             sign: 1.0,
             lo: [-l / 2.0, 0.0, -w / 2.0],
             hi: [l / 2.0, h, w / 2.0],
