@@ -27,6 +27,7 @@ use crate::geometry::Mesh;
 use crate::model::{Dim, Model, PrismValues, Segment};
 use crate::physics::split::{self, Load, Side};
 use crate::physics::{mass_properties, BendAxis, MassProperties};
+use crate::shape::ShapeKind;
 
 /// The simulation settings written into the MJCF (`compile --friction`, `--sma-force`,
 /// `--sma-tau`, `--damping-ratio`).
@@ -109,9 +110,10 @@ pub struct Minor {
     pub side: Side,
     /// The copy's centre along x (the cutting plane).
     pub offset: f64,
-    /// The clipped prisms, and the name of the prism each is part of.
+    /// The clipped prisms, and the name and shape of the prism each is part of.
     pub prisms: Vec<PrismValues<f64>>,
     pub names: Vec<String>,
+    pub shapes: Vec<ShapeKind>,
     pub mass: MassProperties<f64>,
     /// The half's x-extent: its aft face (where its joint to the previous half is) and fore face.
     pub x: (f64, f64),
@@ -180,11 +182,12 @@ pub fn minors(seg: &Segment, x: &[f64], offsets: &[f64], copy_name: impl Fn(usiz
     for (i, &dx) in offsets.iter().enumerate() {
         let shifted: Vec<PrismValues<f64>> = values.iter().map(|p| PrismValues { xc: p.xc + dx, ..*p }).collect();
         for side in Side::BOTH {
-            let (mut prisms, mut names) = (Vec::new(), Vec::new());
+            let (mut prisms, mut names, mut shapes) = (Vec::new(), Vec::new(), Vec::new());
             for (p, v) in seg.prisms.iter().zip(&shifted) {
                 for c in split::clip(std::slice::from_ref(v), dx, side) {
                     prisms.push(c);
                     names.push(p.name.clone());
+                    shapes.push(p.shape);
                 }
             }
             let mass = mass_properties(&prisms, seg.material.density);
@@ -198,6 +201,7 @@ pub fn minors(seg: &Segment, x: &[f64], offsets: &[f64], copy_name: impl Fn(usiz
                 offset: dx,
                 prisms,
                 names,
+                shapes,
                 mass,
                 x,
             });
@@ -489,16 +493,16 @@ pub fn mjcf(chain: &Chain, report: &SegmentReport, spec: &str, sim: &Simulation)
             xml(&m.name),
             xml(&format!("{}.{}", seg.name, m.side.name()))
         );
-        // Every positive prism's box touches the floor (the feet, and the body when it sags
-        // onto it); the mesh is for show.
-        for (prism, name) in m.prisms.iter().zip(&m.names).filter(|(p, _)| p.sign > 0.0) {
+        // Every positive prism's solid touches the floor (the feet, and the body when it sags
+        // onto it), its geom its shape's (of its bounding box's half-lengths); the mesh is for show.
+        for ((prism, name), shape) in m.prisms.iter().zip(&m.names).zip(&m.shapes).filter(|((p, _), _)| p.sign > 0.0) {
             let half = to_mujoco([prism.l / 2.0, prism.h / 2.0, prism.w / 2.0]).map(f64::abs);
             let _ = writeln!(
                 w,
-                r#"{indent}  <geom name="{}/{}" type="box" size="{}" pos="{}" contype="1" conaffinity="2" friction="{friction}" rgba="0.2 0.3 0.4 1" group="{}"/>"#,
+                r#"{indent}  <geom name="{}/{}" {} pos="{}" contype="1" conaffinity="2" friction="{friction}" rgba="0.2 0.3 0.4 1" group="{}"/>"#,
                 xml(&m.name),
                 xml(name),
-                nums(&half),
+                (shape.info().mujoco)(&nums(&half)),
                 nums(&rel([prism.xc, prism.yc, prism.zc], o)),
                 if prism.foot { 2 } else { 3 }
             );

@@ -10,7 +10,7 @@ pub const FIELDS: [&str; 6] = ["h", "w", "l", "xc", "yc", "zc"];
 
 /// The box's row of the function table.
 pub const INFO: ShapeInfo =
-    ShapeInfo { name: "box", fields: &FIELDS, scad, cadquery, cadquery_helper: CADQUERY_HELPER, gmsh };
+    ShapeInfo { name: "box", fields: &FIELDS, scad, cadquery, cadquery_helper: CADQUERY_HELPER, gmsh, mujoco };
 
 const CADQUERY_HELPER: &str = concat!(
     "def box(l, h, w, xc, yc, zc):\n",
@@ -28,6 +28,10 @@ fn cadquery(([l, h, w], [xc, yc, zc]): &ScriptFields) -> String {
 
 fn gmsh(id: usize, [x, y, z]: [String; 3], [dx, dy, dz]: [String; 3]) -> String {
     format!("Box({id}) = {{{x}, {y}, {z}, {dx}, {dy}, {dz}}};")
+}
+
+fn mujoco(half: &str) -> String {
+    format!(r#"type="box" size="{half}""#)
 }
 
 impl<T: Scalar> Shape<T> for PrismValues<T> {
@@ -105,6 +109,7 @@ mod tests {
         assert_eq!((info.cadquery)(&f), "box(4, 2, 3, 1, 5, -1)");
         let s = |a: [&str; 3]| a.map(String::from);
         assert_eq!((info.gmsh)(7, s(["-1", "4", "-2.5"]), s(["4", "2", "3"])), "Box(7) = {-1, 4, -2.5, 4, 2, 3};");
+        assert_eq!((info.mujoco)("0.02 0.005 0.01"), r#"type="box" size="0.02 0.005 0.01""#);
         assert_eq!(info.fields, ["h", "w", "l", "xc", "yc", "zc"]);
     }
 }

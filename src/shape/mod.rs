@@ -100,6 +100,9 @@ pub struct ShapeInfo {
     /// The gmsh OpenCASCADE statement of the solid as volume `id`, from its bounds in mm
     /// already formatted (`lo`, `size` along x, y, z).
     pub gmsh: fn(id: usize, lo: [String; 3], size: [String; 3]) -> String,
+    /// The MuJoCo geom's `type` and `size` attributes of the solid, from the half-lengths of
+    /// its bounding box along MuJoCo's x, y, z already formatted (`half`).
+    pub mujoco: fn(half: &str) -> String,
 }
 
 impl ShapeKind {
