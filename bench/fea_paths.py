@@ -1,22 +1,33 @@
 #!/usr/bin/env python3
-"""FEA bench: for every bundled spec, today's path (uniform refinement level by level until k
-changes by < 1 %, `--fea-no-grading`, the path before issue 14's grading) and the new one
-(meshes graded towards the re-entrant hitch-to-wall edges, the answer extrapolated from two
-graded levels: the default) side by side in one run, against a finer reference.
+"""FEA bench: for every bundled spec, today's path and the one before it side by side in one
+run, against a converged reference measured in the same run.
 
-    python3 bench/fea_paths.py [--softbot target/release/softbot] [--reference SEG=K] [SPEC ...]
+    python3 bench/fea_paths.py [--softbot target/release/softbot] [--old-max-level 4]
+                               [--bending SPEC ...] [--json FILE] [SPEC ...]
 
-Prints, per spec, segment and path: wall time of the `softbot verify` run (s), the levels
-solved, the nodes of the finest level and of all levels, k_FEA (N/m) and its difference from
-the reference. The reference of a graded segment is the same extrapolation one level finer
-(graded levels 2 and 3: the edge size halved; level 2 is the new path's own, its mesh is
-deterministic), that of a segment without thin prisms (both paths refine it uniformly) the
-uniform level 4; `--reference SEG=K` replaces it by a value from docs/physics.md (the converged
-study of the flexible hitch). Runs one FEA at a time; prints `uptime` first and last.
+Paths (each one `softbot verify SPEC --timings` of the whole spec, one FEA at a time):
+  * before: uniform refinement level by level until k changes by < 1 % (`--fea-no-grading`,
+    the path before issue 14's grading), capped at `--old-max-level` (default 4: the uniform
+    path stops at levels 2–4 on the bundled specs, and level 5 costs minutes a segment);
+  * now: the default (meshes graded towards the re-entrant hitch-to-wall edges, the answer the
+    extrapolation of graded levels 1–2 to a zero edge size; a solid without thin prisms is
+    refined uniformly, as before).
 
-With `--bending`, every run also solves the two bending steps (`--fea-bending`) and prints, per
-path, k_bend_y and k_bend_z by FEA against the same finer reference (its bending
-extrapolation), with both closed forms (series, series+junction) against that reference.
+The converged reference of each segment, measured (docs/physics.md, "The converged stiffness"):
+  * graded segments: the pair extrapolation of graded levels 3–4 (edge sizes a/64, a/128), plus
+    the error the rest of the mesh leaves: graded levels 1–2 re-meshed with the rest of the
+    solid at uniform level 4 and the growth 0.15 (`--fea-graded-rest 4 --fea-growth 0.15`)
+    differ from the default's by `d`; taking that error to fall as `g²` (quadratic elements
+    graded in proportion to the distance), the rest of the way to zero is `d/3` more:
+    reference = k∞(3–4) + 4d/3, ± |d|/3;
+  * uniform segments (no thin prism): uniform levels 3, 4 and 5, `k = k∞ + C hᵖ` with
+    `h = N^(-1/3)` through the three (src/fea/extrapolate.rs); the level-5 value when the three
+    do not determine one (not monotone, or an order outside 0.4–4).
+With `--bending SPEC` the spec's reference runs and a run of today's path also solve the bending
+steps and the bending references are derived the same way, printed beside both closed forms.
+
+Prints `uptime` first and last and the 1-minute load average at the start of each run: the
+machine is shared, so compare paths within one run (ratios), not with other runs.
 """
 import argparse
 import json
@@ -27,16 +38,17 @@ import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PATHS = [("uniform levels (before)", ["--fea-no-grading"]), ("graded + extrapolated (now)", [])]
 LAMBDA = 0.544483736782464  # src/fea/extrapolate.rs: RE_ENTRANT_LAMBDA
-
+REST = ["--fea-graded-rest=4", "--fea-growth=0.15"]
+FINE = ["--fea-min-level=3", "--fea-max-level=4"]
+UNIFORM_LEVELS = (3, 4, 5)
 
 CACHE = {}
-EXTRA = []  # ["--fea-bending"] with --bending
+RUNS = []
 
 
 def run(softbot, spec, flags):
-    """{segment: (wall s, levels, nodes of the finest, nodes of all, k, fea entry)} of one verify."""
+    """{segment: row} of one `softbot verify`; each row has wall, load, levels and the fea entry."""
     key = (spec, tuple(flags))
     if key not in CACHE:
         CACHE[key] = run_once(softbot, spec, flags)
@@ -45,7 +57,8 @@ def run(softbot, spec, flags):
 
 def run_once(softbot, spec, flags):
     out = tempfile.mkdtemp(prefix="softbot-fea-bench-")
-    cmd = [softbot, "verify", spec, "-o", out, "--timings", *flags, *EXTRA]
+    cmd = [softbot, "verify", spec, "-o", out, "--timings", *flags]
+    load = os.getloadavg()[0]
     t0 = time.monotonic()
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     wall = time.monotonic() - t0
@@ -57,95 +70,139 @@ def run_once(softbot, spec, flags):
     for s in report["segments"]:
         fea = s.get("fea")
         if fea:
-            levels = [lv["level"] for lv in fea["levels"]]
-            nodes = [lv["nodes"] for lv in fea["levels"]]
-            rows[s["name"]] = (wall, levels, nodes[-1], sum(nodes), fea["k_axial"], fea)
+            rows[s["name"]] = {"wall": wall, "load": load, "exit": p.returncode, "fea": fea}
     subprocess.run(["rm", "-rf", out])
+    RUNS.append({"spec": os.path.basename(spec), "flags": flags, "wall": wall, "load": load, "rows": rows})
+    print(f"  [{time.strftime('%H:%M:%S')}] {os.path.basename(spec)} {' '.join(flags) or '(default)'}: "
+          f"{wall:.1f} s at load {load:.1f}", file=sys.stderr, flush=True)
     return rows
 
 
-def reference(softbot, spec, seg, now):
-    """The finer reference of segment `seg`, given the new path's fea entry `now`."""
-    last = now["levels"][-1]
-    if last.get("edge_size") is not None:
-        finer = run(softbot, spec, [f"--fea-min-level={last['level'] + 1}", f"--fea-max-level={last['level'] + 1}"])
-        lv = finer[seg][5]["levels"][-1]
-        s1, s2, k1, k2 = last["edge_size"], lv["edge_size"], last["k_axial"], lv["k_axial"]
-        return k2 - (k1 - k2) / ((s1 / s2) ** (2 * LAMBDA) - 1), f"graded levels {last['level']}-{lv['level']}"
-    finer = run(softbot, spec, ["--fea-no-grading", "--fea-min-level=4", "--fea-max-level=4"])
-    return finer[seg][4], "uniform level 4"
+def pair(s1, s2, k1, k2):
+    """The graded pair's extrapolation to a zero edge size (src/fea/extrapolate.rs)."""
+    return k2 - (k1 - k2) / ((s1 / s2) ** (2 * LAMBDA) - 1)
 
 
-def bending_reference(softbot, spec, seg, now):
-    """The bending stiffnesses of the same finer run as `reference` (N m/rad)."""
-    last = now["levels"][-1]
-    if last.get("edge_size") is not None:
-        fea = run(softbot, spec, [f"--fea-min-level={last['level'] + 1}", f"--fea-max-level={last['level'] + 1}"])
-        lv = fea[seg][5]["levels"][-1]
-        s1, s2 = last["edge_size"], lv["edge_size"]
-        pair = lambda k1, k2: k2 - (k1 - k2) / ((s1 / s2) ** (2 * LAMBDA) - 1)
-        return tuple(pair(last[f"k_bend_{a}"], lv[f"k_bend_{a}"]) for a in ("y", "z"))
-    fea = run(softbot, spec, ["--fea-no-grading", "--fea-min-level=4", "--fea-max-level=4"])
-    f = fea[seg][5]
-    return f["k_bend_y"], f["k_bend_z"]
+def three_point(h, k):
+    """k∞ and p through (h_i, k_i), h decreasing, or None (src/fea/extrapolate.rs)."""
+    d1, d2 = k[0] - k[1], k[1] - k[2]
+    if not (h[0] > h[1] > h[2] > 0) or d1 * d2 <= 0:
+        return None
+    ratio = lambda p: (h[0] ** p - h[1] ** p) / (h[1] ** p - h[2] ** p)
+    lo, hi = 0.4, 4.0
+    target = d1 / d2
+    if not ratio(lo) <= target <= ratio(hi):
+        return None
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if ratio(mid) < target else (lo, mid)
+    p = 0.5 * (lo + hi)
+    c = d2 / (h[1] ** p - h[2] ** p)
+    return k[2] - c * h[2] ** p, p
 
 
-def bending_lines(name, seg, label, fea, ref):
-    """k_bend_y and k_bend_z of one path beside both closed forms, each against the reference."""
-    cf = fea["closed_form"]
-    out = []
-    for axis, r in zip(("y", "z"), ref):
-        k = fea[f"k_bend_{axis}"]
-        series, junction = cf[f"k_bend_{axis}"], cf[f"k_bend_{axis} series+junction"]
-        pct = lambda v: f"{100 * (v / r - 1):+.2f}%"
-        out.append(
-            f"{name:<20} {seg:<14} {label:<28} k_bend_{axis} FEA {k:.4e} ({pct(k)})  series {series:.4e} ({pct(series)})"
-            f"  series+junction {junction:.4e} ({pct(junction)})  reference {r:.4e}"
-        )
-    return out
+QUANTITIES = {"k_axial": "k_axial", "k_bend_y": "k_bend_y", "k_bend_z": "k_bend_z"}
+
+
+def level_value(lv, q):
+    return lv["k_axial"] if q == "k_axial" else lv.get(q)
+
+
+def graded_reference(softbot, spec, seg, base, extra, q):
+    """(reference, ± uncertainty, how) of a graded segment for quantity q; `base` the fea entry
+    of today's path run with the same `extra` flags."""
+    fine = run(softbot, spec, FINE + extra)[seg]["fea"]["levels"]
+    rest = run(softbot, spec, REST + extra)[seg]["fea"]
+    l2 = base["levels"][-1]
+    l3, l4 = fine[-2], fine[-1]
+    k23 = pair(l2["edge_size"], l3["edge_size"], level_value(l2, q), level_value(l3, q))
+    k34 = pair(l3["edge_size"], l4["edge_size"], level_value(l3, q), level_value(l4, q))
+    d = rest[q] - base[q]
+    ref = k34 + 4 * d / 3
+    how = (f"graded 1-2 {base[q]:.6g}, 2-3 {k23:.6g}, 3-4 {k34:.6g}; rest level 4 + growth 0.15 (1-2) "
+           f"{rest[q]:.6g} ({100 * d / base[q]:+.2f} %), x 4/3")
+    return ref, abs(d) / 3, how
+
+
+def uniform_reference(softbot, spec, seg):
+    lv = [run(softbot, spec, ["--fea-no-grading", f"--fea-min-level={L}", f"--fea-max-level={L}"])[seg]["fea"]
+          ["levels"][-1] for L in UNIFORM_LEVELS]
+    h = [x["nodes"] ** (-1 / 3) for x in lv]
+    k = [x["k_axial"] for x in lv]
+    ks = ", ".join(f"{x:.6g}" for x in k)
+    e = three_point(h, k)
+    if e is None:
+        return k[-1], abs(k[-1] - k[-2]), f"uniform levels 3-5: {ks} (no extrapolation; level 5)"
+    return e[0], abs(k[-1] - e[0]), f"uniform levels 3-5: {ks}; k = k_inf + C h^p, p = {e[1]:.2f}"
 
 
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--softbot", default=os.path.join(ROOT, "target/release/softbot"))
-    ap.add_argument("--reference", action="append", default=[], help="SEGMENT or SPEC:SEGMENT=K (N/m)")
-    ap.add_argument("--bending", action="store_true", help="also k_bend_y and k_bend_z (--fea-bending)")
+    ap.add_argument("--old-max-level", type=int, default=4)
+    ap.add_argument("--bending", action="append", default=[], help="a spec name whose bending references to measure")
+    ap.add_argument("--json", help="write every run's fea entries here")
+    ap.add_argument("--path", action="append", default=[], metavar="LABEL=FLAGS",
+                    help="one more path to time beside the two (flags space-separated)")
     ap.add_argument("specs", nargs="*")
     a = ap.parse_args()
-    if a.bending:
-        EXTRA.append("--fea-bending")
-    specs = a.specs or sorted(
-        os.path.join(ROOT, "specs", f) for f in os.listdir(os.path.join(ROOT, "specs")) if f.endswith(".softbot")
-    )
-    refs = dict(r.split("=", 1) for r in a.reference)
+    order = ["flexible_hitch", "caterpillar", "simple_pyramidal", "detailed_pyramidal", "caterpillar_mixed"]
+    specs = a.specs or [os.path.join(ROOT, "specs", f"{n}.softbot") for n in order]
+    paths = [("before: uniform", ["--fea-no-grading", f"--fea-max-level={a.old_max_level}"]), ("now: graded", [])]
+    paths += [(p.split("=", 1)[0], p.split("=", 1)[1].split()) for p in a.path]
     print("load:", subprocess.run(["uptime"], stdout=subprocess.PIPE, text=True).stdout.strip())
-    print(
-        f"{'spec':<20} {'segment':<14} {'path':<28} {'wall s':>7} {'levels':>7} {'nodes':>7} {'all nodes':>9}"
-        f" {'k_FEA N/m':>10} {'vs ref':>8}"
-    )
+    print(f"before: `--fea-no-grading --fea-max-level={a.old_max_level}`; now: default settings; "
+          + "".join(f"{label}: `{' '.join(flags)}`; " for label, flags in paths[2:]) + "one run at a time.")
+    print()
+    print("| spec | segment | path | wall s | load | levels | nodes | all nodes | k_FEA (N/m) | vs converged |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    notes = []
     for spec in specs:
         name = os.path.basename(spec).removesuffix(".softbot")
-        results = [(label, run(a.softbot, spec, flags)) for label, flags in PATHS]
-        for seg in results[1][1]:
-            key = f"{name}:{seg}"
-            if key in refs:
-                ref, how = float(refs[key]), "docs/physics.md"
+        results = [(label, run(a.softbot, spec, flags)) for label, flags in paths]
+        # The reference runs of a bending spec solve the bending steps too (the same meshes,
+        # the same axial step): one set of runs for all three stiffnesses.
+        extra = ["--fea-bending"] if name in a.bending else []
+        base = run(a.softbot, spec, extra)
+        for seg, now in results[1][1].items():
+            fea = now["fea"]
+            if fea["levels"][-1].get("edge_size") is not None:
+                ref, pm, how = graded_reference(a.softbot, spec, seg, base[seg]["fea"], extra, "k_axial")
             else:
-                ref, how = reference(a.softbot, spec, seg, results[1][1][seg][5])
+                ref, pm, how = uniform_reference(a.softbot, spec, seg)
             for label, rows in results:
-                wall, levels, nodes, total, k, _ = rows[seg]
-                lv = "-".join(map(str, (levels[0], levels[-1]))) if len(levels) > 1 else str(levels[0])
-                print(
-                    f"{name:<20} {seg:<14} {label:<28} {wall:>7.1f} {lv:>7} {nodes:>7} {total:>9}"
-                    f" {k:>10.3f} {100 * (k / ref - 1):>+7.2f}%"
-                )
-            print(f"{name:<20} {seg:<14} {'reference: ' + how:<28} {'':>7} {'':>7} {'':>7} {'':>9} {ref:>10.3f}")
-            if a.bending:
-                bref = bending_reference(a.softbot, spec, seg, results[1][1][seg][5])
-                for label, rows in results:
-                    print("\n".join(bending_lines(name, seg, label, rows[seg][5], bref)))
-        sys.stdout.flush()
+                r = rows[seg]
+                f = r["fea"]
+                levels = [lv["level"] for lv in f["levels"]]
+                nodes = [lv["nodes"] for lv in f["levels"]]
+                lv = f"{levels[0]}-{levels[-1]}" if len(levels) > 1 else str(levels[0])
+                print(f"| {name} | {seg} | {label} | {r['wall']:.1f} | {r['load']:.1f} | {lv} | {nodes[-1]} |"
+                      f" {sum(nodes)} | {f['k_axial']:.3f} | {100 * (f['k_axial'] / ref - 1):+.2f} % |")
+            print(f"| {name} | {seg} | converged reference | | | | | | {ref:.3f} ± {pm:.3f} | |")
+            notes.append(f"{name} {seg} k_axial: {how} -> {ref:.6g} ± {pm:.2g} N/m")
+            sys.stdout.flush()
+        if extra:
+            for seg, now in base.items():
+                fea = now["fea"]
+                if fea["levels"][-1].get("edge_size") is None:
+                    continue
+                cf = fea["closed_form"]
+                for q in ("k_bend_y", "k_bend_z"):
+                    ref, pm, how = graded_reference(a.softbot, spec, seg, fea, ["--fea-bending"], q)
+                    series, junction = cf[q], cf[f"{q} series+junction"]
+                    pct = lambda v: f"{100 * (v / ref - 1):+.2f} %"
+                    notes.append(
+                        f"{name} {seg} {q}: {how} -> {ref:.5e} ± {pm:.1e} N m/rad; today's path {fea[q]:.5e} "
+                        f"({pct(fea[q])}, {now['wall']:.1f} s at load {now['load']:.1f}); series {series:.5e} "
+                        f"({pct(series)}), series+junction {junction:.5e} ({pct(junction)})")
+    print()
+    for n in notes:
+        print(f"- {n}")
+    print()
     print("load:", subprocess.run(["uptime"], stdout=subprocess.PIPE, text=True).stdout.strip())
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump(RUNS, f, indent=1)
 
 
 if __name__ == "__main__":

@@ -99,6 +99,20 @@ pub struct FeaArgs {
     /// counts as agreement (exit code 5 beyond it).
     #[arg(long, default_value_t = softbot::fea::agreement::TOLERANCE)]
     pub fea_agreement: f64,
+    /// Graded levels: mesh the rest of the solid at this uniform level (default 1; finer
+    /// measures the error the graded answer leaves, docs/physics.md).
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=20))]
+    pub fea_graded_rest: u32,
+    /// Graded levels: how fast the element size grows away from a singular edge (mm per mm).
+    #[arg(long, default_value_t = softbot::fea::geo::GROWTH)]
+    pub fea_growth: f64,
+    /// ccx's equation solver: spooles (direct, the default), iterative-cholesky or
+    /// iterative-scaling.
+    #[arg(long, default_value = "spooles", value_parser = ["spooles", "iterative-cholesky", "iterative-scaling"])]
+    pub fea_solver: String,
+    /// Solve the first two mesh levels at once, each ccx on half the cores.
+    #[arg(long)]
+    pub fea_parallel_levels: bool,
     /// --fea-loop: the relative tolerance on the FEA stiffness.
     #[arg(long, default_value_t = 0.02)]
     pub fea_loop_tolerance: f64,
@@ -128,6 +142,18 @@ impl FeaArgs {
         if self.fea_no_grading {
             flags.push("--fea-no-grading".to_string());
         }
+        if self.fea_graded_rest != 1 {
+            flags.push(format!("--fea-graded-rest={}", self.fea_graded_rest));
+        }
+        if self.fea_growth != softbot::fea::geo::GROWTH {
+            flags.push(format!("--fea-growth={}", self.fea_growth));
+        }
+        if self.fea_solver != "spooles" {
+            flags.push(format!("--fea-solver={}", self.fea_solver));
+        }
+        if self.fea_parallel_levels {
+            flags.push("--fea-parallel-levels".to_string());
+        }
         if self.fea_agreement != softbot::fea::agreement::TOLERANCE {
             flags.push(format!("--fea-agreement={}", self.fea_agreement));
         }
@@ -146,6 +172,10 @@ impl FeaArgs {
             solid: if self.fea_whole { softbot::fea::Solid::Whole } else { softbot::fea::Solid::Body },
             symmetry: !self.fea_no_symmetry,
             grading: !self.fea_no_grading,
+            rest_level: self.fea_graded_rest,
+            growth: self.fea_growth,
+            solver: softbot::fea::ccx::Solver::from_name(&self.fea_solver).unwrap_or_default(),
+            parallel_levels: self.fea_parallel_levels,
             ..Default::default()
         };
         if let Some(n) = self.fea_max_nodes {

@@ -26,6 +26,40 @@ pub const STRAIN: f64 = 0.01;
 /// The prescribed rotation of the bending cases, rad.
 pub const THETA: f64 = 0.01;
 
+/// The equation solver ccx uses (`*STATIC, SOLVER=...`): the direct SPOOLES (ccx's default in
+/// the Debian build) or one of its two built-in iterative (preconditioned conjugate-gradient)
+/// solvers. Measured in docs/performance.md ("The speed levers").
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Solver {
+    #[default]
+    Spooles,
+    IterativeCholesky,
+    IterativeScaling,
+}
+
+impl Solver {
+    /// The name `--fea-solver` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Solver::Spooles => "spooles",
+            Solver::IterativeCholesky => "iterative-cholesky",
+            Solver::IterativeScaling => "iterative-scaling",
+        }
+    }
+    pub fn from_name(name: &str) -> Option<Solver> {
+        [Solver::Spooles, Solver::IterativeCholesky, Solver::IterativeScaling].into_iter().find(|s| s.name() == name)
+    }
+    /// The `*STATIC` line of a step.
+    fn keyword(self) -> &'static str {
+        match self {
+            Solver::Spooles => "*STATIC",
+            Solver::IterativeCholesky => "*STATIC, SOLVER=ITERATIVE CHOLESKY",
+            Solver::IterativeScaling => "*STATIC, SOLVER=ITERATIVE SCALING",
+        }
+    }
+}
+
 /// One load case (one step of the deck).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Case {
@@ -89,6 +123,7 @@ pub fn deck(
     nu: f64,
     cases: &[Case],
     symmetry: Symmetry,
+    solver: Solver,
 ) -> Result<Deck, DeckError> {
     let (lo, hi) = mesh.bounds();
     let xmin = mesh.nodes_at_x(lo[0]);
@@ -152,7 +187,7 @@ pub fn deck(
             Case::BendY { z0 } => format!("bending about y: u_x = {THETA:?} (z - {z0:?}) on x_max"),
         };
         let _ = writeln!(t, "** step {}: {what}", i + 1);
-        let _ = writeln!(t, "*STEP\n*STATIC");
+        let _ = writeln!(t, "*STEP\n{}", solver.keyword());
         let _ = writeln!(t, "{}", if i == 0 { "*BOUNDARY" } else { "*BOUNDARY, OP=NEW" });
         let _ = writeln!(t, "XMIN, 1, 1, 0.0");
         match (symmetry.z, case) {

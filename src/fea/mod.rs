@@ -172,6 +172,15 @@ pub struct Options {
     /// ([`Level::graded`]) and answer with the extrapolation of two graded levels
     /// ([`extrapolate::graded`]); a solid without such edges is refined uniformly either way.
     pub grading: bool,
+    /// The uniform level of the rest of the solid on a graded level, and the growth of the
+    /// element size away from the singular edges ([`Level::graded_on`]; 1 and
+    /// [`geo::GROWTH`] unless a convergence study asks otherwise).
+    pub rest_level: u32,
+    pub growth: f64,
+    /// ccx's equation solver.
+    pub solver: ccx::Solver,
+    /// Solve the first two levels at once, each on half the threads ([`analyse`]).
+    pub parallel_levels: bool,
 }
 
 /// Bytes of memory ccx needs per mesh node, measured (150k nodes, ~6 GB), with a margin.
@@ -204,6 +213,10 @@ impl Default for Options {
             solid: Solid::Body,
             symmetry: true,
             grading: true,
+            rest_level: 1,
+            growth: geo::GROWTH,
+            solver: ccx::Solver::default(),
+            parallel_levels: false,
         }
     }
 }
@@ -325,7 +338,7 @@ pub fn run_level(
     options: &Options,
     threads: usize,
     dir: &Path,
-    progress: &dyn Fn(&str),
+    progress: &(dyn Fn(&str) + Sync),
 ) -> Result<Option<LevelResult>, Error> {
     std::fs::create_dir_all(dir).map_err(|e| io_error("create", dir, e))?;
     let name = &job.name;
@@ -373,7 +386,7 @@ pub fn run_level(
         cases.push(ccx::Case::BendZ { y0 });
         cases.push(ccx::Case::BendY { z0 });
     }
-    let deck = ccx::deck(name, &mesh, job.youngs * 1e-6, job.poisson, &cases, symmetry)
+    let deck = ccx::deck(name, &mesh, job.youngs * 1e-6, job.poisson, &cases, symmetry, options.solver)
         .map_err(|_| tool_error(format!("the mesh of {name} has no end faces at x_min and x_max to hold")))?;
     let deck_path = dir.join(format!("{name}.inp"));
     std::fs::write(&deck_path, &deck.text).map_err(|e| io_error("write", &deck_path, e))?;
@@ -436,13 +449,18 @@ fn build_brep(script: &str, dir: &Path, progress: &dyn Fn(&str)) -> Result<(), E
 
 /// Refine `job` from `options.min_level` until k_axial changes by less than the tolerance,
 /// the last level or the node cap. The final level's files end up in `dir`.
+///
+/// Every answer needs two levels at least (the graded pair, or a change between two uniform
+/// levels), so with [`Options::parallel_levels`] and two threads or more the first two levels
+/// are meshed and solved at once, each ccx on half the threads (docs/performance.md, "The
+/// speed levers"); later levels, when needed, one at a time.
 pub fn analyse(
     job: &Job,
     tools: &Tools,
     options: &Options,
     threads: usize,
     dir: &Path,
-    progress: &dyn Fn(&str),
+    progress: &(dyn Fn(&str) + Sync),
 ) -> Result<FeaResult, Error> {
     let mut levels: Vec<LevelResult> = Vec::new();
     let mut stop = format!("reached the last level, {}", options.max_level);
@@ -456,10 +474,30 @@ pub fn analyse(
     if let Some(script) = &job.brep {
         build_brep(script, dir, progress)?;
     }
-    for index in options.min_level.max(1)..=options.max_level.max(options.min_level) {
-        let level = if graded { Level::graded(index) } else { Level::new(index) };
+    let first = options.min_level.max(1);
+    let last = options.max_level.max(first);
+    let solve = |index: u32, threads: usize| {
+        let level =
+            if graded { Level::graded_on(index, options.rest_level, options.growth) } else { Level::new(index) };
         let level_dir = dir.join(format!(".level{index}"));
-        let Some(r) = run_level(job, tools, level, options, threads, &level_dir, progress)? else {
+        run_level(job, tools, level, options, threads, &level_dir, progress).map(|r| (r, level_dir))
+    };
+    let mut early = Vec::new();
+    if options.parallel_levels && last > first && threads >= 2 {
+        let half = threads / 2;
+        let (a, b) = std::thread::scope(|s| {
+            let second = s.spawn(|| solve(first + 1, threads - half));
+            (solve(first, half), second.join().expect("no level panics"))
+        });
+        early = vec![a, b];
+    }
+    let mut early = early.into_iter();
+    for index in first..=last {
+        let (r, level_dir) = match early.next() {
+            Some(r) => r?,
+            None => solve(index, threads)?,
+        };
+        let Some(r) = r else {
             let _ = std::fs::remove_dir_all(&level_dir);
             if levels.is_empty() {
                 return Err(tool_error(format!(
@@ -496,6 +534,10 @@ pub fn analyse(
             stop = format!("k changed by less than {} % at level {index}", options.tolerance * 100.0);
             break;
         }
+    }
+    // A level solved ahead and not needed (the cap hit before it): its files go.
+    for (_, level_dir) in early.flatten() {
+        let _ = std::fs::remove_dir_all(level_dir);
     }
     // Move the final level's files up into `dir`.
     let mut files = Vec::new();
