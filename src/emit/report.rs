@@ -667,6 +667,11 @@ fn stiffness_validity_notes(seg: &Segment, prisms: &[crate::model::PrismValues<f
     let names = |ids: &[usize]| ids.iter().map(|&i| format!("`{}`", seg.prisms[i].name)).collect::<Vec<_>>().join(" ");
     physics::validity::check(prisms)
         .into_iter()
+        // The series model has no junction term to overstate.
+        .filter(|v| {
+            seg.stiffness_model == crate::model::StiffnessModel::SeriesJunction
+                || !matches!(v.kind, OutsideKind::HeldEnd { .. })
+        })
         .map(|v| {
             let at = format!("between x = {}..{} mm ({}) and {}..{} mm ({})", crate::numbers::fixed(v.x[0] * 1e3, 2), crate::numbers::fixed(v.x[1] * 1e3, 2),
                 names(&v.first), crate::numbers::fixed(v.x[1] * 1e3, 2), crate::numbers::fixed(v.x[2] * 1e3, 2),
@@ -677,6 +682,8 @@ fn stiffness_validity_notes(seg: &Segment, prisms: &[crate::model::PrismValues<f
                 OutsideKind::Plate { span, ratio } => format!("warning: the stiffness closed forms do not hold here: the load crosses a plate in bending: the slice at x = {}..{} mm ({}) carries it {} mm sideways between the sections on either side, {} times its thickness (validated up to {MAX_SPAN_RATIO}), so the part is softer than k_axial and k_bend say; check it with `softbot verify` or line the walls up", crate::numbers::fixed(v.x[1] * 1e3, 2), crate::numbers::fixed(v.x[2] * 1e3, 2),
                     names(&v.second), crate::numbers::fixed(span * 1e3, 2), crate::numbers::fixed(ratio, 1)),
                 OutsideKind::Jump { ratio } => format!("warning: the stiffness closed forms are not validated here: {at} the section grows {}-fold (validated up to {}); check it with `softbot verify`", crate::numbers::fixed(ratio, 0), crate::numbers::fixed(MAX_SECTION_RATIO, 0)),
+                OutsideKind::HeldEnd { length, footprint } => format!("warning: the junction term does not hold here: the end slice x = {}..{} mm ({}) is the larger side of its junction with {} and only {} mm long against that section's {} mm half-width; its face is a loaded end face, held flat, so the load enters it over the whole face instead of spreading from the smaller section as into a half-space, and the part is stiffer than k_axial (series+junction) says, between it and the series value (docs/physics.md, \"A thin end wall\"); check it with `softbot verify`",
+                    crate::numbers::fixed(v.x[0].min(v.x[1]) * 1e3, 2), crate::numbers::fixed(if v.x[1] > v.x[0] { v.x[1] } else { v.x[2] } * 1e3, 2), names(&v.first), names(&v.second), crate::numbers::fixed(length * 1e3, 2), crate::numbers::fixed(footprint * 1e3, 2)),
             }
         })
         .collect()

@@ -48,6 +48,12 @@ pub enum OutsideKind {
     Plate { span: f64, ratio: f64 },
     /// Large net area / small net area.
     Jump { ratio: f64 },
+    /// The larger side of a junction is an end slice (`first`, `x[0]..x[1]`, its face a loaded
+    /// end face, held flat) only `length` (m) long against the half-width `footprint` (m) of
+    /// the smaller section it feeds (`second`): the load enters it over its whole face, not
+    /// from the smaller section as into a half-space, so the junction term (a punch on a
+    /// half-space) overstates its compliance.
+    HeldEnd { length: f64, footprint: f64 },
 }
 
 /// The slice's material at (y, z): inside a positive prism spanning it and no void.
@@ -161,8 +167,33 @@ pub fn check(prisms: &[PrismValues<f64>]) -> Vec<Outside> {
         };
         out.push(Outside { x, first: a.clone(), second: b.clone(), kind });
     }
+    // The two end slices, each with its neighbour: is the end the larger side, and thin?
+    let n = slices.len();
+    if n >= 2 {
+        for (end, next) in [(&slices[0], &slices[1]), (&slices[n - 1], &slices[n - 2])] {
+            let (area_end, area_next, _) = areas(&cells(prisms, &end.2, &next.2));
+            let (length, footprint) = (end.1 - end.0, 0.5 * extent(prisms, &next.2));
+            if area_next > 0.0 && area_end > area_next && length < footprint {
+                let x = if end.0 < next.0 { [end.0, end.1, next.1] } else { [end.0, end.0, end.1] };
+                let (first, second) = (end.2.clone(), next.2.clone());
+                out.push(Outside { x, first, second, kind: OutsideKind::HeldEnd { length, footprint } });
+            }
+        }
+    }
     out.sort_by(|a, b| a.x[0].total_cmp(&b.x[0]));
     out
+}
+
+/// The longer side of the footprint of the positive prisms `members` in the y–z plane.
+fn extent(prisms: &[PrismValues<f64>], members: &[usize]) -> f64 {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in members.iter().map(|&i| &prisms[i]).filter(|p| p.sign > 0.0) {
+        for (k, (c, d)) in [(p.yc, p.h.abs()), (p.zc, p.w.abs())].into_iter().enumerate() {
+            lo[k] = lo[k].min(c - 0.5 * d);
+            hi[k] = hi[k].max(c + 0.5 * d);
+        }
+    }
+    (hi[0] - lo[0]).max(hi[1] - lo[1]).max(0.0)
 }
 
 #[cfg(test)]
@@ -206,6 +237,22 @@ mod tests {
         plated[2].xc = -12.0;
         plated[3].xc = -12.0;
         assert!(check(&plated).is_empty(), "{:?}", check(&plated));
+        // a closed 30 × 30 box with 2 mm end walls: each end wall, the loaded face, is the larger
+        // side of its junction with the tube and 2 mm long against the tube's 15 mm half-width
+        let boxed = [p(1.0, [20.0, 30.0, 30.0], [0.0; 3]), p(-1.0, [16.0, 26.0, 26.0], [0.0; 3])];
+        let v = check(&boxed);
+        assert_eq!(v.len(), 2, "{v:?}");
+        for (o, x) in v.iter().zip([[-10.0, -8.0, 8.0], [8.0, 8.0, 10.0]]) {
+            assert!(
+                matches!(o.kind, OutsideKind::HeldEnd { length, footprint }
+                    if (length - 2.0).abs() < 1e-9 && (footprint - 15.0).abs() < 1e-9),
+                "{o:?}"
+            );
+            assert_eq!(o.x, x);
+        }
+        // with 16 mm end walls (over the 15 mm half-width) it is not
+        let thick = [p(1.0, [52.0, 30.0, 30.0], [0.0; 3]), p(-1.0, [20.0, 26.0, 26.0], [0.0; 3])];
+        assert!(check(&thick).is_empty(), "{:?}", check(&thick));
         // a 2 × 2 hitch on a solid 20 × 20 block: nested, ratio 100
         let hitch = [p(1.0, [10.0, 20.0, 20.0], [0.0; 3]), p(1.0, [2.0, 2.0, 2.0], [6.0, 0.0, 0.0])];
         assert!(check(&hitch).is_empty());
