@@ -66,10 +66,7 @@ fn patch_test_a_box_with_sliding_ends_gives_ea_over_l() {
 /// A box of `l × a × a` (m) rounded to `r` by the smooth solid's B-rep (CadQuery: needs a
 /// Python with CadQuery, `$SOFTBOT_PYTHON` or the venv at `$SOFTBOT_VENV`, /opt/softbot-venv).
 fn rounded_box_job(l: f64, a: f64, r: f64, e: f64, nu: f64) -> Job {
-    if std::env::var_os("SOFTBOT_PYTHON").is_none() {
-        let venv = std::env::var("SOFTBOT_VENV").unwrap_or_else(|_| "/opt/softbot-venv".into());
-        std::env::set_var("SOFTBOT_PYTHON", format!("{venv}/bin/python"));
-    }
+    use_venv_python();
     let piece = softbot::geometry::smooth::Piece {
         name: "box".into(),
         lo: [-l / 2.0, 0.0, -a / 2.0],
@@ -106,6 +103,15 @@ fn the_smooth_solid_is_meshed_from_its_b_rep_and_a_small_rounding_gives_the_box_
     }
     assert!(ks[0] < 1.0 && ks[0] > 0.97, "r = 0.25 mm: k_FEA / (EA/L) = {}", ks[0]);
     assert!(ks[1] < ks[0] - 0.02, "a larger rounding is softer: {ks:?}");
+}
+
+/// The Python with CadQuery for the smooth solid's B-rep: `$SOFTBOT_PYTHON`, else the venv at
+/// `$SOFTBOT_VENV` (default /opt/softbot-venv); child processes inherit it.
+fn use_venv_python() {
+    if std::env::var_os("SOFTBOT_PYTHON").is_none() {
+        let venv = std::env::var("SOFTBOT_VENV").unwrap_or_else(|_| "/opt/softbot-venv".into());
+        std::env::set_var("SOFTBOT_PYTHON", format!("{venv}/bin/python"));
+    }
 }
 
 fn hitch_block() -> Job {
@@ -471,6 +477,63 @@ fn fea_loop_matches_a_bending_target_by_fea_correcting_it_like_k_axial() {
     }
     assert_eq!(s["targets"]["k_bend_z"]["achieved"].as_f64(), Some(k));
     assert_exact_five(s);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn fea_loop_matches_the_smooth_solids_fea_stiffness() {
+    if tools().is_none() {
+        return;
+    }
+    // `--fea-loop --smooth`: each design is the smooth solve's, the FEA meshes the smooth
+    // solid's B-rep and c = k_FEA / k_smooth corrects the smooth solve's k_axial target
+    // (uniform level 1 only, for time).
+    use_venv_python();
+    let dir = scratch("loop-smooth");
+    let d = dir.display().to_string();
+    let args = [
+        "compile",
+        "specs/flexible_hitch.softbot",
+        "--fea-loop",
+        "--smooth",
+        "1.5mm",
+        "--starts",
+        "4",
+        "--fea-max-level",
+        "1",
+        "--format",
+        "json",
+        "-o",
+        &d,
+    ];
+    let report = report_of(&args, &dir);
+    let s = &report["segments"][0];
+    let f = &s["fea"];
+    let lp = &f["loop"];
+    assert_eq!(lp["converged"], true, "{lp}");
+    let steps = lp["iterations"].as_array().unwrap();
+    let last = steps.last().unwrap();
+    let k = last["k_fea"].as_f64().unwrap();
+    eprintln!("{} iterations: {lp}", steps.len());
+    assert!((k / 152.0 - 1.0).abs() <= 0.02, "k_FEA {k}");
+    // The FEA is of the smooth solid, its model the smooth stiffness at the smooth design.
+    assert!((f["smooth"]["radius"].as_f64().unwrap() - 1.5e-3).abs() < 1e-12, "{f}");
+    assert_eq!(f["smooth"]["k_axial_model"].as_f64(), last["k_model"].as_f64(), "{f}");
+    assert_eq!(s["smooth"]["k_axial"].as_f64(), last["k_model"].as_f64(), "{}", s["smooth"]);
+    let geo = std::fs::read_to_string(dir.join("fea/hitch_segment/hitch_segment.geo")).unwrap();
+    assert!(geo.contains("ShapeFromFile(\"solid.step\")"), "{geo}");
+    for step in steps {
+        let c = step["k_fea"].as_f64().unwrap() / step["k_model"].as_f64().unwrap();
+        assert!((step["c"].as_f64().unwrap() / c - 1.0).abs() < 1e-12, "{step}");
+    }
+    // Each smooth solve after the first is for the target over the previous run's c.
+    for w in steps.windows(2) {
+        let expect = 152.0 / w[0]["c"].as_f64().unwrap();
+        assert!((w[1]["solved_for"].as_f64().unwrap() / expect - 1.0).abs() < 1e-12, "{w:?}");
+    }
+    // The smooth solid meets the five others (its own mass properties) as the smooth solve does.
+    assert!(last["others_max_rel_error"].as_f64().unwrap() <= 1e-4, "{last}");
+    assert_eq!(s["smooth"]["converged"], true, "{}", s["smooth"]);
     let _ = std::fs::remove_dir_all(&dir);
 }
 

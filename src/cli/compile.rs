@@ -75,15 +75,6 @@ pub fn run(args: Args) -> Outcome {
     } = args;
     let smooth =
         smooth.as_deref().map(softbot::input::smooth_radius).transpose().map_err(super::bad_input(Exit::Usage))?;
-    if fea_loop && smooth.is_some() {
-        // The loop re-solves with the rough closed forms: it would mesh the boxes, not the smooth solid.
-        let e = softbot::diagnostic::Error::unplaced(
-            softbot::diagnostic::ErrorKind::Input,
-            "--fea-loop does not take --smooth yet: its re-solves are the rough model's",
-        )
-        .hint("`compile --smooth R --fea` runs the FEA of the smooth solid (docs/smoothing.md)");
-        return Err(super::Failure::unplaced(Exit::Usage, vec![e]));
-    }
     let simulation = softbot::input::simulation(&simulation.settings()).map_err(super::bad_input(Exit::Usage))?;
     let solve = softbot::solve::Options { method: method.method(), ..solve_args.options() };
     let formats = softbot::input::formats(&format).map_err(super::bad_input(Exit::Usage))?;

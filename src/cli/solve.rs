@@ -93,6 +93,7 @@ pub fn run(job: Job) -> Outcome {
             &path.display().to_string(),
             &options,
             &settings,
+            smooth,
             out,
             &|seg: &str, msg: &str| spinner.set(seg, msg),
         );
@@ -107,7 +108,8 @@ pub fn run(job: Job) -> Outcome {
         bar.finish();
         c
     };
-    if softbot::smoothing::requested(&model, smooth) {
+    // The FEA loop solves the smooth solid itself (its designs are the smooth solves').
+    if softbot::smoothing::requested(&model, smooth) && !matches!(fea, Fea::Loop(_)) {
         compiled = softbot::pipeline::smooth(&model, compiled, smooth, &path.display().to_string(), &options);
     }
     if let Fea::Verify(args) = &fea {

@@ -13,6 +13,14 @@
 //! `c` depends on the design only through how well the closed form captures it, so the loop
 //! is a fixed-point iteration that usually settles in a few steps. When it does not within the
 //! allowed iterations, the outcome says so and `softbot` exits with code 3.
+//!
+//! **The smooth solid** (`--fea-loop --smooth R`, or a segment's `smooth { radius }`): each
+//! design of the loop is the smooth solve's ([`solve::smooth`]: the rough model solved for the
+//! targets shifted by the smooth-minus-rough difference, so the smooth solid meets them), the
+//! FEA meshes the smooth solid's B-rep, and `c = k_FEA / k_smooth` with `k_smooth` the smooth
+//! stiffness model at that design; the next smooth solve's k_axial target is the target over
+//! `c`. The five other quantities are the smooth solid's own (its mesh's mass properties), held
+//! by the smooth solve.
 
 use std::path::Path;
 
@@ -23,7 +31,8 @@ use crate::fea::report::{self, LoopReport, LoopStep, MatchedStep};
 use crate::fea::{analyse, tools, Job, Options, Staging, Tools};
 use crate::model::{Model, Quantity, Segment, Target};
 use crate::solve::design::{Outcome, SolvedDesign, SolvedSegment};
-use crate::solve::{self, Solution, SolveError};
+use crate::solve::smooth::SmoothSolution;
+use crate::solve::{self, Problem, Solution, SolveError};
 
 /// Settings of the loop.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,9 +53,10 @@ impl Default for LoopOptions {
 /// The stiffnesses `--fea-loop` matches by FEA when they are targets.
 const MATCHED: [Quantity; 3] = [Quantity::KAxial, Quantity::KBendY, Quantity::KBendZ];
 
-/// The largest relative error of the targets the FEA does not match at `x`.
-fn others_error(seg: &Segment, targets: &[Target], x: &[f64]) -> f64 {
-    let q = solve::evaluate(seg, x);
+/// The largest relative error of the targets the FEA does not match at `x` (of the smooth
+/// solid `smooth` when there is one).
+fn others_error(seg: &Segment, targets: &[Target], x: &[f64], smooth: Option<&SmoothSolution>) -> f64 {
+    let q = smooth.map_or_else(|| solve::evaluate(seg, x), |m| m.evaluation.quantities.clone());
     targets
         .iter()
         .filter(|t| !MATCHED.contains(&t.quantity))
@@ -88,6 +98,20 @@ fn resolve(seg: &Segment, targets: &[Target], x: &[f64], options: &solve::Option
     Ok(if full.feasible && (!w.feasible || full.objective < w.objective) { full } else { w })
 }
 
+/// The smooth solve of `seg` for `targets` (rounding `radius`, m) from the design `x`.
+fn smooth_solve(
+    seg: &Segment,
+    targets: &[Target],
+    x: &[f64],
+    options: &solve::Options,
+    radius: f64,
+) -> Result<SmoothSolution, Error> {
+    let problem = Problem::new(seg, targets.to_vec()).map_err(|e| {
+        Error::new(ErrorKind::Tool, Span::default(), format!("segment `{}` cannot be solved: {e:?}", seg.name))
+    })?;
+    Ok(solve::smooth::solve(&problem, targets, x, options, radius))
+}
+
 /// What every segment's loop shares.
 struct Shared<'a> {
     options: &'a CompileOptions,
@@ -103,7 +127,7 @@ struct Shared<'a> {
 /// report with k_axial judged by FEA, whether that converged, and the seconds it took.
 type LoopedSegment = (SolvedSegment, SegmentReport, bool, Option<f64>);
 
-fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<LoopedSegment, Error> {
+fn segment_loop(seg: &Segment, targets: &[Target], radius: Option<f64>, sh: &Shared) -> Result<LoopedSegment, Error> {
     let Shared { options, settings, tools, versions, staging, progress } = *sh;
     let fail = |m: String| Error::new(ErrorKind::Tool, Span::default(), m);
     let Some(kt) = targets.iter().find(|t| t.quantity == Quantity::KAxial).map(|t| t.value) else {
@@ -126,6 +150,21 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<Looped
         .filter(|t| matches!(t.quantity, Quantity::KBendY | Quantity::KBendZ))
         .map(|t| (t.quantity, t.value))
         .collect();
+    if radius.is_some() && !bend_targets.is_empty() {
+        return Err(Error::new(
+            ErrorKind::Input,
+            Span::default(),
+            format!("segment `{}`: --fea-loop cannot match k_bend of the smooth solid", seg.name),
+        )
+        .hint("the smooth solid has no bending model yet (docs/smoothing.md): drop the k_bend targets or --smooth"));
+    }
+    let mut smooth = match radius {
+        Some(r) => {
+            progress(&seg.name, "solving the smooth solid");
+            Some(smooth_solve(seg, targets, &sol.x, &options.solve, r)?)
+        }
+        None => None,
+    };
     let mut bend_solved_for = bend_targets.clone();
     let mut fea = settings.fea.clone();
     fea.bending |= !bend_targets.is_empty();
@@ -139,7 +178,10 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<Looped
         if tools::interrupted() {
             return Err(tools::interrupted_error());
         }
-        let job = Job::from_segment(seg, &sol.x, fea.solid);
+        let job = match &smooth {
+            Some(m) => Job::smooth(seg, &m.x, fea.solid, m.evaluation.solid.radius),
+            None => Job::from_segment(seg, &sol.x, fea.solid),
+        };
         let iteration = steps.len() + 1;
         let r =
             analyse(&job, tools, &fea, cores, &dir, &|m| progress(&seg.name, &format!("iteration {iteration}, {m}")))?;
@@ -164,7 +206,10 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<Looped
             }
         }
         let k_fea = r.k_axial();
-        let closed = solve::evaluate(seg, &sol.x);
+        let closed = match &smooth {
+            Some(m) => m.evaluation.quantities.clone(),
+            None => solve::evaluate(seg, &sol.x),
+        };
         let k_model = closed.k_axial.map_err(|e| fail(format!("{}: {e}", seg.name)))?;
         let c = k_fea / k_model;
         let rel_error = (k_fea - kt) / kt;
@@ -194,7 +239,7 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<Looped
             level: r.last().level,
             c,
             rel_error,
-            others_max_rel_error: others_error(seg, targets, &sol.x),
+            others_max_rel_error: others_error(seg, targets, &sol.x, smooth.as_ref()),
             bending: bending.clone(),
         });
         last = r;
@@ -211,9 +256,16 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<Looped
                 crate::numbers::fixed(c, 4)
             ),
         );
-        sol = resolve(seg, &adjusted_targets(targets, solved_for, &bend_solved_for), &sol.x, &options.solve)
+        let adjusted = adjusted_targets(targets, solved_for, &bend_solved_for);
+        sol = resolve(seg, &adjusted, &sol.x, &options.solve)
             .map_err(|e| fail(format!("segment `{}`: re-solve failed: {e:?}", seg.name)))?;
         seconds += sol.seconds;
+        if let (Some(m), Some(r)) = (&smooth, radius) {
+            progress(&seg.name, "solving the smooth solid");
+            let clock = std::time::Instant::now();
+            smooth = Some(smooth_solve(seg, &adjusted, &m.x, &options.solve, r)?);
+            seconds += clock.elapsed().as_secs_f64();
+        }
     }
     let step = steps.last().expect("one step at least").clone();
     let converged = step.rel_error.abs() <= settings.tolerance
@@ -260,7 +312,8 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<Looped
     // The report of what was solved (the adjusted target, so the constraints' multipliers mean
     // what they say), with k_axial's entry judged by FEA against the real target.
     let adjusted = adjusted_targets(targets, step.solved_for, &bend_solved_for);
-    let design = SolvedSegment::lowering(seg, &adjusted, &sol.x, Outcome::Solved(sol.clone()));
+    let mut design = SolvedSegment::lowering(seg, &adjusted, &sol.x, Outcome::Solved(sol.clone()));
+    design.smooth = smooth.clone();
     let mut s = segment_report(seg, &design, options.timings);
     let tolerance = settings.tolerance;
     if let Some((_, t)) = s.targets.0.iter_mut().find(|(n, _)| n == Quantity::KAxial.name()) {
@@ -288,30 +341,41 @@ fn segment_loop(seg: &Segment, targets: &[Target], sh: &Shared) -> Result<Looped
     s.notes.retain(|n| !(n.starts_with("targets not met") && all_met));
     s.notes.push(format!(
         "k_axial is matched by FEA (--fea-loop): its target {kt} N/m is judged against k_FEA = {} N/m (mesh level {}) \
-         within {} %; the closed form ({}) gives {} N/m here, solved for the corrected target {} N/m",
+         within {} %; the {} gives {} N/m here, solved for the corrected target {} N/m",
         crate::numbers::fixed(step.k_fea, 3),
         step.level,
         100.0 * tolerance,
-        seg.stiffness_model.name(),
+        match &smooth {
+            Some(m) => format!(
+                "smooth solid's stiffness model (radius {} mm)",
+                crate::numbers::fixed(m.evaluation.solid.radius * 1e3, 3)
+            ),
+            None => format!("closed form ({})", seg.stiffness_model.name()),
+        },
         crate::numbers::fixed(step.k_model, 3),
         crate::numbers::fixed(step.solved_for, 3)
     ));
     let prefix = format!("fea/{}", last.job);
     let cx = report::Context { solid: fea.solid, tools: versions, files_prefix: &prefix, timings: options.timings };
-    let mut f = report::fea_report(seg, &sol.x, Some(kt), &last, cx);
+    let mut f = match &smooth {
+        Some(m) => report::smooth_fea_report(seg, m, Some(kt), &last, cx),
+        None => report::fea_report(seg, &sol.x, Some(kt), &last, cx),
+    };
     f.fea_loop = Some(LoopReport { target: kt, tolerance, converged, iterations: steps, account });
     s.fea = Some(f);
     Ok((design, s, converged, Some(seconds)))
 }
 
-/// `compile --fea-loop`: every segment solved with its k_axial matched by FEA. Returns the
-/// compiled report and whether every segment's FEA stiffness converged to its target; the
-/// FEA files of the last iteration are left in `OUTDIR/fea/<segment>/`.
+/// `compile --fea-loop`: every segment solved with its k_axial matched by FEA (of its smooth
+/// solid when `radius` (m, `--smooth`) or the segment's own `smooth { radius }` asks for one).
+/// Returns the compiled report and whether every segment's FEA stiffness converged to its
+/// target; the FEA files of the last iteration are left in `OUTDIR/fea/<segment>/`.
 pub fn compile_loop(
     model: &Model,
     spec_name: &str,
     options: &CompileOptions,
     settings: &LoopOptions,
+    radius: Option<f64>,
     out: &Path,
     progress: &(dyn Fn(&str, &str) + Sync),
 ) -> Result<(Compiled, bool), Vec<Error>> {
@@ -326,7 +390,7 @@ pub fn compile_loop(
     let shared = Shared { options, settings, tools: &tools, versions: &versions, staging: &staging, progress };
     for seg in &model.segments {
         let targets = targets_for(seg, &options.targets);
-        match segment_loop(seg, &targets, &shared) {
+        match segment_loop(seg, &targets, radius.or(seg.smooth), &shared) {
             Ok((d, s, met, t)) => {
                 all &= met;
                 designs.push(d);
