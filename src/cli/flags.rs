@@ -106,13 +106,14 @@ pub struct FeaArgs {
     /// Graded levels: how fast the element size grows away from a singular edge (mm per mm).
     #[arg(long, default_value_t = softbot::fea::geo::GROWTH)]
     pub fea_growth: f64,
-    /// ccx's equation solver: spooles (direct, the default), iterative-cholesky or
-    /// iterative-scaling.
-    #[arg(long, default_value = "spooles", value_parser = ["spooles", "iterative-cholesky", "iterative-scaling"])]
+    /// ccx's equation solver: spooles (direct, the default) or iterative-scaling (7× less
+    /// memory, 1.7× the time).
+    #[arg(long, default_value = "spooles", value_parser = ["spooles", "iterative-scaling"])]
     pub fea_solver: String,
-    /// Solve the first two mesh levels at once, each ccx on half the cores.
+    /// Solve the mesh levels one after the other, each ccx on every core (default: the first
+    /// two levels at once, each on half the cores).
     #[arg(long)]
-    pub fea_parallel_levels: bool,
+    pub fea_one_level_at_a_time: bool,
     /// --fea-loop: the relative tolerance on the FEA stiffness.
     #[arg(long, default_value_t = 0.02)]
     pub fea_loop_tolerance: f64,
@@ -151,8 +152,8 @@ impl FeaArgs {
         if self.fea_solver != "spooles" {
             flags.push(format!("--fea-solver={}", self.fea_solver));
         }
-        if self.fea_parallel_levels {
-            flags.push("--fea-parallel-levels".to_string());
+        if self.fea_one_level_at_a_time {
+            flags.push("--fea-one-level-at-a-time".to_string());
         }
         if self.fea_agreement != softbot::fea::agreement::TOLERANCE {
             flags.push(format!("--fea-agreement={}", self.fea_agreement));
@@ -175,7 +176,7 @@ impl FeaArgs {
             rest_level: self.fea_graded_rest,
             growth: self.fea_growth,
             solver: softbot::fea::ccx::Solver::from_name(&self.fea_solver).unwrap_or_default(),
-            parallel_levels: self.fea_parallel_levels,
+            parallel_levels: !self.fea_one_level_at_a_time,
             ..Default::default()
         };
         if let Some(n) = self.fea_max_nodes {

@@ -27,14 +27,15 @@ pub const STRAIN: f64 = 0.01;
 pub const THETA: f64 = 0.01;
 
 /// The equation solver ccx uses (`*STATIC, SOLVER=...`): the direct SPOOLES (ccx's default in
-/// the Debian build) or one of its two built-in iterative (preconditioned conjugate-gradient)
-/// solvers. Measured in docs/performance.md ("The speed levers").
+/// the Debian build) or its built-in iterative solver with diagonal scaling, as right and 7×
+/// leaner in memory but 1.7× slower (docs/performance.md, "The speed levers"). Its other
+/// iterative solver, ITERATIVE CHOLESKY, is not offered: it stops with the reaction force 14 %
+/// off on these nearly incompressible solids.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Solver {
     #[default]
     Spooles,
-    IterativeCholesky,
     IterativeScaling,
 }
 
@@ -43,18 +44,16 @@ impl Solver {
     pub fn name(self) -> &'static str {
         match self {
             Solver::Spooles => "spooles",
-            Solver::IterativeCholesky => "iterative-cholesky",
             Solver::IterativeScaling => "iterative-scaling",
         }
     }
     pub fn from_name(name: &str) -> Option<Solver> {
-        [Solver::Spooles, Solver::IterativeCholesky, Solver::IterativeScaling].into_iter().find(|s| s.name() == name)
+        [Solver::Spooles, Solver::IterativeScaling].into_iter().find(|s| s.name() == name)
     }
     /// The `*STATIC` line of a step.
     fn keyword(self) -> &'static str {
         match self {
             Solver::Spooles => "*STATIC",
-            Solver::IterativeCholesky => "*STATIC, SOLVER=ITERATIVE CHOLESKY",
             Solver::IterativeScaling => "*STATIC, SOLVER=ITERATIVE SCALING",
         }
     }

@@ -9,8 +9,8 @@
 //!   → ccx     the CalculiX deck (ends held to planes, as the paper's FEA), solve, read RF_x
 //! ```
 //!
-//! [`analyse`] refines level by level until the axial stiffness changes by less than the
-//! tolerance (1 %), stopping early when a mesh would exceed the node cap (memory grows with
+//! [`analyse`] refines level by level (the first two at once) until the axial stiffness changes
+//! by less than the tolerance (1 %), stopping early when a mesh would exceed the node cap (memory grows with
 //! the mesh: ~150k nodes took ~6 GB). [`analyse_all`] runs independent jobs in parallel when
 //! there are cores for it. Everything is written into a [`Staging`] folder that becomes
 //! `OUTDIR/fea` only when the run completes, so Ctrl-C (see [`tools::interrupted`]) leaves
@@ -179,7 +179,8 @@ pub struct Options {
     pub growth: f64,
     /// ccx's equation solver.
     pub solver: ccx::Solver,
-    /// Solve the first two levels at once, each on half the threads ([`analyse`]).
+    /// Solve the first two levels at once, each on half the threads ([`analyse`]): the default,
+    /// measured against one after the other in docs/performance.md ("The speed levers").
     pub parallel_levels: bool,
 }
 
@@ -216,7 +217,7 @@ impl Default for Options {
             rest_level: 1,
             growth: geo::GROWTH,
             solver: ccx::Solver::default(),
-            parallel_levels: false,
+            parallel_levels: true,
         }
     }
 }
@@ -476,7 +477,7 @@ pub fn analyse(
     }
     let first = options.min_level.max(1);
     let last = options.max_level.max(first);
-    let solve = |index: u32, threads: usize| {
+    let solve = |index: u32, threads: usize, options: &Options| {
         let level =
             if graded { Level::graded_on(index, options.rest_level, options.growth) } else { Level::new(index) };
         let level_dir = dir.join(format!(".level{index}"));
@@ -484,18 +485,21 @@ pub fn analyse(
     };
     let mut early = Vec::new();
     if options.parallel_levels && last > first && threads >= 2 {
+        // Two solves share the memory: each gets half the node cap (a level over it is solved
+        // again alone below).
         let half = threads / 2;
+        let shared = Options { max_nodes: options.max_nodes / 2, ..options.clone() };
         let (a, b) = std::thread::scope(|s| {
-            let second = s.spawn(|| solve(first + 1, threads - half));
-            (solve(first, half), second.join().expect("no level panics"))
+            let second = s.spawn(|| solve(first + 1, threads - half, &shared));
+            (solve(first, half, &shared), second.join().expect("no level panics"))
         });
         early = vec![a, b];
     }
     let mut early = early.into_iter();
     for index in first..=last {
-        let (r, level_dir) = match early.next() {
-            Some(r) => r?,
-            None => solve(index, threads)?,
+        let (r, level_dir) = match early.next().transpose()? {
+            Some((Some(r), level_dir)) => (Some(r), level_dir),
+            _ => solve(index, threads, options)?,
         };
         let Some(r) = r else {
             let _ = std::fs::remove_dir_all(&level_dir);
