@@ -271,8 +271,14 @@ fn segment_loop(seg: &Segment, targets: &[Target], radius: Option<f64>, sh: &Sha
     let converged = step.rel_error.abs() <= settings.tolerance
         && step.bending.iter().all(|b| b.rel_error.abs() <= settings.tolerance);
     let account = if converged {
-        format!("k_FEA {} N/m is within {} % of the target {kt} N/m after {} FEA run(s); the closed form was solved for {} N/m", crate::numbers::fixed(step.k_fea, 3), crate::numbers::fixed(100.0 * step.rel_error.abs(), 2),
-            steps.len(), crate::numbers::fixed(step.solved_for, 3))
+        format!(
+            "k_FEA {} N/m is within {} % of the target {kt} N/m after {} FEA run(s); the {} was solved for {} N/m",
+            crate::numbers::fixed(step.k_fea, 3),
+            crate::numbers::fixed(100.0 * step.rel_error.abs(), 2),
+            steps.len(),
+            if smooth.is_some() { "smooth solid" } else { "closed form" },
+            crate::numbers::fixed(step.solved_for, 3)
+        )
     } else {
         let cs: Vec<String> = steps.iter().map(|s| crate::numbers::fixed(s.c, 4)).collect();
         format!(
