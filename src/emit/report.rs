@@ -562,7 +562,8 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, fea: Option<&FeaReport>, t
     let mut entries = entries;
     let (mut mean_rel_error, mut met) = (mean_rel_error, met);
     if let Some(l) = fea.and_then(|f| f.fea_loop.as_ref()) {
-        (mean_rel_error, met) = judged_by_fea(seg, l, &mut entries, &mut notes, feasible);
+        let radius = design.smooth.as_ref().map(|s| s.evaluation.solid.radius);
+        (mean_rel_error, met) = judged_by_fea(seg, l, radius, &mut entries, &mut notes, feasible);
     }
 
     SegmentReport {
@@ -598,6 +599,7 @@ pub fn segment(seg: &Segment, design: &SolvedSegment, fea: Option<&FeaReport>, t
 fn judged_by_fea(
     seg: &Segment,
     l: &LoopReport,
+    smooth_radius: Option<f64>,
     entries: &mut [(String, TargetReport)],
     notes: &mut Vec<String>,
     feasible: bool,
@@ -622,12 +624,15 @@ fn judged_by_fea(
     notes.retain(|n| !(n.starts_with("targets not met") && all_met));
     notes.push(format!(
         "k_axial is matched by FEA (--fea-loop): its target {} N/m is judged against k_FEA = {} N/m (mesh level {}) \
-         within {} %; the closed form ({}) gives {} N/m here, solved for the corrected target {} N/m",
+         within {} %; the {} gives {} N/m here, solved for the corrected target {} N/m",
         l.target,
         crate::numbers::fixed(step.k_fea, 3),
         step.level,
         100.0 * tolerance,
-        seg.stiffness_model.name(),
+        match smooth_radius {
+            Some(r) => format!("smooth solid's stiffness model (radius {} mm)", crate::numbers::fixed(r * 1e3, 3)),
+            None => format!("closed form ({})", seg.stiffness_model.name()),
+        },
         crate::numbers::fixed(step.k_model, 3),
         crate::numbers::fixed(step.solved_for, 3)
     ));
@@ -689,6 +694,8 @@ fn stiffness_validity_notes(seg: &Segment, outside: &[physics::validity::Outside
                 OutsideKind::Plate { span, ratio } => format!("warning: the stiffness closed forms do not hold here: the load crosses a plate in bending: the slice at x = {}..{} mm ({}) carries it {} mm sideways between the sections on either side, {} times its thickness (validated up to {MAX_SPAN_RATIO}), so the part is softer than k_axial and k_bend say; check it with `softbot verify` or line the walls up", crate::numbers::fixed(v.x[1] * 1e3, 2), crate::numbers::fixed(v.x[2] * 1e3, 2),
                     names(&v.second), crate::numbers::fixed(span * 1e3, 2), crate::numbers::fixed(ratio, 1)),
                 OutsideKind::Jump { ratio } => format!("warning: the stiffness closed forms are not validated here: {at} the section grows {}-fold (validated up to {}); check it with `softbot verify`", crate::numbers::fixed(ratio, 0), crate::numbers::fixed(MAX_SECTION_RATIO, 0)),
+                OutsideKind::HeldEnd { length, footprint } => format!("warning: the junction term does not hold here: the end slice x = {}..{} mm ({}) is the larger side of its junction with {} and only {} mm long against that section's {} mm half-width; its face is a loaded end face, held flat, so the load enters it over the whole face instead of spreading from the smaller section as into a half-space, and the part is stiffer than k_axial (series+junction) says, between it and the series value (docs/physics.md, \"A thin end wall\"); check it with `softbot verify`",
+                    crate::numbers::fixed(v.x[0].min(v.x[1]) * 1e3, 2), crate::numbers::fixed(if v.x[1] > v.x[0] { v.x[1] } else { v.x[2] } * 1e3, 2), names(&v.first), names(&v.second), crate::numbers::fixed(length * 1e3, 2), crate::numbers::fixed(footprint * 1e3, 2)),
             }
         })
         .collect()

@@ -198,7 +198,14 @@ impl SolvedSegment {
             x: x.to_vec(),
             anchors: crate::geometry::anchors::at_design(seg, &prisms),
             assumptions: crate::physics::check_assumptions(&prisms, &parents),
-            validity: crate::physics::validity::check(&prisms),
+            validity: crate::physics::validity::check(&prisms)
+                .into_iter()
+                // The series model has no junction term to overstate.
+                .filter(|v| {
+                    seg.stiffness_model == crate::model::StiffnessModel::SeriesJunction
+                        || !matches!(v.kind, crate::physics::validity::OutsideKind::HeldEnd { .. })
+                })
+                .collect(),
             prisms,
             quantities,
             constraints,
