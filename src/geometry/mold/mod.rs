@@ -374,9 +374,17 @@ fn build(
     let mut sprues: Vec<Aabb> = sprue_channels.iter().map(|c| c.column(block.hi[1])).collect();
     let mut vents: Vec<Aabb> = vent_channels.iter().map(|v| v.column(block.hi[1])).collect();
     let fixed: Vec<Aabb> = design.iter().chain(&core_boxes).chain(&bosses).copied().collect();
+    // The bolt holes with them: a vent and a bolt hole computed from different roundings can
+    // share a face coordinate but for 1e-16 m (a sliver on the top face, degenerate triangles).
+    let mut bolts = clamps::bolt_holes(&bounds, &block, s, &pin_boxes);
     boolean::snap_onto(
         &fixed,
-        &mut sprues.iter_mut().chain(vents.iter_mut()).chain([&mut lower_box, &mut upper_box]).collect::<Vec<_>>(),
+        &mut sprues
+            .iter_mut()
+            .chain(vents.iter_mut())
+            .chain(bolts.iter_mut())
+            .chain([&mut lower_box, &mut upper_box])
+            .collect::<Vec<_>>(),
     );
     for (c, b) in sprue_channels.iter_mut().chain(vent_channels.iter_mut()).zip(sprues.iter().chain(&vents)) {
         c.snap_to(b);
@@ -385,11 +393,12 @@ fn build(
 
     // Registration keys at the four corners of the wall band.
     let mut keys = keys(&bounds, parting, s);
-    // A key beside a bonded piece's bond face can come within a rounding of the part's faces.
-    boolean::snap_onto(&fixed, &mut keys.iter_mut().flat_map(|k| [&mut k.boss, &mut k.pocket]).collect::<Vec<_>>());
+    // A key beside a bonded piece's bond face can come within a rounding of the part's faces,
+    // or of a sprue's, a vent's or a bolt hole's.
+    let placed: Vec<Aabb> = fixed.iter().chain(&sprues).chain(&vents).chain(&bolts).copied().collect();
+    boolean::snap_onto(&placed, &mut keys.iter_mut().flat_map(|k| [&mut k.boss, &mut k.pocket]).collect::<Vec<_>>());
     keys_fit(name, span, &keys, parting, block.hi[1], s).map_err(|e| vec![e])?;
 
-    let bolts = clamps::bolt_holes(&bounds, &block, s, &pin_boxes);
     let cut: Vec<Aabb> = envelope
         .iter()
         .copied()

@@ -218,7 +218,16 @@ pub(super) fn finish(
         stitch(&mut mesh, f, socket_half, false, (name, span)).map_err(|e| vec![e])?;
     }
     compact(&mut mesh);
-    check::check(&mesh).map_err(|d| internal(format!("the mesh is not a valid solid: {d}")))?;
+    check::check(&mesh).map_err(|d| {
+        let at = match d {
+            check::Defect::Degenerate { triangle } if triangle < mesh.triangles.len() => {
+                let c = mesh.corners(triangle).map(|p| p.map(|v| crate::numbers::fixed(v * 1e3, 6)).join(", "));
+                format!(" (corners ({}) mm)", c.join("), ("))
+            }
+            _ => String::new(),
+        };
+        internal(format!("the mesh is not a valid solid: {d}{at}"))
+    })?;
     let exact = cells::measures(std::slice::from_ref(&boxes)).volume + pins.iter().map(Frustum::volume).sum::<f64>()
         - sockets.iter().map(Frustum::volume).sum::<f64>();
     let measured = mass::mass_properties(&mesh).mass;
