@@ -57,9 +57,8 @@ pub fn recipes(
         .iter()
         .enumerate()
         .map(|(i, seg)| {
-            radius_of(i).map(|radius| smooth::Recipe {
-                pieces: smooth::pieces_of(seg, &seg.prism_values(&designs[i]), 0.0, 0),
-                radius,
+            radius_of(i).map(|radius| {
+                smooth::Recipe::segment(seg, &seg.prism_values(&designs[i]), seg.length_at(&designs[i]), radius)
             })
         })
         .collect();
@@ -73,12 +72,20 @@ pub fn recipes(
                 .filter_map(|&s| radius_of(s))
                 .fold(None, |m: Option<f64>, r| Some(m.map_or(r, |m| m.min(r))))?;
             let mut pieces = Vec::new();
+            let mut parts = Vec::new();
             for (&s, dx) in order.iter().zip(body.offsets(&model.segments)) {
                 let seg = &model.segments[s];
                 let first = pieces.len();
+                let half = 0.5 * seg.length_at(&designs[s]);
                 pieces.extend(smooth::pieces_of(seg, &seg.prism_values(&designs[s]), dx, first));
+                // A segment that is not smooth joins the body at the smallest radius.
+                parts.push(smooth::Part {
+                    first,
+                    ends: [dx - half, dx + half],
+                    radius: radius_of(s).unwrap_or(radius),
+                });
             }
-            Some(smooth::Recipe { pieces, radius })
+            Some(smooth::Recipe { pieces, radius, parts })
         })
         .collect();
     (segments, bodies)
@@ -100,14 +107,21 @@ pub fn meshes(
 /// [`meshes`] gives them from `recipes`) must have no two neighbouring facets meeting at more
 /// than [`smooth::MAX_FACET_ANGLE`]; each one that does is a diagnostic at the prism nearest
 /// its sharpest edge, naming the prisms round it (the recipe's pieces are the prisms, in order).
+/// Exempt are exactly the edges lying in a plane where a segment's end is cut flat and bonded
+/// to no other segment ([`smooth::Recipe::planes`]: a segment's two end planes, a body's first
+/// and last; a body's joints between segments are not exempt, and have no such edges).
 pub fn check_facets(
     model: &Model,
     recipes: &(Vec<Option<smooth::Recipe>>, Vec<Option<smooth::Recipe>>),
     meshes: &(Vec<Option<Mesh>>, Vec<Option<Mesh>>),
 ) -> Vec<Error> {
     let mut errors = Vec::new();
-    let mut gate = |what: String, mesh: &Mesh, pieces: &[smooth::Piece], prisms: &[&crate::model::Prism]| {
-        let (angle, at) = smooth::worst_facets(mesh);
+    let mut gate = |what: String,
+                    mesh: &Mesh,
+                    planes: &[f64],
+                    pieces: &[smooth::Piece],
+                    prisms: &[&crate::model::Prism]| {
+        let (angle, at) = smooth::worst_facets_off(mesh, planes);
         if angle <= smooth::MAX_FACET_ANGLE {
             return;
         }
@@ -128,19 +142,19 @@ pub fn check_facets(
                 ),
             )
             .label("the sharp blend is here")
-            .hint("features closer or thinner than the radius blend sharply: try a smaller `--smooth` radius"),
+            .hint("features closer or thinner than the radius blend sharply: try a smaller `--smooth` radius (the edges of a segment's end faces, cut flat where no other segment is bonded, are not counted)"),
         );
     };
     for (seg, (recipe, mesh)) in model.segments.iter().zip(recipes.0.iter().zip(&meshes.0)) {
         if let (Some(recipe), Some(mesh)) = (recipe, mesh) {
             let prisms: Vec<_> = seg.prisms.iter().collect();
-            gate(format!("segment `{}`", seg.name), mesh, &recipe.pieces, &prisms);
+            gate(format!("segment `{}`", seg.name), mesh, &recipe.planes(), &recipe.pieces, &prisms);
         }
     }
     for (body, (recipe, mesh)) in model.bodies.iter().zip(recipes.1.iter().zip(&meshes.1)) {
         if let (Some(recipe), Some(mesh)) = (recipe, mesh) {
             let prisms: Vec<_> = body.copy_segments().iter().flat_map(|&s| model.segments[s].prisms.iter()).collect();
-            gate(format!("body `{}`", body.name), mesh, &recipe.pieces, &prisms);
+            gate(format!("body `{}`", body.name), mesh, &recipe.planes(), &recipe.pieces, &prisms);
         }
     }
     errors

@@ -79,7 +79,7 @@ fn rounded_box_job(l: f64, a: f64, r: f64, e: f64, nu: f64) -> Job {
         open_x: false,
         foot: false,
     };
-    let recipe = softbot::geometry::smooth::Recipe { pieces: vec![piece], radius: r };
+    let recipe = softbot::geometry::smooth::Recipe { pieces: vec![piece], radius: r, parts: Vec::new() };
     let job = Job::solid_box("rounded", l, a, a, e, nu);
     Job { brep: Some(fea::brep_script(&recipe, "a rounded box")), ..job }
 }

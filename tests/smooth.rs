@@ -63,8 +63,10 @@ fn the_smooth_stl_meets_the_targets_and_its_mass_properties_are_the_reports() {
         let i = s["inertia_tensor"][k][k].as_f64().unwrap();
         assert!((m.inertia[k][k] * density - i).abs() <= 1e-6 * i, "I{k}{k}: {} vs {i}", m.inertia[k][k] * density);
     }
-    // The default tessellation: no two neighbouring facets at more than 20°.
-    let angle = smooth::max_facet_angle(&mesh);
+    // The default tessellation: no two neighbouring facets at more than 20°, but for the hard
+    // edges of the end faces x = ±L/2 = ±8 mm, cut flat (they bond to the next segment).
+    let (angle, _) = smooth::worst_facets_off(&mesh, &[-8e-3, 8e-3]);
+    assert!(smooth::max_facet_angle(&mesh) > 80.0, "the end faces' edges are hard");
     assert!(angle <= 20.0, "facets meet at {angle}°");
     assert!((angle - s["max_facet_angle"].as_f64().unwrap()).abs() < 0.5);
     // The smooth solid is not the boxes: it has curved faces everywhere (the boxes' 12

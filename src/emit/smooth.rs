@@ -57,7 +57,8 @@ pub struct SmoothReport {
     /// The meshing grid's spacing, m.
     pub grid_spacing: f64,
     pub triangles: usize,
-    /// The largest angle between the normals of two facets sharing an edge, degrees.
+    /// The largest angle between the normals of two facets sharing an edge, degrees (but for
+    /// the hard edges of its flat end faces, x = ±L/2).
     pub max_facet_angle: f64,
     /// The smooth solid's worst relative target error before the first correction and after
     /// each re-solve.
@@ -107,7 +108,7 @@ pub fn report(seg: &Segment, targets: &[Target], rough: &Quantities<f64>, solved
             .collect(),
         grid_spacing: e.solid.spacing,
         triangles: e.solid.mesh.triangles.len(),
-        max_facet_angle: crate::geometry::smooth::max_facet_angle(&e.solid.mesh),
+        max_facet_angle: crate::geometry::smooth::worst_facets_off(&e.solid.mesh, &e.solid.planes).0,
         iterations: solved.history.clone(),
         converged: solved.converged,
         mass: q.mass,

@@ -112,9 +112,8 @@ impl Job {
     /// The smooth solid of `segment` at design `x` with rounding `radius` (m): its B-rep
     /// built by CadQuery from the same pieces the smooth mesh was made of.
     pub fn smooth(segment: &Segment, x: &[f64], solid: Solid, radius: f64) -> Job {
-        let pieces = smooth::pieces_of(segment, &segment.prism_values(x), 0.0, 0);
-        let pieces = if solid == Solid::Whole { pieces } else { smooth::carrying(&pieces) };
-        let recipe = smooth::Recipe { pieces, radius };
+        let recipe = smooth::Recipe::segment(segment, &segment.prism_values(x), segment.length_at(x), radius);
+        let recipe = if solid == Solid::Whole { recipe } else { recipe.carrying() };
         let script = brep_script(&recipe, &format!("Segment {}", segment.name));
         Job { brep: Some(script), ..Job::from_segment(segment, x, solid) }
     }

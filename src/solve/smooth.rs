@@ -38,10 +38,9 @@ pub struct SmoothEvaluation {
 /// Mesh and measure the smooth solid of `seg` at `x`.
 pub fn evaluate(seg: &Segment, x: &[f64], radius: f64) -> SmoothEvaluation {
     let values = seg.prism_values(x);
-    let pieces = smooth::pieces_of(seg, &values, 0.0, 0);
-    let solid = smooth::smooth(&pieces, radius, None);
-    let carrying = smooth::carrying(&pieces);
-    let series = smooth::carrying_series(&carrying, radius, solid.spacing);
+    let recipe = smooth::Recipe::segment(seg, &values, seg.length_at(x), radius);
+    let solid = recipe.solid(None);
+    let series = recipe.carrying().series(solid.spacing);
     let m = &seg.material;
     let rough = super::evaluate(seg, x);
     let rough_series = physics::axial_stiffness(&values, m.youngs_modulus);

@@ -126,3 +126,37 @@ def face_kinds(shape):
     for f in shape.Faces():
         kinds[f.geomType()] = kinds.get(f.geomType(), 0) + 1
     return dict(sorted(kinds.items()))
+
+
+def cut_to(solid, lo, hi):
+    """solid cut hard by the planes x = lo and x = hi (mm): its flat end faces."""
+    bb = solid.BoundingBox()
+    pad = max(bb.xlen, bb.ylen, bb.zlen) + 1.0
+    slab = cq.Solid.makeBox(hi - lo, bb.ylen + 2 * pad, bb.zlen + 2 * pad, pnt=cq.Vector(lo, bb.ymin - pad, bb.zmin - pad))
+    return solid.intersect(slab).clean()
+
+
+def smooth_body(parts):
+    """The smooth solid of segments: each part (dx, slab, rim, join, positive, voids) built by
+    smooth_solid, cut by its slab's planes, moved to dx; the parts fused (a hard union: the
+    same section on both sides of a joint continues flush), and where a part joins the one
+    before it with a fillet (join > 0), the concave edges where the two meet filleted. A part
+    built once is reused for every segment with the same recipe."""
+    built = {}
+    solid = None
+    for dx, slab, rim, join, positive, voids in parts:
+        key = repr((slab, rim, positive, voids))
+        if key not in built:
+            part = smooth_solid(positive, voids, rim)
+            built[key] = cut_to(part, *slab) if slab is not None else part
+        part = built[key].translate(cq.Vector(dx, 0, 0))
+        if solid is None:
+            solid = part
+            continue
+        joined = solid.fuse(part).clean()
+        if join > 0:
+            joined, unfilleted = fillet_where_they_meet(joined, [join], _faces([solid]), _faces([part]), True)
+            for where in unfilleted:
+                print(f"not filleted (OpenCASCADE could not): the edge through {where}")
+        solid = joined
+    return solid

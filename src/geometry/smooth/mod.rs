@@ -22,11 +22,14 @@
 //! properties are the smooth solid's (see [`quantities`]).
 
 pub mod brep;
+pub mod joints;
 pub mod nets;
 pub mod planar;
 pub mod quantities;
 pub mod sdf;
 pub mod slices;
+
+pub use joints::Part;
 
 use crate::geometry::{mass, Mesh};
 use crate::model::{PrismValues, Segment};
@@ -162,11 +165,24 @@ pub fn thinnest_wall(pieces: &[Piece], v: usize) -> Option<f64> {
 
 /// The radius each piece gets for a requested `radius` (see the module doc).
 pub fn radii(pieces: &[Piece], radius: f64) -> Vec<f64> {
-    let half_smallest = |p: &Piece| {
-        let sides = if p.open_x { [p.size(1), p.size(2), f64::INFINITY] } else { [p.size(0), p.size(1), p.size(2)] };
-        0.5 * sides.into_iter().fold(f64::INFINITY, f64::min)
+    radii_cut(pieces, radius, &vec![[false; 2]; pieces.len()])
+}
+
+/// [`radii`] with the pieces' x ends `cut[i]` lying on a plane the solid is cut by (a
+/// segment's end plane): a piece runs on past such an end, which is not rounded, so its
+/// length along x caps its radius only through its other, rounded end (and not at all when
+/// both are cut).
+pub fn radii_cut(pieces: &[Piece], radius: f64, cut: &[[bool; 2]]) -> Vec<f64> {
+    let half_smallest = |p: &Piece, cut: [bool; 2]| {
+        let rounded_ends = usize::from(!cut[0]) + usize::from(!cut[1]);
+        let x = match (p.open_x, rounded_ends) {
+            (true, _) | (_, 0) => f64::INFINITY,
+            (false, 1) => 2.0 * p.size(0),
+            _ => p.size(0),
+        };
+        0.5 * [x, p.size(1), p.size(2)].into_iter().fold(f64::INFINITY, f64::min)
     };
-    let mut r: Vec<f64> = pieces.iter().map(|p| radius.min(half_smallest(p)).max(0.0)).collect();
+    let mut r: Vec<f64> = pieces.iter().zip(cut).map(|(p, &c)| radius.min(half_smallest(p, c)).max(0.0)).collect();
     for v in 0..pieces.len() {
         if let (false, Some(parent), Some(wall)) = (pieces[v].positive, pieces[v].parent, thinnest_wall(pieces, v)) {
             r[parent] = r[parent].min(r[v] + wall.max(0.0));
@@ -177,47 +193,93 @@ pub fn radii(pieces: &[Piece], radius: f64) -> Vec<f64> {
 
 /// The smooth solid's field for a requested `radius`, with the radius each piece got.
 pub fn field(pieces: &[Piece], radius: f64) -> (sdf::SmoothField, Vec<f64>) {
-    let r = radii(pieces, radius);
+    field_cut(pieces, radius, &vec![[false; 2]; pieces.len()])
+}
+
+/// How far a piece whose x end is cut runs on past it: beyond its own rounding and any
+/// fillet of the requested `radius`.
+fn run_on(radius: f64, own: f64) -> f64 {
+    2.0 * radius + own
+}
+
+/// [`field`] with the pieces' x ends `cut[i]` on planes the solid is cut by ([`radii_cut`]):
+/// such a piece runs on past that end ([`run_on`]; a void beyond its parent's), and the caller
+/// cuts the solid there. The field is not cut here.
+pub fn field_cut(pieces: &[Piece], radius: f64, cut: &[[bool; 2]]) -> (sdf::SmoothField, Vec<f64>) {
+    let r = radii_cut(pieces, radius, cut);
     let walls: Vec<f64> =
         (0..pieces.len()).filter(|&v| !pieces[v].positive).filter_map(|v| thinnest_wall(pieces, v)).collect();
     // At most half the thinnest wall, and at most any void's own radius (a rim rounder than
     // its hole folds the surface).
     let void_radii = pieces.iter().zip(&r).filter(|(p, _)| !p.positive).map(|(_, &ri)| ri);
     let rim = walls.iter().map(|&w| 0.5 * w).chain(void_radii).fold(radius, f64::min).max(0.0);
+    // Every box as the field has it: run on past its cut ends.
+    let boxes: Vec<sdf::RoundedBox> = pieces
+        .iter()
+        .zip(&r)
+        .zip(cut)
+        .map(|((p, &ri), c)| {
+            let mut b = sdf::RoundedBox { lo: p.lo, hi: p.hi, radius: ri };
+            if c[0] {
+                b.lo[0] -= run_on(radius, ri);
+            }
+            if c[1] {
+                b.hi[0] += run_on(radius, ri);
+            }
+            b
+        })
+        .collect();
     let mut positive = Vec::new();
+    let mut kept = Vec::new();
     let mut voids = Vec::new();
-    for (p, &ri) in pieces.iter().zip(&r) {
-        let mut b = sdf::RoundedBox { lo: p.lo, hi: p.hi, radius: ri };
+    for (i, (p, mut b)) in pieces.iter().zip(boxes.iter().copied()).enumerate() {
         if p.positive {
             positive.push(b);
+            kept.push(i);
         } else {
-            if p.open_x {
+            let parent = p.parent.map_or(b, |i| boxes[i]);
+            if p.open_x || cut[i][0] || cut[i][1] {
                 // Past the parent's ends by more than any rounding, so the ends are cut through.
-                let parent = p.parent.map_or(p, |i| &pieces[i]);
-                b.lo[0] = b.lo[0].min(parent.lo[0]) - 2.0 * radius - b.radius;
-                b.hi[0] = b.hi[0].max(parent.hi[0]) + 2.0 * radius + b.radius;
+                let beyond = 2.0 * radius + b.radius;
+                if p.open_x || cut[i][0] {
+                    b.lo[0] = b.lo[0].min(parent.lo[0]) - beyond;
+                }
+                if p.open_x || cut[i][1] {
+                    b.hi[0] = b.hi[0].max(parent.hi[0]) + beyond;
+                }
             }
             voids.push(b);
         }
     }
     let mut fillets = fillets(&positive, radius);
     let extended = buried(&positive, &voids);
-    for ((k, (b, e)), p) in fillets.iter_mut().zip(&extended).zip(&positive) {
+    for (((k, (b, e)), p), &i) in fillets.iter_mut().zip(&extended).zip(&positive).zip(&kept) {
         if *e > 0.0 {
             // A box resting on another: the fillet's rolling ball must touch its flat sides,
             // between the face it rests on and its own rounded end (a hitch 1.05 mm long with
             // 0.53 mm rounding has 0.53 mm of them; a larger fillet blends it into a mound),
             // short of that end by the same margin as between two boxes (0.9 of it: a ball
-            // touching right where the rounding starts is a case OpenCASCADE fails on).
-            let reach = (0..3)
+            // touching right where the rounding starts is a case OpenCASCADE fails on). Where
+            // that end is cut (a segment's end plane), all its length is flat, and the fillet
+            // takes at most [`FILLET_GAP`] of it, leaving room for the fillet onto a
+            // neighbouring segment of a larger section (a body's step, [`joints`]).
+            let cap = (0..3)
                 .filter(|&j| (b.hi[j] - b.lo[j]) > (p.hi[j] - p.lo[j]))
-                .map(|j| (p.hi[j] - p.lo[j]) - p.radius)
+                .map(|j| {
+                    let size = pieces[i].size(j);
+                    let far_cut = j == 0 && ((b.lo[0] < p.lo[0] && cut[i][1]) || (b.hi[0] > p.hi[0] && cut[i][0]));
+                    if far_cut {
+                        FILLET_GAP * size
+                    } else {
+                        FILLET_GAP * 2.0 * (size - p.radius).max(0.0)
+                    }
+                })
                 .fold(f64::INFINITY, f64::min);
-            *k = k.min(FILLET_GAP * 2.0 * reach.max(0.0));
+            *k = k.min(cap);
         }
     }
     let positive = extended.into_iter().map(|(b, _)| b).collect();
-    (sdf::SmoothField { positive, voids, fillet: radius, fillets, rim }, r)
+    (sdf::SmoothField { positive, voids, fillet: radius, fillets, rim, ..Default::default() }, r)
 }
 
 /// What a smooth solid is built from: its pieces and the requested radius (the field and the
@@ -225,14 +287,17 @@ pub fn field(pieces: &[Piece], radius: f64) -> (sdf::SmoothField, Vec<f64>) {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Recipe {
     pub pieces: Vec<Piece>,
-    /// The requested radius, m.
+    /// The requested radius, m (the smallest of the parts').
     pub radius: f64,
+    /// The segments it is made of, each with its end planes ([`joints`]); empty: the pieces
+    /// are one solid, rounded everywhere.
+    pub parts: Vec<Part>,
 }
 
 impl Recipe {
     /// The solid meshed at the default spacing.
     pub fn mesh(&self) -> SmoothSolid {
-        smooth(&self.pieces, self.radius, None)
+        self.solid(None)
     }
 }
 
@@ -335,6 +400,8 @@ pub struct SmoothSolid {
     pub measured: MassProperties<f64>,
     /// Whether the flat parts of the mesh are decimated (the mesh a user gets).
     pub decimated: bool,
+    /// The planes x = c of its hard edges (its end faces, [`Recipe::planes`]), m.
+    pub planes: Vec<f64>,
 }
 
 /// The grid spacing for pieces with radii `radii` of a requested `radius`, the smallest
@@ -344,20 +411,10 @@ pub fn spacing(radii: &[f64], rim: f64, radius: f64, fillet: f64) -> f64 {
     (smallest / CELLS_PER_RADIUS).min(fillet / CELLS_PER_FILLET).max(FINEST_FRACTION * radius / CELLS_PER_RADIUS)
 }
 
-/// Round `pieces` with `radius` and mesh the result (grid spacing `h`, or [`spacing`]'s).
+/// Round `pieces` with `radius` and mesh the result (grid spacing `h`, or [`spacing`]'s): one
+/// solid rounded everywhere (a [`Recipe`] without parts).
 pub fn smooth(pieces: &[Piece], radius: f64, h: Option<f64>) -> SmoothSolid {
-    let (field, radii) = field(pieces, radius);
-    let smallest_fillet = field.fillets.iter().copied().filter(|&k| k > 0.0).fold(radius, f64::min);
-    let h = h.unwrap_or_else(|| spacing(&radii, field.rim, radius, smallest_fillet));
-    let (lo, hi) = bounds(pieces);
-    let grid = nets::Grid::covering(lo, hi, 2.0 * h, h);
-    let mesh = nets::mesh(&field, &grid);
-    let measured = mass::mass_properties(&mesh);
-    // Per piece, in the pieces' order (0 for a void), from the field's per positive box.
-    let mut per_box = field.fillets.iter();
-    let fillets =
-        pieces.iter().map(|p| if p.positive { per_box.next().copied().unwrap_or(0.0) } else { 0.0 }).collect();
-    SmoothSolid { mesh, radii, fillets, radius, rim: field.rim, spacing: h, measured, decimated: false }
+    Recipe { pieces: pieces.to_vec(), radius, parts: Vec::new() }.solid(h)
 }
 
 impl SmoothSolid {
@@ -384,6 +441,14 @@ pub fn max_facet_angle(mesh: &Mesh) -> f64 {
 /// The largest angle between the normals of two triangles sharing an edge, in degrees, and
 /// the midpoint of that edge.
 pub fn worst_facets(mesh: &Mesh) -> (f64, [f64; 3]) {
+    worst_facets_off(mesh, &[])
+}
+
+/// [`worst_facets`] but for the edges lying in one of the planes x = `planes[i]` (a smooth
+/// solid's hard edges where a segment's end face is cut flat, [`Recipe::planes`]).
+pub fn worst_facets_off(mesh: &Mesh, planes: &[f64]) -> (f64, [f64; 3]) {
+    let scale = mesh.bounds().map_or(1.0, |(lo, hi)| (0..3).map(|k| hi[k] - lo[k]).fold(0.0, f64::max));
+    let in_plane = |x: f64| planes.iter().any(|&c| (x - c).abs() <= 1e-9 * scale);
     let mut edges: Vec<(u32, u32, usize)> = Vec::with_capacity(3 * mesh.triangles.len());
     for (t, tri) in mesh.triangles.iter().enumerate() {
         for e in 0..3 {
@@ -394,12 +459,12 @@ pub fn worst_facets(mesh: &Mesh) -> (f64, [f64; 3]) {
     edges.sort_unstable();
     let mut worst: (f64, [f64; 3]) = (0.0, [0.0; 3]);
     for pair in edges.windows(2) {
-        if (pair[0].0, pair[0].1) == (pair[1].0, pair[1].1) {
+        let (a, b) = (mesh.vertices[pair[0].0 as usize], mesh.vertices[pair[0].1 as usize]);
+        if (pair[0].0, pair[0].1) == (pair[1].0, pair[1].1) && !(in_plane(a[0]) && in_plane(b[0])) {
             let (n, m) = (mesh.normal(pair[0].2), mesh.normal(pair[1].2));
             let cos = (n[0] * m[0] + n[1] * m[1] + n[2] * m[2]).clamp(-1.0, 1.0);
             let angle = cos.acos().to_degrees();
             if angle > worst.0 {
-                let (a, b) = (mesh.vertices[pair[0].0 as usize], mesh.vertices[pair[0].1 as usize]);
                 worst = (angle, [0, 1, 2].map(|k| 0.5 * (a[k] + b[k])));
             }
         }

@@ -105,7 +105,9 @@ pub fn mesh(field: &SmoothField, grid: &Grid) -> Mesh {
                 let p = [0, 1, 2].map(|a| base[a] + grid.h * sum[a] / crossings);
                 vertex_of_cell[cell(i, j, k)] = vertices.len() as u32;
                 let local = blocks.of_cell(i, j, k).unwrap_or(field);
-                vertices.push(project(&|p| local.distance(p), p, grid.h));
+                // On a hard edge's plane, the vertex goes onto the plane (and the edge).
+                let on_edge = local.on_edge(p, base, grid.h);
+                vertices.push(on_edge.unwrap_or_else(|| project(&|p| local.distance(p), p, grid.h)));
             }
         }
     }

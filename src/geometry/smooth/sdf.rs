@@ -72,8 +72,21 @@ pub fn round_intersection(a: f64, b: f64, k: f64) -> f64 {
     (-k).min(a.max(b)) + (u[0] * u[0] + u[1] * u[1]).sqrt()
 }
 
-/// The smooth solid: positive rounded boxes filleted together, minus the voids.
-#[derive(Debug, Clone, PartialEq)]
+/// How one group of a [`SmoothField`] (one segment copy of a body) is cut and joined.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Group {
+    /// The group's solid is cut hard to `slab[0] ≤ x ≤ slab[1]` (±∞: not cut on that side).
+    pub slab: [f64; 2],
+    /// The radius of the rims where one of its voids opens through its surface, m.
+    pub rim: f64,
+    /// The radius of the fillet joining it to the groups before it, m (0: a hard union).
+    pub join: f64,
+}
+
+/// The smooth solid: positive rounded boxes filleted together, minus the voids; with groups
+/// (a body's segment copies), each group's boxes are filleted together and cut by its own
+/// voids and slab, and the groups joined by a hard union (or a fillet, [`Group::join`]).
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct SmoothField {
     pub positive: Vec<RoundedBox>,
     /// Per positive box, the radius of the fillets joining it to the boxes before it, m.
@@ -81,8 +94,18 @@ pub struct SmoothField {
     pub voids: Vec<RoundedBox>,
     /// The largest fillet radius of concave edges between positive boxes, m.
     pub fillet: f64,
-    /// The radius of the rims where a void opens through the outer surface, m.
+    /// The radius of the rims where a void opens through the outer surface, m (the largest
+    /// of the groups').
     pub rim: f64,
+    /// The group of each positive box (boxes of a group are consecutive); empty: one group.
+    pub groups: Vec<usize>,
+    /// The group of each void; empty: one group.
+    pub void_groups: Vec<usize>,
+    /// Per group, its cut and join; empty: one group, uncut, with rims of `rim`.
+    pub cuts: Vec<Group>,
+    /// The planes x = c where the surface has a hard edge (a segment's end planes where no
+    /// other segment is bonded): the mesher puts its vertices on those edges.
+    pub planes: Vec<f64>,
 }
 
 impl SmoothField {
@@ -95,39 +118,126 @@ impl SmoothField {
     pub fn near(&self, lo: [f64; 3], hi: [f64; 3], reach: f64) -> SmoothField {
         let reach = reach.max(self.fillet).max(self.rim);
         let near = |b: &RoundedBox| b.gap(lo, hi) < reach;
-        let (positive, fillets) =
-            self.positive.iter().zip(&self.fillets).filter(|(b, _)| near(b)).map(|(b, &k)| (*b, k)).unzip();
-        let voids = self.voids.iter().copied().filter(near).collect();
-        SmoothField { positive, fillets, voids, fillet: self.fillet, rim: self.rim }
+        let mut out = SmoothField { fillet: self.fillet, rim: self.rim, cuts: self.cuts.clone(), ..Default::default() };
+        for (i, (b, &k)) in self.positive.iter().zip(&self.fillets).enumerate() {
+            if near(b) {
+                out.positive.push(*b);
+                out.fillets.push(k);
+                out.groups.push(self.group(i));
+            }
+        }
+        for (i, b) in self.voids.iter().enumerate() {
+            if near(b) {
+                out.voids.push(*b);
+                out.void_groups.push(self.void_groups.get(i).copied().unwrap_or(0));
+            }
+        }
+        out.planes = self.planes.iter().copied().filter(|&c| lo[0] - reach <= c && c <= hi[0] + reach).collect();
+        out
+    }
+
+    fn group(&self, i: usize) -> usize {
+        self.groups.get(i).copied().unwrap_or(0)
     }
 
     /// The signed distance (bound) at `p`.
     pub fn distance(&self, p: [f64; 3]) -> f64 {
+        self.distance_uncut(p, None)
+    }
+
+    /// The signed distance (bound) at `p`, the slabs' sides at x = `uncut` left uncut (the
+    /// solid as it runs on past that plane).
+    fn distance_uncut(&self, p: [f64; 3], uncut: Option<f64>) -> f64 {
+        let mut total = f64::INFINITY;
+        let mut i = 0;
+        while i < self.positive.len() {
+            let g = self.group(i);
+            let mut j = i + 1;
+            while j < self.positive.len() && self.group(j) == g {
+                j += 1;
+            }
+            let value = self.group_distance(g, i..j, p, uncut);
+            let join = self.cuts.get(g).map_or(0.0, |c| c.join);
+            total = if total.is_finite() { fillet_union(total, value, join) } else { value };
+            i = j;
+        }
+        if total.is_finite() {
+            total
+        } else {
+            f64::MAX
+        }
+    }
+
+    /// The distance from the solid of group `g` (its positive boxes `boxes`).
+    fn group_distance(&self, g: usize, boxes: std::ops::Range<usize>, p: [f64; 3], uncut: Option<f64>) -> f64 {
         // A box whose plain box is at least max(current, fillet) away leaves the filleted
         // union unchanged, exactly; likewise a void at least max(rim, −material) away.
         let mut material = f64::INFINITY;
-        for (b, &k) in self.positive.iter().zip(&self.fillets) {
+        for (b, &k) in self.positive[boxes.clone()].iter().zip(&self.fillets[boxes]) {
             if material.is_finite() && b.lower_bound(p) >= material.max(k) {
                 continue;
             }
             let d = b.distance(p);
             material = if material.is_finite() { fillet_union(material, d, k) } else { d };
         }
+        let cut = self.cuts.get(g);
+        let rim = cut.map_or(self.rim, |c| c.rim);
         let mut void = f64::INFINITY;
-        for b in &self.voids {
-            if b.lower_bound(p) >= void.min(self.rim.max(-material)) {
+        for (v, b) in self.voids.iter().enumerate() {
+            if self.void_groups.get(v).copied().unwrap_or(0) != g || b.lower_bound(p) >= void.min(rim.max(-material)) {
                 continue;
             }
             void = void.min(b.distance(p));
         }
-        if !material.is_finite() {
-            return f64::MAX;
+        let mut d = if void.is_finite() { round_intersection(material, -void, rim) } else { material };
+        if let Some(c) = cut {
+            let near = |s: f64| uncut.is_some_and(|u| (u - s).abs() <= 1e-12 * (1.0 + s.abs()));
+            if c.slab[0].is_finite() && !near(c.slab[0]) {
+                d = d.max(c.slab[0] - p[0]);
+            }
+            if c.slab[1].is_finite() && !near(c.slab[1]) {
+                d = d.max(p[0] - c.slab[1]);
+            }
         }
-        if void.is_finite() {
-            round_intersection(material, -void, self.rim)
-        } else {
-            material
+        d
+    }
+
+    /// Where the mesher's vertex `p` of the grid cell `[lo, lo + h]` goes when the cell holds
+    /// a hard edge of [`Self::planes`]: a cell through which such a plane passes gets its vertex
+    /// on the plane, on the edge itself (the plane's section of the solid uncut there, by
+    /// Newton steps in the plane) when that section's contour crosses the cell, else at `p`
+    /// moved onto the plane when the cell's square in the plane is inside the section. `None`:
+    /// not such a cell (the vertex goes onto the surface the usual way).
+    pub fn on_edge(&self, p: [f64; 3], lo: [f64; 3], h: f64) -> Option<[f64; 3]> {
+        let c = self.planes.iter().copied().find(|&c| lo[0] <= c && c <= lo[0] + h)?;
+        let g = |q: [f64; 2]| self.distance_uncut([c, q[0], q[1]], Some(c));
+        let corners = [[lo[1], lo[2]], [lo[1] + h, lo[2]], [lo[1], lo[2] + h], [lo[1] + h, lo[2] + h]].map(g);
+        if corners.iter().all(|&v| v < 0.0) {
+            return Some([c, p[1], p[2]]);
         }
+        if corners.iter().all(|&v| v >= 0.0) {
+            return None;
+        }
+        let mut q = [p[1], p[2]];
+        let e = 1e-3 * h;
+        for _ in 0..8 {
+            let d = g(q);
+            if d.abs() <= 1e-12 * h {
+                break;
+            }
+            let grad = [
+                (g([q[0] + e, q[1]]) - g([q[0] - e, q[1]])) / (2.0 * e),
+                (g([q[0], q[1] + e]) - g([q[0], q[1] - e])) / (2.0 * e),
+            ];
+            let g2 = grad[0] * grad[0] + grad[1] * grad[1];
+            if g2 < 1e-12 {
+                break;
+            }
+            for a in 0..2 {
+                q[a] = (q[a] - d * grad[a] / g2).clamp(lo[a + 1] - 0.5 * h, lo[a + 1] + 1.5 * h);
+            }
+        }
+        Some([c, q[0], q[1]])
     }
 }
 

@@ -131,6 +131,7 @@ mod tests {
             voids: Vec::new(),
             fillet: r,
             rim: 0.0,
+            ..Default::default()
         };
         let exact = b * c - (4.0 - std::f64::consts::PI) * r * r;
         let h = r / 4.0;
