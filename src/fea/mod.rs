@@ -452,9 +452,9 @@ fn build_brep(script: &str, dir: &Path, progress: &dyn Fn(&str)) -> Result<(), E
 /// the last level or the node cap. The final level's files end up in `dir`.
 ///
 /// Every answer needs two levels at least (the graded pair, or a change between two uniform
-/// levels), so with [`Options::parallel_levels`] and two threads or more the first two levels
-/// are meshed and solved at once, each ccx on half the threads (docs/performance.md, "The
-/// speed levers"); later levels, when needed, one at a time.
+/// levels), so with [`Options::parallel_levels`] the first two levels are meshed and solved at
+/// once, each ccx on half the threads (at least one; docs/performance.md, "The speed levers");
+/// later levels, when needed, one at a time.
 pub fn analyse(
     job: &Job,
     tools: &Tools,
@@ -484,13 +484,15 @@ pub fn analyse(
         run_level(job, tools, level, options, threads, &level_dir, progress).map(|r| (r, level_dir))
     };
     let mut early = Vec::new();
-    if options.parallel_levels && last > first && threads >= 2 {
+    if options.parallel_levels && last > first {
         // Two solves share the memory: each gets half the node cap (a level over it is solved
-        // again alone below).
-        let half = threads / 2;
+        // again alone below). On one thread (segments already running side by side, as
+        // caterpillar_mixed's three on two cores) both still go at once: the small segments
+        // finish first and leave their core to the large one's second level.
+        let half = (threads / 2).max(1);
         let shared = Options { max_nodes: options.max_nodes / 2, ..options.clone() };
         let (a, b) = std::thread::scope(|s| {
-            let second = s.spawn(|| solve(first + 1, threads - half, &shared));
+            let second = s.spawn(|| solve(first + 1, threads.saturating_sub(half).max(1), &shared));
             (solve(first, half, &shared), second.join().expect("no level panics"))
         });
         early = vec![a, b];
