@@ -292,6 +292,27 @@ fn softbot(args: &[&str]) -> std::process::Output {
 /// (docs/physics.md, "The converged stiffness").
 const CONVERGED: f64 = 154.3;
 
+/// The converged k_axial of the caterpillar's hitch segment (N/m), measured by
+/// bench/fea_paths.py the same way: graded levels 2–3 extrapolated, plus the rest of the mesh's
+/// error (docs/physics.md, "Every spec's converged reference").
+const CONVERGED_CATERPILLAR: f64 = 151.81;
+
+#[test]
+fn verify_is_within_one_percent_of_the_converged_stiffness_on_the_caterpillar() {
+    if tools().is_none() {
+        return;
+    }
+    let dir = scratch("verify-caterpillar");
+    let d = dir.display().to_string();
+    let report = report_of(&["verify", "specs/caterpillar.softbot", "-o", &d], &dir);
+    let f = &report["segments"][0]["fea"];
+    let k = f["k_axial"].as_f64().unwrap();
+    eprintln!("caterpillar: k_FEA {k}, converged {CONVERGED_CATERPILLAR}");
+    assert_eq!(f["extrapolation"]["answer"], true, "{f}");
+    assert!((k / CONVERGED_CATERPILLAR - 1.0).abs() < 0.01, "against the converged k: {}", k / CONVERGED_CATERPILLAR);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Rendered diagnostics with miette's line wrapping undone (the `│` gutter and the breaks), so
 /// a message can be looked for whole.
 fn unwrapped(rendered: &str) -> String {

@@ -56,7 +56,7 @@ const MATCHED: [Quantity; 3] = [Quantity::KAxial, Quantity::KBendY, Quantity::KB
 /// The largest relative error of the targets the FEA does not match at `x` (of the smooth
 /// solid `smooth` when there is one).
 fn others_error(seg: &Segment, targets: &[Target], x: &[f64], smooth: Option<&SmoothSolution>) -> f64 {
-    let q = smooth.map_or_else(|| solve::evaluate(seg, x), |m| m.evaluation.quantities.clone());
+    let q = smooth.map_or_else(|| solve::evaluate(seg, x), |m| m.evaluation.quantities);
     targets
         .iter()
         .filter(|t| !MATCHED.contains(&t.quantity))
@@ -207,7 +207,7 @@ fn segment_loop(seg: &Segment, targets: &[Target], radius: Option<f64>, sh: &Sha
         }
         let k_fea = r.k_axial();
         let closed = match &smooth {
-            Some(m) => m.evaluation.quantities.clone(),
+            Some(m) => m.evaluation.quantities,
             None => solve::evaluate(seg, &sol.x),
         };
         let k_model = closed.k_axial.map_err(|e| fail(format!("{}: {e}", seg.name)))?;
