@@ -23,6 +23,11 @@ The converged reference of each segment, measured (docs/physics.md, "The converg
   * uniform segments (no thin prism): uniform levels 2, 3 and 4, `k = k∞ + C hᵖ` with
     `h = N^(-1/3)` through the three (src/fea/extrapolate.rs); the level-4 value when the three
     do not determine one (not monotone, or an order outside 0.4–4).
+`--path LABEL=FLAGS` times one more path beside them, e.g. `--path "one level at a
+time=--fea-one-level-at-a-time"` (session 6 ran its binary from before the levels-in-parallel
+default with `--path "now, levels in parallel=--fea-parallel-levels"`, that binary's flag).
+`--cache FILE` keeps every run (JSON lines) so that several processes can share the work and
+`--cached-only` prints the table from what they kept.
 With `--bending SPEC` the spec's reference runs and a run of today's path also solve the bending
 steps and the bending references are derived the same way, printed beside both closed forms.
 
