@@ -63,6 +63,16 @@ impl Blocks {
         let [bx, by, _] = self.n;
         self.fields[i / BLOCK + bx * (j / BLOCK + by * (k / BLOCK))].as_ref()
     }
+
+    /// The `i` of `range` whose cell (i, j, k) lies in a near block, ascending. A far block
+    /// has one sign on all of its closed box, so no cell in it is crossed and no grid edge in
+    /// it (an edge from node (i, j, k) to the next along any axis lies in the block of cell
+    /// (i, j, k)) changes sign: skipping them changes nothing.
+    fn near_cells(&self, j: usize, k: usize, range: std::ops::Range<usize>) -> impl Iterator<Item = usize> + '_ {
+        let [bx, by, _] = self.n;
+        let row = bx * (j / BLOCK + by * (k / BLOCK));
+        range.filter(move |&i| self.fields[row + i / BLOCK].is_some())
+    }
 }
 
 /// The surface of `{f < 0}` for the field `field` on `grid` (which must leave `f > 0` on its
@@ -81,7 +91,7 @@ pub fn mesh(field: &SmoothField, grid: &Grid) -> Mesh {
         [[0, 1], [2, 3], [4, 5], [6, 7], [0, 2], [1, 3], [4, 6], [5, 7], [0, 4], [1, 5], [2, 6], [3, 7]];
     for k in 0..nz - 1 {
         for j in 0..ny - 1 {
-            for i in 0..nx - 1 {
+            for i in blocks.near_cells(j, k, 0..nx - 1) {
                 let v: [f64; 8] = CORNERS.map(|c| values[grid.index(i + c[0], j + c[1], k + c[2])]);
                 let negative = v.iter().filter(|&&x| x < 0.0).count();
                 if negative == 0 || negative == 8 {
@@ -130,7 +140,7 @@ pub fn mesh(field: &SmoothField, grid: &Grid) -> Mesh {
     };
     for k in 1..nz - 1 {
         for j in 1..ny - 1 {
-            for i in 0..nx - 1 {
+            for i in blocks.near_cells(j, k, 0..nx - 1) {
                 let (a, b) = (inside(i, j, k), inside(i + 1, j, k));
                 if a != b {
                     quad([[i, j - 1, k - 1], [i, j, k - 1], [i, j, k], [i, j - 1, k]], a, &mut triangles);
@@ -140,7 +150,7 @@ pub fn mesh(field: &SmoothField, grid: &Grid) -> Mesh {
     }
     for k in 1..nz - 1 {
         for j in 0..ny - 1 {
-            for i in 1..nx - 1 {
+            for i in blocks.near_cells(j, k, 1..nx - 1) {
                 let (a, b) = (inside(i, j, k), inside(i, j + 1, k));
                 if a != b {
                     quad([[i - 1, j, k - 1], [i - 1, j, k], [i, j, k], [i, j, k - 1]], a, &mut triangles);
@@ -150,7 +160,7 @@ pub fn mesh(field: &SmoothField, grid: &Grid) -> Mesh {
     }
     for k in 0..nz - 1 {
         for j in 1..ny - 1 {
-            for i in 1..nx - 1 {
+            for i in blocks.near_cells(j, k, 1..nx - 1) {
                 let (a, b) = (inside(i, j, k), inside(i, j, k + 1));
                 if a != b {
                     quad([[i - 1, j - 1, k], [i, j - 1, k], [i, j, k], [i - 1, j, k]], a, &mut triangles);

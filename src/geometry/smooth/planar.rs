@@ -36,25 +36,19 @@ fn norm(a: [f64; 3]) -> f64 {
 
 /// The planar region of every triangle (an index), by flood fill over shared edges: a
 /// neighbour joins when its normal is the region's and its corners lie on the region's plane.
-fn regions(mesh: &Mesh, tol: f64) -> Vec<u32> {
+/// `around` lists each vertex's triangles. (A region is the connected set of the triangles on
+/// its seed's plane, so it does not depend on the order neighbours are visited in.)
+fn regions(mesh: &Mesh, around: &[Vec<u32>], tol: f64) -> Vec<u32> {
     let n = mesh.triangles.len();
-    let mut edges: Vec<(u32, u32, u32)> = Vec::with_capacity(3 * n);
+    let mut neighbours = vec![[u32::MAX; 3]; n];
     for (t, tri) in mesh.triangles.iter().enumerate() {
+        let mut filled = 0;
         for e in 0..3 {
             let (a, b) = (tri[e], tri[(e + 1) % 3]);
-            edges.push((a.min(b), a.max(b), t as u32));
-        }
-    }
-    edges.sort_unstable();
-    let mut neighbours = vec![[u32::MAX; 3]; n];
-    let mut filled = vec![0u8; n];
-    for pair in edges.windows(2) {
-        if (pair[0].0, pair[0].1) == (pair[1].0, pair[1].1) {
-            for (t, u) in [(pair[0].2, pair[1].2), (pair[1].2, pair[0].2)] {
-                let slot = &mut filled[t as usize];
-                if (*slot as usize) < 3 {
-                    neighbours[t as usize][*slot as usize] = u;
-                    *slot += 1;
+            for &s in &around[a as usize] {
+                if s as usize != t && mesh.triangles[s as usize].contains(&b) && filled < 3 {
+                    neighbours[t][filled] = s;
+                    filled += 1;
                 }
             }
         }
@@ -108,7 +102,6 @@ pub fn decimate(mesh: &Mesh) -> Mesh {
     let Some((lo, hi)) = mesh.bounds() else { return mesh.clone() };
     let size = norm(sub(hi, lo));
     let tol = TOLERANCE * size;
-    let region = regions(mesh, tol);
     let mut triangles = mesh.triangles.clone();
     let mut alive = vec![true; triangles.len()];
     let mut around: Vec<Vec<u32>> = vec![Vec::new(); mesh.vertices.len()];
@@ -117,6 +110,7 @@ pub fn decimate(mesh: &Mesh) -> Mesh {
             around[v as usize].push(t as u32);
         }
     }
+    let region = regions(mesh, &around, tol);
     let vertices = &mesh.vertices;
     let normal_of = |tri: [u32; 3]| {
         let [a, b, c] = tri.map(|v| vertices[v as usize]);
@@ -142,12 +136,28 @@ pub fn decimate(mesh: &Mesh) -> Mesh {
         })
         .collect();
     let mut changed = true;
+    let mut marks = Marks { seen: vec![0; vertices.len()], epoch: 0 };
+    let mut scratch = Scratch::default();
     while changed {
         changed = false;
         candidates.retain(|&u| {
-            let found = removable(u, &around, &triangles, &region, vertices, tol)
-                .into_iter()
-                .find(|&v| collapsible(u, v, &around, &triangles, &region, &plane_normal, vertices));
+            let try_into = |v: u32, marks: &mut Marks| {
+                collapsible(u, v, &around, &triangles, &region, &plane_normal, vertices, marks)
+            };
+            let found = match removable(u, &around, &triangles, &region, vertices, tol, &mut scratch) {
+                Choice::Crease(ends) => ends.iter().copied().find(|&v| try_into(v, &mut marks)),
+                Choice::Any(neighbours) => {
+                    // Fewest triangles first (ties by index): the first one mostly collapses,
+                    // so the rest are only sorted when it does not.
+                    let key = |w: &u32| (around[*w as usize].len(), *w);
+                    let best = neighbours.iter().copied().min_by_key(key);
+                    best.filter(|&v| try_into(v, &mut marks)).or_else(|| {
+                        neighbours.sort_unstable_by_key(key);
+                        neighbours.dedup();
+                        neighbours.iter().copied().skip(1).find(|&v| try_into(v, &mut marks))
+                    })
+                }
+            };
             match found {
                 Some(v) => {
                     collapse(u, v, &mut around, &mut triangles, &mut alive);
@@ -183,25 +193,48 @@ pub fn decimate(mesh: &Mesh) -> Mesh {
     out
 }
 
-/// The vertices `u` may collapse into, best first: any neighbour when all of `u`'s triangles
-/// are in one region; the two ends of the crease when they are in two regions meeting along a
-/// straight line through `u`; none otherwise.
-fn removable(
+/// Reused buffers of [`removable`].
+#[derive(Default)]
+struct Scratch {
+    edges: Vec<(u32, u32)>,
+    out: Vec<u32>,
+}
+
+/// Which vertices a vertex may collapse into.
+enum Choice<'a> {
+    /// Any of these neighbours (each listed twice, in no order), best first by fewest
+    /// triangles, then index: all its triangles are in one region.
+    Any(&'a mut Vec<u32>),
+    /// These (the two ends of a straight crease between two regions, or none).
+    Crease(&'a [u32]),
+}
+
+/// The vertices `u` may collapse into: any neighbour when all of `u`'s triangles are in one
+/// region; the two ends of the crease when they are in two regions meeting along a straight
+/// line through `u`; none otherwise.
+fn removable<'a>(
     u: u32,
     around: &[Vec<u32>],
     triangles: &[[u32; 3]],
     region: &[u32],
     vertices: &[[f64; 3]],
     tol: f64,
-) -> Vec<u32> {
+    scratch: &'a mut Scratch,
+) -> Choice<'a> {
+    let Scratch { edges, out } = scratch;
+    out.clear();
     let ts = &around[u as usize];
     let first = region[ts[0] as usize];
     let second = ts.iter().map(|&t| region[t as usize]).find(|&r| r != first);
     if ts.iter().any(|&t| region[t as usize] != first && Some(region[t as usize]) != second) {
-        return Vec::new();
+        return Choice::Crease(out);
+    }
+    if second.is_none() {
+        out.extend(ts.iter().flat_map(|&t| triangles[t as usize]).filter(|&w| w != u));
+        return Choice::Any(out);
     }
     // The edges (u, w) and the regions on their two sides.
-    let mut edges: Vec<(u32, u32)> = Vec::with_capacity(2 * ts.len());
+    edges.clear();
     for &t in ts {
         for &w in &triangles[t as usize] {
             if w != u {
@@ -210,29 +243,30 @@ fn removable(
         }
     }
     edges.sort_unstable();
-    let mut neighbours: Vec<u32> = edges.iter().map(|e| e.0).collect();
-    neighbours.dedup();
-    if second.is_none() {
-        neighbours.sort_by_key(|&w| (around[w as usize].len(), w));
-        return neighbours;
+    out.extend(edges.chunks(2).filter(|pair| pair.len() == 2 && pair[0].1 != pair[1].1).map(|p| p[0].0));
+    if out.len() != 2 {
+        out.clear();
+        return Choice::Crease(out);
     }
-    let crease: Vec<u32> =
-        edges.chunks(2).filter(|pair| pair.len() == 2 && pair[0].1 != pair[1].1).map(|p| p[0].0).collect();
-    if crease.len() != 2 {
-        return Vec::new();
-    }
-    let (a, b, p) = (vertices[crease[0] as usize], vertices[crease[1] as usize], vertices[u as usize]);
+    let (a, b, p) = (vertices[out[0] as usize], vertices[out[1] as usize], vertices[u as usize]);
     let (da, db) = (sub(a, p), sub(b, p));
     let off_line = norm(cross(sub(b, a), sub(p, a))) / norm(sub(b, a)).max(f64::MIN_POSITIVE);
     if off_line > tol || dot(da, db) >= 0.0 {
-        return Vec::new();
+        out.clear();
     }
-    crease
+    Choice::Crease(out)
+}
+
+/// Vertex marks for the link condition: a vertex is marked when its mark is the epoch.
+struct Marks {
+    seen: Vec<u32>,
+    epoch: u32,
 }
 
 /// Whether collapsing `u` into its neighbour `v` keeps the mesh a 2-manifold (the link
 /// condition) and keeps every surviving triangle non-degenerate and facing its region's way
 /// (so each region's polygon is re-triangulated, not folded).
+#[allow(clippy::too_many_arguments)] // the decimation's state, read-only but for the marks
 fn collapsible(
     u: u32,
     v: u32,
@@ -241,18 +275,37 @@ fn collapsible(
     region: &[u32],
     plane_normal: &[[f64; 3]],
     vertices: &[[f64; 3]],
+    marks: &mut Marks,
 ) -> bool {
-    let link = |x: u32| {
-        let mut l: Vec<u32> =
-            around[x as usize].iter().flat_map(|&t| triangles[t as usize]).filter(|&w| w != x).collect();
-        l.sort_unstable();
-        l.dedup();
-        l
-    };
-    let (lu, lv) = (link(u), link(v));
-    let common = lu.iter().filter(|w| lv.binary_search(w).is_ok()).count();
     let shared = around[u as usize].iter().filter(|&&t| triangles[t as usize].contains(&v)).count();
-    if shared != 2 || common != 2 {
+    if shared != 2 {
+        return false;
+    }
+    // The vertices adjacent to both: u's neighbours marked with the epoch, each counted once
+    // (moved to the next epoch) when met among v's.
+    if marks.epoch >= u32::MAX - 2 {
+        marks.seen.fill(0);
+        marks.epoch = 0;
+    }
+    let (mine, counted) = (marks.epoch + 1, marks.epoch + 2);
+    marks.epoch = counted;
+    for &t in &around[u as usize] {
+        for w in triangles[t as usize] {
+            if w != u {
+                marks.seen[w as usize] = mine;
+            }
+        }
+    }
+    let mut common = 0;
+    for &t in &around[v as usize] {
+        for w in triangles[t as usize] {
+            if w != v && marks.seen[w as usize] == mine {
+                marks.seen[w as usize] = counted;
+                common += 1;
+            }
+        }
+    }
+    if common != 2 {
         return false;
     }
     for &t in &around[u as usize] {
