@@ -13,7 +13,7 @@ use serde::Serialize;
 use crate::emit::table::show;
 use crate::model::{Quantity, Segment, Target};
 use crate::physics::Quantities;
-use crate::solve::smooth::{SmoothSolution, SMOOTH_TOLERANCE};
+use crate::solve::smooth::{SmoothSolution, COARSENING, SMOOTH_TOLERANCE};
 
 /// The radius one prism got.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -59,9 +59,14 @@ pub struct SmoothReport {
     pub triangles: usize,
     /// The largest angle between the normals of two facets sharing an edge, degrees.
     pub max_facet_angle: f64,
-    /// The smooth solid's worst relative target error before the first correction and after
-    /// each re-solve.
+    /// The smooth solid's worst relative target error on the mesh's grid, at each design
+    /// measured there (see [`SmoothSolution::history`]).
     pub iterations: Vec<f64>,
+    /// The worst error after each re-solve measured on the coarse grid (its difference from
+    /// the default grid added).
+    pub coarse_iterations: Vec<f64>,
+    /// Re-solves of the rough model, in all.
+    pub resolves: usize,
     /// Every targeted smooth quantity within [`SMOOTH_TOLERANCE`] of its target.
     pub converged: bool,
     /// The mesh's mass properties (kg, m, kg m², about the centre of mass).
@@ -109,6 +114,8 @@ pub fn report(seg: &Segment, targets: &[Target], rough: &Quantities<f64>, solved
         triangles: e.solid.mesh.triangles.len(),
         max_facet_angle: crate::geometry::smooth::max_facet_angle(&e.solid.mesh),
         iterations: solved.history.clone(),
+        coarse_iterations: solved.coarse.clone(),
+        resolves: solved.resolves,
         converged: solved.converged,
         mass: q.mass,
         com: q.com,
@@ -136,12 +143,16 @@ pub fn table(name: &str, s: &SmoothReport) -> String {
         s.triangles,
         crate::numbers::fixed(s.max_facet_angle, 1)
     );
-    let history: Vec<String> = s.iterations.iter().map(|e| crate::numbers::exponent(*e, 2)).collect();
+    let errors = |list: &[f64]| list.iter().map(|e| crate::numbers::exponent(*e, 2)).collect::<Vec<_>>();
+    let (history, coarse) = (errors(&s.iterations), errors(&s.coarse_iterations));
     let _ = writeln!(
         out,
-        "  {} after {} re-solves (worst error {}; tolerance {})",
+        "  {} after {} re-solves measured on a grid {}× coarser (worst error {}), {} meshes on the mesh's grid (worst error {}; tolerance {})",
         if s.converged { "converged" } else { "NOT converged" },
-        s.iterations.len().saturating_sub(1),
+        s.resolves,
+        COARSENING,
+        coarse.join(" → "),
+        s.iterations.len(),
         history.join(" → "),
         crate::numbers::exponent(SMOOTH_TOLERANCE, 0)
     );

@@ -344,11 +344,22 @@ pub fn spacing(radii: &[f64], rim: f64, radius: f64, fillet: f64) -> f64 {
     (smallest / CELLS_PER_RADIUS).min(fillet / CELLS_PER_FILLET).max(FINEST_FRACTION * radius / CELLS_PER_RADIUS)
 }
 
+/// The default grid spacing of the field `field` with radii `radii` for a requested `radius`.
+fn field_spacing(field: &sdf::SmoothField, radii: &[f64], radius: f64) -> f64 {
+    let smallest_fillet = field.fillets.iter().copied().filter(|&k| k > 0.0).fold(radius, f64::min);
+    spacing(radii, field.rim, radius, smallest_fillet)
+}
+
+/// The default grid spacing of the smooth solid of `pieces` for a requested `radius`.
+pub fn default_spacing(pieces: &[Piece], radius: f64) -> f64 {
+    let (field, radii) = field(pieces, radius);
+    field_spacing(&field, &radii, radius)
+}
+
 /// Round `pieces` with `radius` and mesh the result (grid spacing `h`, or [`spacing`]'s).
 pub fn smooth(pieces: &[Piece], radius: f64, h: Option<f64>) -> SmoothSolid {
     let (field, radii) = field(pieces, radius);
-    let smallest_fillet = field.fillets.iter().copied().filter(|&k| k > 0.0).fold(radius, f64::min);
-    let h = h.unwrap_or_else(|| spacing(&radii, field.rim, radius, smallest_fillet));
+    let h = h.unwrap_or_else(|| field_spacing(&field, &radii, radius));
     let (lo, hi) = bounds(pieces);
     let grid = nets::Grid::covering(lo, hi, 2.0 * h, h);
     let mesh = nets::mesh(&field, &grid);
