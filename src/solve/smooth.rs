@@ -173,7 +173,7 @@ pub fn solve(problem: &Problem, targets: &[Target], x0: &[f64], options: &Option
                 _ => 0.0,
             })
             .collect();
-        if best.as_ref().is_none_or(|b| error < b.0) {
+        if !matches!(&best, Some(b) if b.0 <= error) {
             best = Some((error, x.clone(), fine));
         }
         if error <= SMOOTH_TOLERANCE {
