@@ -282,8 +282,14 @@ impl Recipe {
     }
 
     /// The solid meshed at grid spacing `h` (or [`spacing`]'s for its radii and fillets).
-    pub fn solid(&self, h: Option<f64>) -> SmoothSolid {
+    /// The default grid spacing of this solid: a fraction of its smallest radius, fillet and rim
+    /// ([`spacing`]).
+    pub fn default_spacing(&self) -> f64 {
         let (field, radii) = self.field();
+        self.spacing_of(&field, &radii)
+    }
+
+    fn spacing_of(&self, field: &sdf::SmoothField, radii: &[f64]) -> f64 {
         let smallest_fillet = field
             .fillets
             .iter()
@@ -293,7 +299,13 @@ impl Recipe {
             .fold(self.radius, f64::min);
         let rim = field.cuts.iter().map(|c| c.rim).filter(|&r| r > 0.0).fold(field.rim, f64::min);
         let radius = self.parts.iter().map(|p| p.radius).fold(self.radius, f64::min);
-        let h = h.unwrap_or_else(|| spacing(&radii, rim, radius, smallest_fillet));
+        spacing(radii, rim, radius, smallest_fillet)
+    }
+
+    pub fn solid(&self, h: Option<f64>) -> SmoothSolid {
+        let (field, radii) = self.field();
+        let rim = field.cuts.iter().map(|c| c.rim).filter(|&r| r > 0.0).fold(field.rim, f64::min);
+        let h = h.unwrap_or_else(|| self.spacing_of(&field, &radii));
         let (lo, hi) = super::bounds(&self.pieces);
         let grid = super::nets::Grid::covering(lo, hi, 2.0 * h, h);
         let mesh = super::nets::mesh(&field, &grid);
