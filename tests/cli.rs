@@ -286,9 +286,12 @@ fn mold_writes_every_part_of_the_caterpillar_and_does_so_byte_for_byte_again() {
             }
         }
         assert!(first.contains_key(&format!("{}.mold.glb", m["name"].as_str().unwrap())));
-        // What to mix: the cast part and its channels, at the material's density.
+        // What to mix: the cast part, its channels and the flash in the cores' seats, at the
+        // material's density.
         let s = &m["silicone"];
-        let total = s["cast_volume"].as_f64().unwrap() + s["channel_volume"].as_f64().unwrap();
+        let total = s["cast_volume"].as_f64().unwrap()
+            + s["channel_volume"].as_f64().unwrap()
+            + s["seat_volume"].as_f64().unwrap();
         assert!((s["total_volume"].as_f64().unwrap() - total).abs() <= 1e-15);
         assert!((s["total_g"].as_f64().unwrap() - total * 1070.0 * 1e3).abs() < 1e-9);
     }

@@ -199,7 +199,9 @@ fn the_cavity_holds_the_cast_part_sprues_and_vents() {
                 lo: [0, 1, 2].map(|k| b.lo[k].max(m.block.lo[k])),
                 hi: [0, 1, 2].map(|k| b.hi[k].min(m.block.hi[k])),
             };
-            let grips: f64 = m.anchor_pins.iter().flat_map(|p| &p.boxes).map(|b| volume(b) - volume(&inside(b))).sum();
+            let grips: f64 = m.anchor_pins.iter().flat_map(|p| &p.boxes).map(|b| volume(b) - volume(&inside(b))).sum::<f64>()
+                // and the heads of cores hanging from the upper half stand on its top.
+                + m.core_seats.iter().filter_map(|c| c.head).map(|b| volume(&b) - volume(&inside(&b))).sum::<f64>();
             let empty = volume(&m.block) - (parts - grips) - m.bolt_holes.iter().map(volume).sum::<f64>();
             let cavity = m.silicone_volume();
             assert!(
@@ -719,4 +721,78 @@ fn slender_tube_cores_are_flagged_with_their_deflection() {
     for m in molds(&spec("caterpillar.softbot")) {
         assert!(mold::slender_cores(&m, 1070.0).is_empty(), "{}", m.name);
     }
+}
+
+/// Issue 13: every core is located in its seat with the stated clearance, measured on the
+/// meshes with code of its own (winding numbers), not on the boxes the mold stage checks:
+/// points spread over the core's surface, moved by `core_clearance` less 1 % across its pull
+/// direction (both ways of both axes), lie in no other part; moved by 1 % more, some lie in a
+/// mold half (the seat's wall). Along the pull, moved towards its stop by 1 % more than the
+/// clearance, some lie in another part; the other way too, unless the report says its weight
+/// holds it (a vertical core on its stop). The core's reported free travel is the clearance.
+#[test]
+fn every_core_is_located_in_its_seat_with_the_stated_clearance() {
+    let mut located = 0;
+    for name in SPECS {
+        for m in molds(&spec(name)) {
+            let c = m.settings.core_clearance;
+            for seat in &m.core_seats {
+                let core = m.parts.iter().find(|p| p.name == seat.core).unwrap();
+                // Points on the core's surface, just inside it.
+                let mut points = Vec::new();
+                for t in 0..core.mesh.triangles.len() {
+                    let [a, b, d] = core.mesh.corners(t);
+                    let n = core.mesh.normal(t);
+                    for i in 0..=8 {
+                        for j in 0..=8 - i {
+                            let (u, v) = ((i as f64 + 0.25) / 9.0, (j as f64 + 0.25) / 9.0);
+                            let w = 1.0 - u - v;
+                            points.push([0, 1, 2].map(|k| u * a[k] + v * b[k] + w * d[k] - 1e-7 * n[k]));
+                        }
+                    }
+                }
+                let others: Vec<&mold::MoldPart> = m.parts.iter().filter(|p| p.name != seat.core).collect();
+                let hits = |shift: [f64; 3]| {
+                    points.iter().any(|p| {
+                        let q = [0, 1, 2].map(|k| p[k] + shift[k]);
+                        others.iter().any(|o| {
+                            let (lo, hi) = o.mesh.bounds().unwrap();
+                            (0..3).all(|k| lo[k] <= q[k] && q[k] <= hi[k])
+                                && check::winding_number(&o.mesh, q, |_| true).abs() > 0.5
+                        })
+                    })
+                };
+                let along = |k: usize, d: f64| {
+                    let mut s = [0.0; 3];
+                    s[k] = d;
+                    s
+                };
+                let a = seat.pull.0;
+                for k in 0..3 {
+                    for sign in [-1.0, 1.0] {
+                        let side = usize::from(sign > 0.0);
+                        let free = k == a && side == 1 && seat.by_weight;
+                        if free {
+                            assert!(a == 1 && seat.travel[1][1] > c, "{}: only an upward way is free", seat.core);
+                            continue;
+                        }
+                        let t = seat.travel[k][side];
+                        assert!(t <= c * (1.0 + 1e-9), "{} {}: travel {t} along {sign}{k}", m.name, seat.core);
+                        if k != a {
+                            assert!((t - c).abs() < 1e-9, "{} {}: play {t} across, not {c}", m.name, seat.core);
+                            assert!(!hits(along(k, sign * 0.99 * c)), "{} {}: {sign}{k} at 0.99 c", m.name, seat.core);
+                        }
+                        assert!(
+                            hits(along(k, sign * (t + 0.01 * c))),
+                            "{} {}: {sign}{k} beyond {t}",
+                            m.name,
+                            seat.core
+                        );
+                    }
+                }
+                located += 1;
+            }
+        }
+    }
+    assert!(located >= 20, "{located} cores checked");
 }

@@ -61,6 +61,10 @@ pub struct MoldReport {
     pub print_holes: Vec<PrintHoleReport>,
     /// The SMA anchors' holes the mold forms, each with its pin (a part, role `anchor pin`).
     pub anchor_pins: Vec<AnchorPinReport>,
+    /// The gap between a core and its seat in the mold, on every side across its pull, m.
+    pub core_clearance: f64,
+    /// How each core is seated, stopped and pulled out, and its play in the closed mold.
+    pub cores: Vec<CoreReport>,
     pub silicone: SiliconeReport,
     /// What the mold does not do that the user should know.
     pub notes: Vec<String>,
@@ -161,6 +165,34 @@ pub struct AnchorPinReport {
     pub pull: String,
 }
 
+/// One core's seat (docs/molds.md, "Self-locating cores").
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CoreReport {
+    /// The core's part.
+    pub part: String,
+    /// `tube` (an open void's), `pull-out` (a closed void's, a straight bar of its print's
+    /// section, pulled out through the print hole) or `lost` (melted or dissolved out).
+    pub kind: &'static str,
+    /// The way it leaves the cast part (`-y`, `+x`, ...).
+    pub pull: String,
+    /// The seat's boxes in the mold (centre and size, m).
+    pub seats: Vec<KeyReport>,
+    /// The head it hangs by on the block's top, if it hangs from the upper half.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub head: Option<KeyReport>,
+    /// Its free travel in the closed mold along `-x`, `+x`, `-y`, `+y`, `-z`, `+z`, m (at most
+    /// `free`: unbounded, as upward for a core its weight keeps on its stop).
+    pub travel: std::collections::BTreeMap<String, f64>,
+    pub free: f64,
+    /// Whether only its weight in the silicone keeps it on its stop (free upward).
+    pub held_by_weight: bool,
+    /// The seat's depth along the pull, m; the tilt its clearance allows, degrees; how far
+    /// that (with the play across) moves the core's far end, m.
+    pub seat_depth: f64,
+    pub tilt_deg: f64,
+    pub far_end_play: f64,
+}
+
 /// How much silicone: volumes in m³ and in ml, the mass to mix in kg and in g.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SiliconeReport {
@@ -170,6 +202,8 @@ pub struct SiliconeReport {
     pub cast_volume: f64,
     /// Sprue and vents.
     pub channel_volume: f64,
+    /// Flash in the cores' seats' clearance gaps.
+    pub seat_volume: f64,
     /// What to mix: cast part + sprue + vents.
     pub total_volume: f64,
     pub total_ml: f64,
@@ -319,10 +353,13 @@ pub fn report(mold: &Mold, density: f64) -> MoldReport {
                 pull: p.direction(),
             })
             .collect(),
+        core_clearance: mold.settings.core_clearance,
+        cores: mold.core_seats.iter().map(|c| core_report(mold, c)).collect(),
         silicone: SiliconeReport {
             part_volume: mold.part_volume,
             cast_volume: mold.cast_volume,
             channel_volume: mold.channel_volume,
+            seat_volume: mold.seat_volume,
             total_volume: total,
             total_ml: total * 1e6,
             density,
@@ -336,6 +373,41 @@ pub fn report(mold: &Mold, density: f64) -> MoldReport {
             plane: b.plane,
             turned: b.turned,
         }),
+    }
+}
+
+fn core_report(mold: &Mold, c: &crate::geometry::mold::CoreSeat) -> CoreReport {
+    let clearance = mold.settings.core_clearance;
+    let a = c.pull.0;
+    let length = mold
+        .parts
+        .iter()
+        .find(|p| p.name == c.core)
+        .and_then(|p| p.mesh.bounds())
+        .map_or(0.0, |(lo, hi)| hi[a] - lo[a]);
+    let (angle, far) = c.tilt(clearance, length);
+    let axes = ["x", "y", "z"];
+    let boxed = |b: &Aabb| KeyReport { at: centre(b), size: size(b) };
+    CoreReport {
+        part: c.core.clone(),
+        kind: if a == 0 {
+            "tube"
+        } else if c.reusable {
+            "pull-out"
+        } else {
+            "lost"
+        },
+        pull: format!("{}{}", if c.pull.1 > 0.0 { "+" } else { "-" }, axes[a]),
+        seats: c.seats.iter().map(boxed).collect(),
+        head: c.head.as_ref().map(boxed),
+        travel: (0..3)
+            .flat_map(|k| [(format!("-{}", axes[k]), c.travel[k][0]), (format!("+{}", axes[k]), c.travel[k][1])])
+            .collect(),
+        free: crate::geometry::mold::FREE,
+        held_by_weight: c.by_weight,
+        seat_depth: c.depth(),
+        tilt_deg: angle.to_degrees(),
+        far_end_play: far,
     }
 }
 
@@ -411,13 +483,19 @@ pub fn scad(mold: &Mold, part: &MoldPart, spec: &str) -> String {
         mm(s.sprue)
     );
     let _ = writeln!(o, "// Vent side\nvent = {}; // [0.2:0.1:5]", mm(s.vent));
-    let _ = writeln!(o, "// Side of a lost core's print\ncore_print = {}; // [0.2:0.1:10]", mm(s.core_print));
     let _ = writeln!(
         o,
         "// Clamping bolt diameter (its square hole is clearance larger on every side)\nbolt = {}; // [1:0.5:10]",
         mm(s.bolt)
     );
     o.push_str("\n/* [Hidden] */\n");
+    let _ = writeln!(
+        o,
+        "// A closed void's core print and every core's seat clearance, fixed in lost_cores and seats.\ncore_print = {}; \
+         core_clearance = {};",
+        mm(s.core_print),
+        mm(s.core_clearance)
+    );
     let _ = writeln!(
         o,
         "// The parting plane (checked by softbot for undercuts: set it in the spec).\nparting = {};",
@@ -468,13 +546,17 @@ pub fn scad(mold: &Mold, part: &MoldPart, spec: &str) -> String {
     }
     o.push_str("];\n");
     o.push_str(
-        "// Closed voids' lost cores: [void, where the print leaves the part, print goes up].\nlost_cores = [\n",
+        "// Closed voids' cores: [void, print (and the head it hangs by)]: core_print and core_clearance\n\
+         // are fixed in these and in the seats.\nlost_cores = [\n",
     );
-    for (p, h) in mold.parts.iter().filter(|p| p.role == Role::LostCore).zip(&mold.print_holes) {
-        let void = p.boxes.positive[0];
-        let up = h.hole.lo[1] >= void.hi[1];
-        let exit = if up { h.hole.hi[1] } else { h.hole.lo[1] };
-        let _ = writeln!(o, "    [{}, {}, {up}], // {}", boxed(&void), mm(exit), p.name);
+    for p in mold.parts.iter().filter(|p| p.role == Role::LostCore) {
+        let boxes: Vec<String> = p.boxes.positive.iter().map(boxed).collect();
+        let _ = writeln!(o, "    [{}], // {}", boxes.join(", "), p.name);
+    }
+    o.push_str("];\n");
+    o.push_str("// The cores' seats in the mold (core_clearance larger across each core's pull).\nseats = [\n");
+    for b in mold.core_seats.iter().flat_map(|c| &c.seats) {
+        let _ = writeln!(o, "    {},", boxed(b));
     }
     o.push_str("];\n");
     o.push_str("// The SMA anchors' pins: [tip (the hole), shank (out through the wall)].\npins = [\n");
@@ -530,16 +612,14 @@ const SCAD_MODULES: &str = r#"module box(b) { translate(b[0]) cube(b[1] - b[0]);
 function run_out(c) = [[c[1] ? block[0][0] + socket : c[0][0][0], c[0][0][1], c[0][0][2]],
                        [c[2] ? block[1][0] - socket : c[0][1][0], c[0][1][1], c[0][1][2]]];
 module open_core(core) { for (c = core) box(run_out(c)); }
-function span(lo, hi) = core_print >= hi - lo ? [lo, hi] : [(lo + hi - core_print) / 2, (lo + hi + core_print) / 2];
-function print_box(l) = let(v = l[0], x = span(v[0][0], v[1][0]), z = span(v[0][2], v[1][2]))
-    l[2] ? [[x[0], v[1][1], z[0]], [x[1], l[1] + socket, z[1]]] : [[x[0], l[1] - socket, z[0]], [x[1], v[0][1], z[1]]];
-module lost_core(l) { box(l[0]); box(print_box(l)); }
+module lost_core(l) { for (b = l) box(b); }
 module anchor_pin(p) { for (b = p) box(b); }
 module cut() {
     for (b = envelope) box(b);
     for (core = open_cores) open_core(core);
     for (l = lost_cores) lost_core(l);
     for (p = pins) anchor_pin(p);
+    for (b = seats) box(b);
 }
 function lower_block() = [block[0], [block[1][0], parting, block[1][2]]];
 function upper_block() = [[block[0][0], parting, block[0][2]], block[1]];
@@ -584,7 +664,7 @@ module upper_half() {
 function lo3(bs) = [for (k = [0:2]) min([for (b = bs) b[0][k]])];
 function hi3(bs) = [for (k = [0:2]) max([for (b = bs) b[1][k]])];
 function open_core_bounds(core) = let(bs = [for (c = core) run_out(c)]) [lo3(bs), hi3(bs)];
-function lost_core_bounds(l) = let(bs = [l[0], print_box(l)]) [lo3(bs), hi3(bs)];
+function lost_core_bounds(l) = [lo3(l), hi3(l)];
 // Rotate, then centre on the bed's origin in x and y and stand on z = 0.
 module lay_flat(r, b) {
     p = [r * b[0], r * b[1]];
@@ -629,11 +709,16 @@ pub fn table(molds: &[MoldReport]) -> String {
         );
         let _ = writeln!(
             o,
-            "  silicone to mix: {} ml = {} g (part as cast {} ml + sprue and vents {} ml)",
+            "  silicone to mix: {} ml = {} g (part as cast {} ml + sprue and vents {} ml{})",
             crate::numbers::fixed(m.silicone.total_ml, 2),
             crate::numbers::fixed(m.silicone.total_g, 2),
             crate::numbers::fixed(m.silicone.cast_volume * 1e6, 2),
-            crate::numbers::fixed(m.silicone.channel_volume * 1e6, 2)
+            crate::numbers::fixed(m.silicone.channel_volume * 1e6, 2),
+            if m.cores.is_empty() {
+                String::new()
+            } else {
+                format!(" + core seats {} ml", crate::numbers::fixed(m.silicone.seat_volume * 1e6, 3))
+            }
         );
         let thinnest = m
             .parts
@@ -665,6 +750,26 @@ pub fn table(molds: &[MoldReport]) -> String {
         }
         for note in &m.notes {
             let _ = writeln!(o, "  note: {note}");
+        }
+        if !m.cores.is_empty() {
+            let count = |kind: &str| m.cores.iter().filter(|c| c.kind == kind).count();
+            let worst = m.cores.iter().max_by(|a, b| a.tilt_deg.total_cmp(&b.tilt_deg));
+            let _ = writeln!(
+                o,
+                "  cores seated with {} mm clearance, each on a stop ({} tube, {} pull-out, {} lost); flash in the seats \
+                 {} ml{}",
+                crate::numbers::fixed(m.core_clearance * 1e3, 3),
+                count("tube"),
+                count("pull-out"),
+                count("lost"),
+                crate::numbers::fixed(m.silicone.seat_volume * 1e6, 3),
+                worst.map_or(String::new(), |c| format!(
+                    "; most tilt {} deg (`{}`, far end {} mm)",
+                    crate::numbers::fixed(c.tilt_deg, 2),
+                    c.part,
+                    crate::numbers::fixed(c.far_end_play * 1e3, 3)
+                ))
+            );
         }
         if !m.print_holes.is_empty() {
             let ml: f64 = m.print_holes.iter().map(|h| h.volume).sum::<f64>() * 1e6;

@@ -170,8 +170,7 @@ pub struct AnchorHole {
 pub struct MoldSettings {
     /// Block wall around the part's bounding box, m.
     pub wall: f64,
-    /// Gap between a registration pin (and its boss) and its socket, m. Cores fit their sockets
-    /// exactly.
+    /// Gap between a registration pin (and its boss) and its socket, m.
     pub clearance: f64,
     /// Side of a registration key's square boss, m (the cone on it is 0.8 key across at its base, 0.5 key at its tip).
     pub key: f64,
@@ -181,6 +180,10 @@ pub struct MoldSettings {
     pub vent: f64,
     /// Side of the square print that holds the core of a closed void, m.
     pub core_print: f64,
+    /// Gap between a core's print (or a tube core's end) and its seat in the mold, on every
+    /// side across the core's pull direction, m: the core's free play. At least twice the
+    /// printer's `tolerance`, so a print `tolerance` oversize enters a seat `tolerance` undersize.
+    pub core_clearance: f64,
     /// Height of the parting plane above the bottom of the feet, m; `None`: through the
     /// widest section.
     pub parting: Option<f64>,
@@ -209,6 +212,7 @@ pub struct MoldSpans {
     pub sprue: Option<Span>,
     pub vent: Option<Span>,
     pub core_print: Option<Span>,
+    pub core_clearance: Option<Span>,
     pub parting: Option<Span>,
     pub bolt: Option<Span>,
     pub printed_wall: Option<Span>,
@@ -225,6 +229,7 @@ impl Default for MoldSettings {
             sprue: 6e-3,
             vent: 1.5e-3,
             core_print: 3e-3,
+            core_clearance: 0.2e-3,
             parting: None,
             bolt: 3e-3,
             printed_wall: 1.2e-3,

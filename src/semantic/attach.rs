@@ -10,13 +10,14 @@ use crate::model::{self, AnchorHole, Dim, Mirror, MoldSettings, Symmetry};
 use crate::syntax::ast;
 
 /// The settings of a `mold { }` block.
-pub(super) const MOLD_SETTINGS: [&str; 11] = [
+pub(super) const MOLD_SETTINGS: [&str; 12] = [
     "wall",
     "clearance",
     "key",
     "sprue",
     "vent",
     "core_print",
+    "core_clearance",
     "parting",
     "bolt",
     "printed_wall",
@@ -81,6 +82,7 @@ impl<'a> Checker<'a> {
                 "sprue" => (out.sprue, out.spans.sprue) = (v, span),
                 "vent" => (out.vent, out.spans.vent) = (v, span),
                 "core_print" => (out.core_print, out.spans.core_print) = (v, span),
+                "core_clearance" => (out.core_clearance, out.spans.core_clearance) = (v, span),
                 "bolt" => (out.bolt, out.spans.bolt) = (v, span),
                 "printed_wall" => (out.printed_wall, out.spans.printed_wall) = (v, span),
                 "tolerance" => (out.tolerance, out.spans.tolerance) = (v, span),

@@ -15,7 +15,10 @@ For every mold in OUTDIR/report.json:
   * each half keeps the printed-wall minimum (issue 13), measured independently of softbot's
     check: rays cast along the three axes through the half (trimesh) find no run of material
     thinner than the wall report.json gives as the half's thinnest (nor than `printed_wall`),
-    and a ray through that reported wall measures its thickness.
+    and a ray through that reported wall measures its thickness;
+  * every core is located in its seat with the stated `core_clearance` (issue 13): moved by
+    less than it across its pull it meets no other part, moved past its reported travel it
+    meets one (manifold3d).
 Prints an ok/FAIL line per check; exits 1 if any failed.
 """
 
@@ -109,6 +112,7 @@ def check_assembly(label, glb, mold, design):
     block = manifold3d.Manifold.cube([hi[k] - lo[k] for k in range(3)]).translate(lo)
     cavity = block - union
     check_anchor_pins(label, mold, solids, cavity, design)
+    check_cores(label, mold, solids)
     silicone = mold["silicone"]["total_volume"] * 1e9
     # The space the parts leave: the cavity, open at the sprues' mouths on the block's top, and
     # the small closed gaps around the registration keys (inside the keys' pockets).
@@ -155,6 +159,44 @@ def check_assembly(label, glb, mold, design):
     if open_top:
         v = sum(p.volume() for p in open_top)
         report(rel(v, silicone) < 1e-6, f"{label}: the cavity holds {v:.4f} mm^3, the silicone to mix {silicone:.4f} mm^3")
+
+
+def check_cores(label, mold, solids):
+    """Every core is located in its seat with the stated clearance (issue 13), by manifold3d on
+    the assembled meshes: moved across its pull by 95 % of `core_clearance` (both ways of both
+    axes) it meets no other part; moved by 5 % more than its reported travel in any direction
+    (the clearance across; at most the clearance along the pull, towards its stop) it does,
+    except upward for a core the report says its weight holds on its stop."""
+    c = mold["core_clearance"] * 1e3
+    for core in mold["cores"]:
+        name = core["part"]
+        if name not in solids:
+            report(False, f"{label}: core {name} is in the assembly")
+            continue
+        others = manifold3d.Manifold.batch_boolean(
+            [s for n, s in solids.items() if n != name], manifold3d.OpType.Add)
+        pull = "xyz".index(core["pull"][1])
+        worst_free, worst_blocked, ok = 0.0, float("inf"), True
+        for k, axis in enumerate("xyz"):
+            for sign in (-1.0, 1.0):
+                key = ("-" if sign < 0 else "+") + axis
+                t = core["travel"][key] * 1e3
+                if k == pull and sign > 0 and core["held_by_weight"]:
+                    ok &= axis == "y" and t > c
+                    continue
+                ok &= t <= c * (1 + 1e-6) and (k == pull or abs(t - c) < 1e-6)
+                shift = [0.0, 0.0, 0.0]
+                if k != pull:
+                    shift[k] = sign * 0.95 * c
+                    worst_free = max(worst_free, (solids[name].translate(shift) ^ others).volume())
+                shift[k] = sign * (t + 0.05 * c)
+                worst_blocked = min(worst_blocked, (solids[name].translate(shift) ^ others).volume())
+        report(
+            ok and worst_free <= 1e-6 and worst_blocked > 1e-6,
+            f"{label}: core {name} ({core['kind']}, pulled {core['pull']}) is located: free {0.95 * c:.3f} mm across "
+            f"(overlap {worst_free:.2e} mm^3), stopped 5 % beyond its travel in every held direction "
+            f"(least overlap {worst_blocked:.2e} mm^3)",
+        )
 
 
 def expected_holes(mold, design):

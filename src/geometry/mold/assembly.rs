@@ -5,7 +5,7 @@ use super::*;
 /// The assembly's checks on the cell decomposition of every box: no two parts share a cell
 /// (the cones stay within their pockets); the block's cells that no part holds (beside the key
 /// pockets and the bolt holes) are exactly
-/// the cast part's cells plus the sprue's and vents'; and they form one region reached from
+/// the cast part's cells plus the sprue's and vents' and the cores' seats' gaps; and they form one region reached from
 /// a sprue. A failure is softbot's (an [`Error::bug`] at `span`, the part molded).
 pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb], span: Span) -> Result<(), Error> {
     let bug = |why: String| Error::bug(span, format_args!("building the mold of `{}`: {why}", mold.name));
@@ -14,6 +14,7 @@ pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb], spa
     extra.extend(mold.vents.iter().copied());
     extra.extend(mold.print_holes.iter().map(|h| h.hole));
     extra.extend(mold.bolt_holes.iter().copied());
+    extra.extend(mold.core_seats.iter().flat_map(|s| s.seats.iter().copied()));
     for p in &mold.parts {
         extra.extend(p.boxes.positive.iter().chain(&p.boxes.voids).copied());
     }
@@ -46,6 +47,13 @@ pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb], spa
                 let cast = (labels.at(i, j, k) == SILICONE && !mold.print_holes.iter().any(|h| inside(&h.hole, &c)))
                     || (mold.sprues.iter().chain(&mold.vents).any(|b| inside(b, &c)) && labels.at(i, j, k) != CORE);
                 if cast {
+                    expected += v;
+                }
+                // The cores' seats' clearance gaps fill with flash.
+                let flash =
+                    !cast && holders == 0 && mold.core_seats.iter().flat_map(|s| &s.seats).any(|b| inside(b, &c));
+                let cast = cast || flash;
+                if flash {
                     expected += v;
                 }
                 let clamp = mold.bolt_holes.iter().any(|b| inside(b, &c));
@@ -83,8 +91,9 @@ pub(super) fn assembly_check(mold: &Mold, envelope: &[Aabb], voids: &[Aabb], spa
     let mut seen = vec![false; cavity.len()];
     let mut stack: Vec<usize> = Vec::new();
     for sprue in &mold.sprues {
-        let (si, sj, sk) =
-            (labels.range(0, sprue.lo[0], sprue.hi[0]), n1 - 1, labels.range(2, sprue.lo[2], sprue.hi[2]));
+        // The block's top layer of cells (a core's head may stand above it).
+        let sj = labels.range(1, mold.block.hi[1], mold.block.hi[1]).0.saturating_sub(1);
+        let (si, sk) = (labels.range(0, sprue.lo[0], sprue.hi[0]), labels.range(2, sprue.lo[2], sprue.hi[2]));
         for i in si.0..si.1 {
             for k in sk.0..sk.1 {
                 let c = (i * n1 + sj) * n2 + k;

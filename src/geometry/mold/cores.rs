@@ -1,5 +1,6 @@
 //! The cores: removable bars for open voids (split at their widest section when they narrow
-//! outward), lost cores with a print for closed voids.
+//! outward), cores with a print for closed voids (pulled out where the core is a straight bar
+//! of its print's section, else lost). How each is seated in the mold: [`super::seats`].
 
 use super::*;
 
@@ -147,8 +148,9 @@ pub(super) fn open_cores(
     (cores, errors)
 }
 
-/// The lost core of closed void `v`: the void plus a square print through the thinner of its
-/// top and bottom walls, `socket` into the mold; and the hole the print leaves in the wall.
+/// The core of closed void `v`: the void plus a square print through the thinner of its top
+/// and bottom walls, down `socket` into the lower half's floor, or up through the upper half to
+/// the block's top `top` (where a head will hang it); and the hole the print leaves in the wall.
 /// `None` when neither wall is solid silicone all the way out.
 pub(super) fn lost_core(
     v: &Piece,
@@ -156,6 +158,7 @@ pub(super) fn lost_core(
     voids: &[Aabb],
     s: &MoldSettings,
     socket: f64,
+    top: f64,
 ) -> Option<(Vec<Aabb>, Aabb)> {
     let b = v.b;
     // The print's span on axis k: centred on the void, the void's own faces where it is as
@@ -197,7 +200,7 @@ pub(super) fn lost_core(
     let footprint = |lo: f64, hi: f64| Aabb { lo: [px[0], lo, pz[0]], hi: [px[1], hi, pz[1]] };
     match (up, down) {
         (Some((du, yu)), d) if d.map_or(true, |(dd, _)| du <= dd) => {
-            Some((vec![b, footprint(b.hi[1], yu + socket)], footprint(b.hi[1], yu)))
+            Some((vec![b, footprint(b.hi[1], top)], footprint(b.hi[1], yu)))
         }
         (_, Some((_, yd))) => Some((vec![b, footprint(yd - socket, b.lo[1])], footprint(yd, b.lo[1]))),
         _ => None,
@@ -218,12 +221,13 @@ pub(super) fn lost_cores(
     envelope: &[Aabb],
     s: &MoldSettings,
     socket: f64,
+    top: f64,
 ) -> Result<(Vec<LostCore>, Vec<PrintHole>), Vec<Error>> {
     let mut lost = Vec::new();
     let mut holes = Vec::new();
     let mut errors = Vec::new();
     for v in voids.iter().filter(|v| !v.open_x) {
-        match lost_core(v, envelope, all_voids, s, socket) {
+        match lost_core(v, envelope, all_voids, s, socket, top) {
             Some((core, hole)) => {
                 lost.push((format!("{}_core", v.name), core));
                 holes.push(PrintHole { void: v.label.clone(), hole });

@@ -47,6 +47,7 @@ mod labels;
 mod parts;
 mod pins;
 mod plane;
+mod seats;
 mod settings;
 mod walls;
 
@@ -57,6 +58,7 @@ pub use cores::{slender_cores, Slender, CASTING_LOAD, E_PLA, E_STEEL};
 pub use keys::{Frustum, PIN_BASE, PIN_TOP};
 pub use parts::{Mold, MoldPart, Placement, PrintHole, Role};
 pub use pins::{AnchorPin, GRIP};
+pub use seats::{travel, CoreSeat, FREE, RHO_CORE};
 pub use walls::{Wall, OUTSIDE};
 
 use assembly::assembly_check;
@@ -176,19 +178,20 @@ pub fn molds_copies(
         }
         molds
     };
+    let rho = density(copies);
     let plane = if settings.parting.is_some() { None } else { bonded::bond_plane(&pieces, &anchors, settings) };
     let Some(y) = plane else {
-        return build(name, span, &pieces, settings, None).map(|m| noted(vec![m]));
+        return build(name, span, &pieces, settings, rho, None).map(|m| noted(vec![m]));
     };
     let mut out = Vec::new();
     for (piece, turned) in [("bottom", false), ("top", true)] {
         let (side, bosses) = bonded::side(&pieces, y, turned);
         let bond = Bond { of: name.to_string(), piece, plane: y, turned };
-        match build(&format!("{name}.{piece}"), span, &side, settings, Some((bond, bosses))) {
+        match build(&format!("{name}.{piece}"), span, &side, settings, rho, Some((bond, bosses))) {
             Ok(m) => out.push(m),
             Err(e) => {
                 // The one closed mold, with a note why the part is not bonded.
-                let mut m = build(name, span, &pieces, settings, None)?;
+                let mut m = build(name, span, &pieces, settings, rho, None)?;
                 m.notes.push(format!(
                     "not cast as bonded halves at y = {} mm: the {piece} piece cannot be molded ({})",
                     crate::numbers::fixed(y * 1e3, 3),
@@ -210,7 +213,12 @@ pub fn mold_copies(
     copies: &[(&Segment, &[f64], f64)],
     settings: &MoldSettings,
 ) -> Result<Mold, Vec<Error>> {
-    build(name, span, &pieces_of(copies), settings, None)
+    build(name, span, &pieces_of(copies), settings, density(copies), None)
+}
+
+/// The silicone's density (the first copy's material), kg/m³.
+fn density(copies: &[(&Segment, &[f64], f64)]) -> f64 {
+    copies.first().map_or(0.0, |(seg, _, _)| seg.material.density)
 }
 
 /// The prism boxes of a body of copies, named for the mold's files and messages.
@@ -279,6 +287,7 @@ fn build(
     span: Span,
     pieces: &[Piece],
     s: &MoldSettings,
+    rho: f64,
     bond: Option<(Bond, Vec<Aabb>)>,
 ) -> Result<Mold, Vec<Error>> {
     let bosses: Vec<Aabb> = bond.as_ref().map_or(Vec::new(), |(_, b)| b.clone());
@@ -306,7 +315,8 @@ fn build(
     }
     // Lost cores of the closed voids, with their prints.
     let all_voids: Vec<Aabb> = voids.iter().map(|v| v.b).collect();
-    let (mut lost, mut holes) = lost_cores(name, span, &voids, &all_voids, &envelope, s, socket)?;
+    let top = bounds.hi[1] + s.wall;
+    let (mut lost, mut holes) = lost_cores(name, span, &voids, &all_voids, &envelope, s, socket, top)?;
     // Every box the mold derives is snapped onto the part's faces (and onto each other), so
     // that no two faces end up a rounding apart (a sliver cell, degenerate triangles).
     let design: Vec<Aabb> = envelope.iter().chain(&all_voids).copied().collect();
@@ -320,6 +330,45 @@ fn build(
             .collect::<Vec<_>>(),
     );
 
+    // Each core's seat in the mold and its stop (a head for a core hanging from the upper half).
+    let c = s.core_clearance;
+    let mut core_seats = Vec::new();
+    for core in &open_cores {
+        let pull = if core.name.ends_with("_core_b") { (0, 1.0) } else { (0, -1.0) };
+        let deepen = core.boxes.iter().any(|b| b.hi[0] > bounds.hi[0]);
+        core_seats.push(seats::seat(&core.name, &core.boxes, pull, true, &envelope, c, deepen));
+    }
+    for ((core_name, core), hole) in lost.iter().zip(&holes) {
+        let (void, print) = (core[0], core[1]);
+        let up = hole.hole.lo[1] >= void.hi[1];
+        // A straight bar of its print's section leaves through its print hole: a pull-out core.
+        let straight = [0, 2].iter().all(|&k| print.lo[k] == void.lo[k] && print.hi[k] == void.hi[k]);
+        let pull = if up { (1, 1.0) } else { (1, -1.0) };
+        let mut seat = seats::seat(core_name, core, pull, straight, &envelope, c, false);
+        if up {
+            let grow = c + s.printed_wall;
+            seat.head = Some(Aabb {
+                lo: [print.lo[0] - grow, top, print.lo[2] - grow],
+                hi: [print.hi[0] + grow, top + socket, print.hi[2] + grow],
+            });
+        }
+        core_seats.push(seat);
+    }
+    {
+        let placed: Vec<Aabb> = design
+            .iter()
+            .chain(open_cores.iter().flat_map(|c| &c.boxes))
+            .chain(lost.iter().flat_map(|(_, c)| c))
+            .copied()
+            .collect();
+        boolean::snap_onto(
+            &placed,
+            &mut core_seats.iter_mut().flat_map(|c| c.seats.iter_mut().chain(c.head.iter_mut())).collect::<Vec<_>>(),
+        );
+    }
+    let seat_boxes: Vec<Aabb> = core_seats.iter().flat_map(|c| c.seats.iter().copied()).collect();
+    let heads: Vec<Aabb> = core_seats.iter().filter_map(|c| c.head).collect();
+
     // The parting plane.
     let core_boxes: Vec<Aabb> = open_cores
         .iter()
@@ -332,7 +381,13 @@ fn build(
     let parting = match &bond {
         None => parting_plane(name, span, s, &envelope, &occupied, &open_ranges).map_err(|e| vec![e])?,
         Some((b, _)) => {
-            let filled: Vec<Aabb> = occupied.iter().chain(&bosses).copied().collect();
+            // A print up through the lid is the lid's: the piece's tray ends at the plane.
+            let filled: Vec<Aabb> = occupied
+                .iter()
+                .chain(&bosses)
+                .map(|x| Aabb { lo: x.lo, hi: [x.hi[0], x.hi[1].min(b.plane), x.hi[2]] })
+                .filter(Aabb::is_solid)
+                .collect();
             bonded::check_tray(b, span, &filled).map_err(|e| vec![e])?;
             b.plane
         }
@@ -355,6 +410,8 @@ fn build(
         features: envelope
             .iter()
             .chain(&core_boxes)
+            .chain(&seat_boxes)
+            .chain(&heads)
             .copied()
             .chain(keys(&bounds, parting, s).iter().map(|k| k.pocket))
             .chain(clamps::bolt_holes(&bounds, &block, s, &pin_boxes))
@@ -373,7 +430,8 @@ fn build(
 
     let mut sprues: Vec<Aabb> = sprue_channels.iter().map(|c| c.column(block.hi[1])).collect();
     let mut vents: Vec<Aabb> = vent_channels.iter().map(|v| v.column(block.hi[1])).collect();
-    let fixed: Vec<Aabb> = design.iter().chain(&core_boxes).chain(&bosses).copied().collect();
+    let fixed: Vec<Aabb> =
+        design.iter().chain(&core_boxes).chain(&seat_boxes).chain(&heads).chain(&bosses).copied().collect();
     // The bolt holes with them: a vent and a bolt hole computed from different roundings can
     // share a face coordinate but for 1e-16 m (a sliver on the top face, degenerate triangles).
     let mut bolts = clamps::bolt_holes(&bounds, &block, s, &pin_boxes);
@@ -403,6 +461,7 @@ fn build(
         .iter()
         .copied()
         .chain(core_boxes.iter().copied())
+        .chain(seat_boxes.iter().copied())
         .chain(bolts.iter().copied())
         .chain(pin_boxes.iter().copied())
         .collect();
@@ -436,10 +495,11 @@ fn build(
         let part = Part { positive: core.boxes.clone(), voids: Vec::new() };
         parts.push(finish(&core.name, span, Role::Core, part, Cones::none(), flat_up(&b, up, sign))?);
     }
-    for (core_name, core) in &lost {
-        let b = bounding(core).expect("a core has boxes");
+    for ((core_name, core), seat) in lost.iter().zip(&core_seats[open_cores.len()..]) {
+        let boxes: Vec<Aabb> = core.iter().copied().chain(seat.head).collect();
+        let b = bounding(&boxes).expect("a core has boxes");
         let (up, sign) = broadest_down(&b);
-        let part = Part { positive: core.clone(), voids: Vec::new() };
+        let part = Part { positive: boxes, voids: Vec::new() };
         parts.push(finish(core_name, span, Role::LostCore, part, Cones::none(), flat_up(&b, up, sign))?);
     }
 
@@ -461,6 +521,11 @@ fn build(
     // The halves' thinnest printed walls and the cast part's thinnest silicone, before
     // anything is written.
     let mut features = features(pieces, &open_cores, &lost, &sprues, &vents, &keys, &bolts);
+    features.extend(
+        core_seats
+            .iter()
+            .flat_map(|c| c.seats.iter().map(|b| Feature { name: format!("the seat of core `{}`", c.core), b: *b })),
+    );
     features
         .extend(pins.iter().flat_map(|p| {
             p.boxes.iter().map(|b| Feature { name: format!("the pin of anchor `{}`", p.anchor), b: *b })
@@ -498,6 +563,13 @@ fn build(
     if !thin.is_empty() {
         return Err(thin);
     }
+    // Every core located in its seat, before anything is written.
+    let unlocated = seats::locate(name, span, &parts, &mut core_seats, s, rho);
+    if !unlocated.is_empty() {
+        return Err(unlocated);
+    }
+    let cores_and_design: Vec<Aabb> = envelope.iter().chain(&core_boxes).copied().collect();
+    let seat_volume = cells::measures(&[Part { positive: seat_boxes.clone(), voids: cores_and_design }]).volume;
     let mold = Mold {
         name: name.to_string(),
         settings: s.clone(),
@@ -521,6 +593,8 @@ fn build(
         part_volume,
         cast_volume,
         channel_volume,
+        core_seats,
+        seat_volume,
         bond: bond.map(|(b, _)| b),
         notes: pin_notes,
     };

@@ -166,6 +166,10 @@ pub struct Mold {
     pub cast_volume: f64,
     /// Sprue and vents above the part, m³.
     pub channel_volume: f64,
+    /// How each core is seated and stopped (open cores first, then the closed voids' cores).
+    pub core_seats: Vec<super::CoreSeat>,
+    /// The seats' clearance gaps, which the silicone fills as flash, m³.
+    pub seat_volume: f64,
     /// The piece of a bonded part this mold casts; `None`: the whole part in one mold.
     pub bond: Option<Bond>,
     /// What the user should know of how the part was split (or why it was not).
@@ -173,9 +177,10 @@ pub struct Mold {
 }
 
 impl Mold {
-    /// Silicone to mix, m³: the cast part plus what fills the sprue and vents.
+    /// Silicone to mix, m³: the cast part plus what fills the sprue and vents and the cores'
+    /// seats.
     pub fn silicone_volume(&self) -> f64 {
-        self.cast_volume + self.channel_volume
+        self.cast_volume + self.channel_volume + self.seat_volume
     }
 }
 

@@ -1,5 +1,5 @@
-//! The checks on a mold's settings before anything is built: positive sizes, a clearance that
-//! takes up the printer's tolerance, keys and bolts that fit the mold wall.
+//! The checks on a mold's settings before anything is built: positive sizes, key and core
+//! clearances that take up the printer's tolerance, keys and bolts that fit the mold wall.
 
 use super::{at, keys, mold_error};
 use crate::diagnostic::{Error, Span};
@@ -12,6 +12,7 @@ pub(super) fn check_settings(name: &str, span: Span, s: &MoldSettings) -> Result
         ("sprue", s.sprue, s.spans.sprue),
         ("vent", s.vent, s.spans.vent),
         ("core_print", s.core_print, s.spans.core_print),
+        ("core_clearance", s.core_clearance, s.spans.core_clearance),
         ("bolt", s.bolt, s.spans.bolt),
     ];
     for (setting, v, sp) in positive {
@@ -44,6 +45,23 @@ pub(super) fn check_settings(name: &str, span: Span, s: &MoldSettings) -> Result
             format!(
                 "a pin printed {t} mm oversize in a socket printed {t} mm undersize needs a clearance of at least {} \
                  mm: make `clearance` at least that",
+                crate::numbers::fixed(2.0 * s.tolerance * 1e3, 3),
+                t = s.tolerance * 1e3
+            ),
+        ));
+    }
+    if s.core_clearance < 2.0 * s.tolerance * (1.0 - 1e-9) {
+        return Err(mold_error(
+            at(s.spans.core_clearance.or(s.spans.tolerance), s, span),
+            format!(
+                "the {} mm core clearance of `{name}` does not take up the printer's ±{} mm tolerance",
+                s.core_clearance * 1e3,
+                s.tolerance * 1e3
+            ),
+            "the core clearance",
+            format!(
+                "a core's print {t} mm oversize in a seat {t} mm undersize needs a clearance of at least {} mm: make \
+                 `core_clearance` at least that",
                 crate::numbers::fixed(2.0 * s.tolerance * 1e3, 3),
                 t = s.tolerance * 1e3
             ),
