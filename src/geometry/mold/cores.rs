@@ -212,7 +212,8 @@ pub(super) type LostCore = (String, Vec<Aabb>);
 
 /// The lost cores of the closed voids among `voids` (named `VOID_core`), with the holes their
 /// prints leave (`all_voids`: every void's box, in which a print must not run); a diagnostic
-/// for each void no print can reach.
+/// for each void no print can reach. `(socket, top)`: how deep a print goes into the lower
+/// half, and the block's top an upward print runs to.
 pub(super) fn lost_cores(
     name: &str,
     span: Span,
@@ -220,8 +221,7 @@ pub(super) fn lost_cores(
     all_voids: &[Aabb],
     envelope: &[Aabb],
     s: &MoldSettings,
-    socket: f64,
-    top: f64,
+    (socket, top): (f64, f64),
 ) -> Result<(Vec<LostCore>, Vec<PrintHole>), Vec<Error>> {
     let mut lost = Vec::new();
     let mut holes = Vec::new();

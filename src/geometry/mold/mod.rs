@@ -316,7 +316,7 @@ fn build(
     // Lost cores of the closed voids, with their prints.
     let all_voids: Vec<Aabb> = voids.iter().map(|v| v.b).collect();
     let top = bounds.hi[1] + s.wall;
-    let (mut lost, mut holes) = lost_cores(name, span, &voids, &all_voids, &envelope, s, socket, top)?;
+    let (mut lost, mut holes) = lost_cores(name, span, &voids, &all_voids, &envelope, s, (socket, top))?;
     // Every box the mold derives is snapped onto the part's faces (and onto each other), so
     // that no two faces end up a rounding apart (a sliver cell, degenerate triangles).
     let design: Vec<Aabb> = envelope.iter().chain(&all_voids).copied().collect();

@@ -148,7 +148,7 @@ pub fn travel(boxes: &[Aabb], obstacles: &[Part]) -> [[f64; 2]; 3] {
     let material = cells::material_cells(&near);
     const EPS: f64 = 1e-12;
     let mut out = [[FREE; 2]; 3];
-    for k in 0..3 {
+    for (k, along) in out.iter_mut().enumerate() {
         for core in boxes {
             for m in &material {
                 let across =
@@ -157,12 +157,12 @@ pub fn travel(boxes: &[Aabb], obstacles: &[Part]) -> [[f64; 2]; 3] {
                     continue;
                 }
                 if m.lo[k] >= core.hi[k] - EPS {
-                    out[k][1] = out[k][1].min((m.lo[k] - core.hi[k]).max(0.0));
+                    along[1] = along[1].min((m.lo[k] - core.hi[k]).max(0.0));
                 } else if m.hi[k] <= core.lo[k] + EPS {
-                    out[k][0] = out[k][0].min((core.lo[k] - m.hi[k]).max(0.0));
+                    along[0] = along[0].min((core.lo[k] - m.hi[k]).max(0.0));
                 } else {
                     // Material inside the core: it cannot move at all.
-                    out[k] = [0.0, 0.0];
+                    *along = [0.0, 0.0];
                 }
             }
         }
