@@ -19,6 +19,7 @@ mod outputs;
 mod properties;
 mod robust;
 mod smooth;
+mod smooth_molds;
 mod solve;
 mod specs;
 mod stiffness_model;

@@ -20,10 +20,19 @@ pub struct Args {
     /// Mold only these segments or bodies, comma-separated (default: every one).
     #[arg(long, value_delimiter = ',', value_name = "NAME")]
     only: Vec<String>,
+    /// Mold the smooth body (docs/smoothing.md, docs/molds.md): round every edge to at most
+    /// RADIUS (e.g. 1.5mm), re-solve so the smooth solid meets the targets, and cast that.
+    #[arg(long, value_name = "RADIUS")]
+    smooth: Option<String>,
 }
 
 pub fn run(args: Args) -> super::Outcome {
-    let Args { spec, out, solve, stl_ascii, only } = args;
+    let Args { spec, out, solve, stl_ascii, only, smooth } = args;
+    let smooth = smooth
+        .as_deref()
+        .map(softbot::input::smooth_radius)
+        .transpose()
+        .map_err(super::bad_input(super::Exit::Usage))?;
     let outputs = softbot::emit::outputs::OutputOptions {
         formats: vec![softbot::emit::outputs::Format::Json],
         stl_ascii,
@@ -31,8 +40,9 @@ pub fn run(args: Args) -> super::Outcome {
         mold_only: only,
         ..Default::default()
     };
-    let flags =
+    let mut flags =
         if outputs.mold_only.is_empty() { Vec::new() } else { vec!["--only".to_string(), outputs.mold_only.join(",")] };
+    flags.extend(smooth.map(|r| format!("--smooth={}mm", r * 1e3)));
     super::solve::run(Job {
         path: &spec,
         out: &out,
@@ -42,6 +52,6 @@ pub fn run(args: Args) -> super::Outcome {
         timings: false,
         fea: Fea::Off,
         run: Run { command: "mold", flags },
-        smooth: None,
+        smooth,
     })
 }

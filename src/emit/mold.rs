@@ -67,6 +67,34 @@ pub struct MoldReport {
     /// For one piece of a part cast as bonded halves: which piece, and the bond plane.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub bond: Option<BondReport>,
+    /// For a mold of the smooth body (`--smooth`): how it was meshed and checked.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub smooth: Option<SmoothMoldReport>,
+}
+
+/// A mold of the smooth body (docs/molds.md, "Molds of the smooth body"), m and m³.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SmoothMoldReport {
+    /// The requested rounding radius of the body.
+    pub radius: f64,
+    /// The parts' grid spacing round the body.
+    pub spacing: f64,
+    pub grid_nodes: usize,
+    /// The block less every part and the keys' gaps.
+    pub cavity_volume: f64,
+    /// `cavity_volume` over (cast part + channels) − 1.
+    pub cavity_agreement: f64,
+    /// The halves' thinnest wall at the cavity (rays from the cavity's vertices into the half).
+    pub cavity_wall: Option<CavityWallReport>,
+    /// Vertical lines sampled for undercuts.
+    pub undercut_lines: usize,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct CavityWallReport {
+    pub part: String,
+    pub thickness: f64,
+    pub at: [f64; 3],
 }
 
 /// The piece of a bonded part a mold casts (docs/molds.md, "Bonded halves").
@@ -336,6 +364,19 @@ pub fn report(mold: &Mold, density: f64) -> MoldReport {
             plane: b.plane,
             turned: b.turned,
         }),
+        smooth: mold.smooth.as_ref().map(|m| SmoothMoldReport {
+            radius: m.radius,
+            spacing: m.spacing,
+            grid_nodes: m.nodes,
+            cavity_volume: m.cavity,
+            cavity_agreement: m.agreement,
+            cavity_wall: m.cavity_wall.as_ref().map(|(part, thickness, at)| CavityWallReport {
+                part: part.clone(),
+                thickness: *thickness,
+                at: *at,
+            }),
+            undercut_lines: m.columns,
+        }),
     }
 }
 
@@ -350,7 +391,17 @@ pub fn files(mold: &Mold, spec: &str, stl_ascii: bool) -> Vec<(String, Vec<u8>)>
         out.push((file(mold, part, "stl"), stl));
         let color = if matches!(part.role, Role::Core | Role::LostCore | Role::Pin) { CORE } else { LOWER };
         out.push((file(mold, part, "glb"), glb::meshes(&stem, &[(part.name.clone(), &flat, color)])));
-        out.push((file(mold, part, "scad"), scad(mold, part, spec).into_bytes()));
+        let text = match (&mold.smooth, part.role) {
+            // A part round the smooth body: the polyhedron of its mesh, laid flat.
+            (Some(_), Role::Lower | Role::Upper | Role::LostCore) => super::scad::smooth_mesh(
+                &format!("{}_{}", mold.name.replace('.', "_"), part.name),
+                &format!("mold part `{}` ({}) of `{}`, round the smooth body", part.name, part.role.name(), mold.name),
+                &flat,
+                spec,
+            ),
+            _ => scad(mold, part, spec),
+        };
+        out.push((file(mold, part, "scad"), text.into_bytes()));
     }
     let assembled: Vec<(String, &crate::geometry::Mesh, [f32; 4])> = mold
         .parts
@@ -661,6 +712,27 @@ pub fn table(molds: &[MoldReport]) -> String {
                 w.between[0],
                 w.between[1],
                 crate::numbers::fixed(m.silicone_feature * 1e3, 3)
+            );
+        }
+        if let Some(sm) = &m.smooth {
+            let _ = writeln!(
+                o,
+                "  cast round the smooth body (radius {} mm; grid {} mm, {} nodes): cavity {} ml, {} from part and channels; \
+                 thinnest wall at the cavity {}; {} vertical lines free of undercuts",
+                crate::numbers::fixed(sm.radius * 1e3, 3),
+                crate::numbers::fixed(sm.spacing * 1e3, 4),
+                sm.grid_nodes,
+                crate::numbers::fixed(sm.cavity_volume * 1e6, 4),
+                crate::numbers::exponent(sm.cavity_agreement, 1),
+                sm.cavity_wall.as_ref().map_or("-".to_string(), |w| format!(
+                    "{} mm ({} at ({}, {}, {}) mm)",
+                    crate::numbers::fixed(w.thickness * 1e3, 3),
+                    w.part,
+                    crate::numbers::fixed(w.at[0] * 1e3, 2),
+                    crate::numbers::fixed(w.at[1] * 1e3, 2),
+                    crate::numbers::fixed(w.at[2] * 1e3, 2)
+                )),
+                sm.undercut_lines
             );
         }
         for note in &m.notes {

@@ -131,6 +131,8 @@ pub fn emit(
                 if !sharp.is_empty() {
                     return Err(sharp);
                 }
+                // The molds cast the smooth solid, not the boxes (docs/molds.md).
+                geometry::mold::smooth_molds(model, &mut built.molds, &recipes)?;
                 smoothing::substitute(&mut built.geometry, recipes, meshes);
             }
             Ok(built)

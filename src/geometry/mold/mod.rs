@@ -41,13 +41,16 @@ mod assembly;
 mod bonded;
 mod channels;
 mod clamps;
+mod contour;
 mod cores;
+mod field;
 mod keys;
 mod labels;
 mod parts;
 mod pins;
 mod plane;
 mod settings;
+pub mod smooth;
 mod walls;
 
 pub use bonded::Bond;
@@ -57,6 +60,7 @@ pub use cores::{slender_cores, Slender, CASTING_LOAD, E_PLA, E_STEEL};
 pub use keys::{Frustum, PIN_BASE, PIN_TOP};
 pub use parts::{Mold, MoldPart, Placement, PrintHole, Role};
 pub use pins::{AnchorPin, GRIP};
+pub use smooth::{smooth_molds, SmoothMold};
 pub use walls::{Wall, OUTSIDE};
 
 use assembly::assembly_check;
@@ -514,6 +518,7 @@ fn build(
         channel_volume,
         bond: bond.map(|(b, _)| b),
         notes: pin_notes,
+        smooth: None,
     };
     assembly_check(&mold, &envelope, &cast_voids, span).map_err(|e| vec![e])?;
     Ok(mold)

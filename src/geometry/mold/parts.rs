@@ -170,6 +170,8 @@ pub struct Mold {
     pub bond: Option<Bond>,
     /// What the user should know of how the part was split (or why it was not).
     pub notes: Vec<String>,
+    /// A mold of the smooth body ([`super::smooth`]): what its meshing measured.
+    pub smooth: Option<super::SmoothMold>,
 }
 
 impl Mold {
