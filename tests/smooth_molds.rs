@@ -74,7 +74,7 @@ fn smooth_mold_parts_share_no_volume() {
                 let c = pa.mesh.corners(t);
                 let n = pa.mesh.normal(t);
                 let p = [0, 1, 2].map(|k| (c[0][k] + c[1][k] + c[2][k]) / 3.0 - 1e-5 * n[k]);
-                for (b, pb) in m.parts.iter().enumerate().filter(|&(b, _)| b != a) {
+                for (_, pb) in m.parts.iter().enumerate().filter(|&(b, _)| b != a) {
                     let (lo, hi) = pb.mesh.bounds().unwrap();
                     if (0..3).any(|k| p[k] < lo[k] || p[k] > hi[k]) {
                         continue;
