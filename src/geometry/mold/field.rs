@@ -29,8 +29,8 @@ fn turn(s: f64, p: [f64; 3]) -> [f64; 3] {
 pub(super) fn box_distance(b: &Aabb, p: [f64; 3]) -> f64 {
     let mut outside = 0.0;
     let mut inside = f64::NEG_INFINITY;
-    for k in 0..3 {
-        let q = (b.lo[k] - p[k]).max(p[k] - b.hi[k]);
+    for (k, &pk) in p.iter().enumerate() {
+        let q = (b.lo[k] - pk).max(pk - b.hi[k]);
         outside += q.max(0.0).powi(2);
         inside = inside.max(q);
     }

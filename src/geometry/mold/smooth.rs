@@ -219,8 +219,8 @@ pub fn smoothed(rough: &Mold, recipe: &Recipe, span: Span) -> Result<Mold, Vec<E
     });
     if let Some(b) = body {
         let m = recipe.radius + 4.0 * h;
-        for k in 0..3 {
-            fine[k].push([b.lo[k] - m, b.hi[k] + m]);
+        for (k, f) in fine.iter_mut().enumerate() {
+            f.push([b.lo[k] - m, b.hi[k] + m]);
         }
     }
     if let Some((s, _)) = bond {
@@ -300,7 +300,7 @@ pub fn smoothed(rough: &Mold, recipe: &Recipe, span: Span) -> Result<Mold, Vec<E
     for (p, f) in parts.iter().filter(|p| matches!(p.role, Role::Lower | Role::Upper)).zip([&lower_field, &upper_field])
     {
         if let Some((t, at)) = thinnest_at(&p.mesh, f, &e, h) {
-            if cavity_wall.as_ref().is_none_or(|w| t < w.1) {
+            if cavity_wall.as_ref().map_or(true, |w| t < w.1) {
                 cavity_wall = Some((p.name.clone(), t, at));
             }
         }
@@ -375,8 +375,8 @@ fn volume(b: &Aabb) -> f64 {
 fn leaves(f: &Expr, faces: &mut [Vec<f64>; 3], fine: &mut [Vec<[f64; 2]>; 3], h: f64) {
     match f {
         Expr::Box(b) => {
-            for k in 0..3 {
-                faces[k].extend([b.lo[k], b.hi[k]]);
+            for (k, f) in faces.iter_mut().enumerate() {
+                f.extend([b.lo[k], b.hi[k]]);
             }
         }
         Expr::Cone(c) => {
@@ -472,7 +472,7 @@ fn thinnest_at(mesh: &Mesh, f: &Expr, outline: &Expr, h: f64) -> Option<(f64, [f
             }
             t += (-d).max(0.02 * h);
         }
-        if best.is_none_or(|b| t < b.0) {
+        if best.map_or(true, |b| t < b.0) {
             best = Some((t, v));
         }
     }
