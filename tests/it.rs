@@ -20,6 +20,7 @@ mod properties;
 mod robust;
 mod smooth;
 mod smooth_body;
+mod smooth_molds;
 mod solve;
 mod specs;
 mod stiffness_model;

@@ -41,7 +41,9 @@ mod assembly;
 mod bonded;
 mod channels;
 mod clamps;
+mod contour;
 mod cores;
+mod field;
 mod keys;
 mod labels;
 mod parts;
@@ -49,6 +51,7 @@ mod pins;
 mod plane;
 mod seats;
 mod settings;
+pub mod smooth;
 mod walls;
 
 pub use bonded::Bond;
@@ -59,6 +62,7 @@ pub use keys::{Frustum, PIN_BASE, PIN_TOP};
 pub use parts::{Mold, MoldPart, Placement, PrintHole, Role};
 pub use pins::{AnchorPin, GRIP};
 pub use seats::{travel, CoreSeat, FREE, RHO_CORE};
+pub use smooth::{smooth_molds, SmoothMold};
 pub use walls::{Wall, OUTSIDE};
 
 use assembly::assembly_check;
@@ -597,6 +601,7 @@ fn build(
         seat_volume,
         bond: bond.map(|(b, _)| b),
         notes: pin_notes,
+        smooth: None,
     };
     assembly_check(&mold, &envelope, &cast_voids, span).map_err(|e| vec![e])?;
     Ok(mold)
