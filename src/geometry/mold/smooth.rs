@@ -106,6 +106,7 @@ pub fn smoothed(rough: &Mold, recipe: &Recipe, span: Span) -> Result<Mold, Vec<E
         voids: Vec::new(),
         fillet: 0.0,
         rim: 0.0,
+        ..SmoothField::default()
     };
     // A box whose top face lies on the bond plane (the hitches' tops) would be rounded into
     // the plane, leaving feather edges of the mold between it, its fillets and the plane (and
