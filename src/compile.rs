@@ -197,7 +197,7 @@ pub fn solve_lowered(
             })
         })
         .collect();
-    SolvedDesign { segments, joints }
+    SolvedDesign { segments, joints, smooth_bodies: Vec::new() }
 }
 
 /// Solve the distinct segments of `body` jointly with its body targets; fill their designs
@@ -283,7 +283,7 @@ pub fn evaluate_design(model: &Model) -> SolvedDesign {
         .iter()
         .map(|seg| SolvedSegment::lowering(seg, &seg.targets, &seg.start(), Outcome::Evaluated))
         .collect();
-    SolvedDesign { segments, joints: vec![None; model.bodies.len()] }
+    SolvedDesign { segments, joints: vec![None; model.bodies.len()], smooth_bodies: Vec::new() }
 }
 
 /// The report of the spec's start point, without solving (`softbot eval`).

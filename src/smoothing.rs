@@ -26,6 +26,11 @@ pub fn apply(model: &Model, design: &mut SolvedDesign, radius: Option<f64>, opti
         }
         solved.smooth = Some(solve::smooth::solve(&problem, &targets, &solved.x, &options.solve, radius));
     }
+    // Each body's smooth solid, the hard union of its segments' (docs/smoothing.md): meshed
+    // here, so the report measures the mesh the files carry.
+    let designs = designs(design);
+    let (_, bodies) = recipes(&model.at_solution(&designs), design, &designs);
+    design.smooth_bodies = bodies.into_iter().map(|r| r.map(|r| r.mesh().decimated())).collect();
 }
 
 /// Whether a compile smooths anything: `--smooth` given, or a segment with a `smooth` block.
@@ -92,14 +97,22 @@ pub fn recipes(
 }
 
 /// The smooth mesh of every solid of `recipes`: a segment's is the one its smooth solve
-/// measured, at its smooth design (so the report's numbers are the STL's); a body's is meshed
-/// here and decimated like the segments'.
+/// measured, at its smooth design (so the report's numbers are the STL's); a body's the one
+/// [`apply`] meshed (and decimated like the segments') for the report.
 pub fn meshes(
     design: &SolvedDesign,
     recipes: &(Vec<Option<smooth::Recipe>>, Vec<Option<smooth::Recipe>>),
 ) -> (Vec<Option<Mesh>>, Vec<Option<Mesh>>) {
     let segments = design.segments.iter().map(|s| s.smooth.as_ref().map(|s| s.evaluation.solid.mesh.clone())).collect();
-    let bodies = recipes.1.iter().map(|r| r.as_ref().map(|r| r.mesh().decimated().mesh)).collect();
+    let bodies = recipes
+        .1
+        .iter()
+        .enumerate()
+        .map(|(i, r)| match design.smooth_bodies.get(i) {
+            Some(Some(solid)) => Some(solid.mesh.clone()),
+            _ => r.as_ref().map(|r| r.mesh().decimated().mesh),
+        })
+        .collect();
     (segments, bodies)
 }
 

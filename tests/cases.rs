@@ -338,12 +338,37 @@ fn outputs(case: &str) {
         let body = text(&std::fs::read(out.join(file)).unwrap());
         let golden = match Path::new(file).extension().and_then(|e| e.to_str()) {
             Some("json") => round_json(&body),
-            Some("scad" | "py") => round_text(&body),
+            Some("scad") => round_text(&rows_counted(&body)),
+            Some("py") => round_text(&body),
             _ => panic!("{case}: compile --format json,scad,py wrote {file}"),
         };
         snapshot("ok", case, file, &golden);
     }
     std::fs::remove_dir_all(&out).unwrap();
+}
+
+/// `body` with every run of lines that are only a list of numbers (a smooth solid's
+/// polyhedron points and faces: the mesh, checked against the report in tests/smooth.rs and by
+/// interop) replaced by their count, so the golden file keeps the script and not the mesh.
+fn rows_counted(body: &str) -> String {
+    let numeric = |l: &str| {
+        l.starts_with('[') && l.ends_with("],") && l[1..l.len() - 2].split(',').all(|v| v.trim().parse::<f64>().is_ok())
+    };
+    let mut out = String::new();
+    let mut run = 0usize;
+    for line in body.lines() {
+        if numeric(line) {
+            run += 1;
+            continue;
+        }
+        if run > 0 {
+            out.push_str(&format!("[... {run} rows ...]\n"));
+            run = 0;
+        }
+        out.push_str(line);
+        out.push('\n');
+    }
+    out
 }
 
 /// A number rounded to [`SIGNIFICANT`] digits (0 under [`NOISE`]).

@@ -125,3 +125,35 @@ fn a_step_between_two_sections_is_filleted_across_the_joint() {
     println!("step joint: fillet {} mm, facets meet at {angle:.1}° at {at:?}", joins[1] / MM);
     assert!(angle <= smooth::MAX_FACET_ANGLE, "{angle}° at {at:?}");
 }
+
+#[test]
+fn a_tube_narrowing_into_a_ring_keeps_its_channel_open_and_its_step_rounded() {
+    // A tube (open along x) with a narrower ring tube on each end, as the pyramidal layouts'
+    // payload channel: the tube's void ends, rounded, on the ring's face instead of boring into
+    // the ring, and the ring's void runs on into the tube's.
+    let r = 1.0 * MM;
+    let mut core_void = piece("core_void", [-6.0, 3.0, -4.0], [6.0, 11.0, 4.0], false, Some(0));
+    core_void.open_x = true;
+    let mut ring_void = piece("ring_void", [6.0, 5.0, -2.0], [10.0, 9.0, 2.0], false, Some(2));
+    ring_void.open_x = true;
+    let mut ring_void_mx = piece("ring_void[-x]", [-10.0, 5.0, -2.0], [-6.0, 9.0, 2.0], false, Some(4));
+    ring_void_mx.open_x = true;
+    let pieces = vec![
+        piece("core", [-6.0, 0.0, -7.0], [6.0, 14.0, 7.0], true, None),
+        core_void,
+        piece("ring", [6.0, 2.0, -5.0], [10.0, 12.0, 5.0], true, None),
+        ring_void,
+        piece("ring[-x]", [-10.0, 2.0, -5.0], [-6.0, 12.0, 5.0], true, None),
+        ring_void_mx,
+    ];
+    let recipe = Recipe { pieces, radius: r, parts: vec![Part { first: 0, ends: [-10.0 * MM, 10.0 * MM], radius: r }] };
+    let (field, _) = recipe.field();
+    for i in 0..=200 {
+        let x = (-10.0 + 0.1 * f64::from(i)) * MM;
+        assert!(field.distance([x, 7.0 * MM, 0.0]) > 0.0, "the channel is closed at x = {} mm", x / MM);
+    }
+    let solid = recipe.solid(None);
+    check::check(&solid.mesh).expect("a closed 2-manifold");
+    let (angle, at) = smooth::worst_facets_off(&solid.mesh, &recipe.planes());
+    assert!(angle <= smooth::MAX_FACET_ANGLE, "{angle}° at {at:?}");
+}

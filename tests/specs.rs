@@ -45,8 +45,8 @@ fn specs_cover_the_papers_three_models_and_the_body() {
             }
         }
         for b in &model.bodies {
-            // The paper's caterpillar has four segments; the mixed body puts them between a
-            // head and a tail.
+            // The paper's caterpillar has four segments (also smooth, caterpillar_smooth); the
+            // mixed body puts them between a head and a tail.
             let hitches = b.copy_segments().iter().filter(|&&s| model.segments[s].name == "hitch_segment").count();
             assert_eq!(hitches, 4, "body {}", b.name);
             bodies += 1;
@@ -55,5 +55,5 @@ fn specs_cover_the_papers_three_models_and_the_body() {
     for want in ["simple_pyramidal", "detailed_pyramidal", "hitch_segment", "head", "tail"] {
         assert!(layouts.contains(want), "no spec has segment {want}");
     }
-    assert_eq!(bodies, 2);
+    assert_eq!(bodies, 3);
 }

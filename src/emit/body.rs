@@ -5,6 +5,7 @@
 use super::report::{
     body_targets, AnchorReport, BodyAnchorReport, BodyReport, CopyReport, SegmentReport, SpringReport,
 };
+use crate::geometry::smooth::SmoothSolid;
 use crate::model::{Body, Model, PrismValues, Quantity};
 use crate::physics;
 use crate::solve::design::{JointSolve, SolvedSegment};
@@ -41,12 +42,14 @@ pub fn bodies(
     designs: &[SolvedSegment],
     segments: &[SegmentReport],
     joints: &[Option<JointSolve>],
+    smooth: &[Option<SmoothSolid>],
 ) -> Vec<BodyReport> {
     model
         .bodies
         .iter()
         .zip(joints.iter().chain(std::iter::repeat(&None)))
-        .map(|(b, joint)| {
+        .enumerate()
+        .map(|(i, (b, joint))| {
             let order = b.copy_segments();
             let seg = &model.segments[b.segment];
             let (offsets, prisms) = body_prisms(model, b, designs);
@@ -147,7 +150,11 @@ pub fn bodies(
             };
             // What limits the body's targets matters only when they are not met.
             notes.extend(joint_note(joint.as_ref()).filter(|n| targets_met == Some(false) || !n.starts_with("body targets limited")));
+            let smooth = smooth.get(i).and_then(Option::as_ref).map(|solid| {
+                super::smooth::body_report(solid, &order, designs, seg.material.density, &quantities, &b.targets)
+            });
             BodyReport {
+                smooth,
                 name: b.name.clone(),
                 segment: seg.name.clone(),
                 count: b.count,

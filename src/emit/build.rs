@@ -12,6 +12,12 @@ use crate::solve::design::SolvedDesign;
 pub fn report(model: &Model, design: &SolvedDesign, spec: &str, timings: bool) -> Report {
     let segments: Vec<SegmentReport> =
         model.segments.iter().zip(&design.segments).map(|(seg, d)| segment(seg, d, timings)).collect();
-    let body = super::body::bodies(&model.at_solution(&design.designs()), &design.segments, &segments, &design.joints);
+    let body = super::body::bodies(
+        &model.at_solution(&design.designs()),
+        &design.segments,
+        &segments,
+        &design.joints,
+        &design.smooth_bodies,
+    );
     Report { spec: spec.to_string(), segments, body, molds: Vec::new(), run: None }
 }

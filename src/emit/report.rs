@@ -83,6 +83,9 @@ pub struct BodyReport {
     /// A spring from each anchor of copy i to the same-named anchor of copy i + 1.
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub springs: Vec<SpringReport>,
+    /// The body's smooth solid beside its rough model (absent when no segment is smooth).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub smooth: Option<super::smooth::BodySmoothReport>,
 }
 
 /// One copy of a mixed body.

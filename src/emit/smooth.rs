@@ -181,3 +181,126 @@ pub fn table(name: &str, s: &SmoothReport) -> String {
     }
     out
 }
+
+/// One quantity of a body, rough beside smooth (and the body's target, if it has one).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BodySmoothRow {
+    pub quantity: Quantity,
+    /// The body's rough model (its boxes' closed forms; k_axial its copies in series).
+    pub rough: Option<f64>,
+    /// The body's smooth solid (mass properties from its mesh; k_axial its smooth segments'
+    /// in series).
+    pub smooth: Option<f64>,
+    /// The body-level target, if any, and the smooth solid's relative error from it.
+    pub target: Option<f64>,
+    pub smooth_error: Option<f64>,
+}
+
+/// A body's smooth solid: the hard union of its segments' smooth solids (docs/smoothing.md).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BodySmoothReport {
+    /// The requested radius, m (the smallest of its segments').
+    pub radius: f64,
+    /// The meshing grid's spacing, m.
+    pub grid_spacing: f64,
+    pub triangles: usize,
+    /// The largest angle between the normals of two facets sharing an edge, degrees (but for
+    /// the hard edges of the body's two flat end faces).
+    pub max_facet_angle: f64,
+    /// The mesh's mass properties (kg, m, kg m², about the centre of mass).
+    pub mass: f64,
+    pub com: [f64; 3],
+    pub inertia_tensor: [[f64; 3]; 3],
+    pub principal_inertia: [f64; 3],
+    /// N/m, its segments' smooth k_axial in series (a segment that is not smooth: its rough k).
+    pub k_axial: Option<f64>,
+    pub rows: Vec<BodySmoothRow>,
+}
+
+/// The smooth report of a body whose smooth solid is `solid` (density `density`), its copies
+/// `order` of the solved segments `designs`; `rough` the body's rough quantities, `targets` its
+/// body targets.
+pub fn body_report(
+    solid: &crate::geometry::smooth::SmoothSolid,
+    order: &[usize],
+    designs: &[crate::solve::design::SolvedSegment],
+    density: f64,
+    rough: &Quantities<f64>,
+    targets: &[Target],
+) -> BodySmoothReport {
+    let m = &solid.measured;
+    let inertia = m.inertia.map(|row| row.map(|v| v * density));
+    let k_of = |s: usize| {
+        let d = &designs[s];
+        d.smooth.as_ref().map_or(d.quantities.k_axial.clone(), |m| m.evaluation.quantities.k_axial.clone()).ok()
+    };
+    let k_axial = order
+        .iter()
+        .map(|&s| k_of(s))
+        .collect::<Option<Vec<f64>>>()
+        .map(|ks| crate::physics::body::series_stiffness(&ks));
+    let undefined = crate::physics::SliceError { x0: 0.0, x1: 0.0, area: 0.0 };
+    let smooth = Quantities {
+        mass: m.mass * density,
+        com: m.com,
+        inertia,
+        k_axial: k_axial.ok_or(undefined.clone()),
+        k_bend_y: Err(undefined.clone()),
+        k_bend_z: Err(undefined),
+    };
+    let rows = crate::solve::smooth::REPORTED
+        .iter()
+        .map(|&quantity| {
+            let target = targets.iter().find(|t| t.quantity == quantity).map(|t| t.value);
+            let s = smooth.get(quantity);
+            BodySmoothRow {
+                quantity,
+                rough: rough.get(quantity),
+                smooth: s,
+                target,
+                smooth_error: target.and_then(|t| rel(s, t)),
+            }
+        })
+        .collect();
+    BodySmoothReport {
+        radius: solid.radius,
+        grid_spacing: solid.spacing,
+        triangles: solid.mesh.triangles.len(),
+        max_facet_angle: crate::geometry::smooth::worst_facets_off(&solid.mesh, &solid.planes).0,
+        mass: smooth.mass,
+        com: smooth.com,
+        inertia_tensor: inertia,
+        principal_inertia: crate::physics::principal_moments(&inertia),
+        k_axial,
+        rows,
+    }
+}
+
+/// The table's smooth block of a body.
+pub fn body_table(s: &BodySmoothReport) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "  smooth (radius {} mm; mesh {} mm grid, {} triangles, facets meet at ≤ {}°): the hard union of its segments' smooth solids",
+        crate::numbers::fixed(s.radius * 1e3, 3),
+        crate::numbers::fixed(s.grid_spacing * 1e3, 4),
+        s.triangles,
+        crate::numbers::fixed(s.max_facet_angle, 1)
+    );
+    let _ = writeln!(out, "    {:<10} {:>18} {:>18} {:>18} {:>10}", "quantity", "rough", "smooth", "target", "error");
+    for r in &s.rows {
+        let v = |x: Option<f64>| x.map_or_else(|| "—".to_string(), |x| show(r.quantity, x));
+        let e =
+            r.smooth_error.map_or_else(|| "—".to_string(), |x| format!("{} %", crate::numbers::fixed(100.0 * x, 4)));
+        let _ = writeln!(
+            out,
+            "    {:<10} {:>18} {:>18} {:>18} {:>10}",
+            r.quantity.name(),
+            v(r.rough),
+            v(r.smooth),
+            v(r.target),
+            e
+        );
+    }
+    out
+}

@@ -249,6 +249,9 @@ pub fn table(report: &Report, seconds: &[Option<f64>]) -> String {
             let _ = writeln!(out, "  body targets (solved jointly with its segments):");
             targets(&mut out, t);
         }
+        if let Some(s) = &b.smooth {
+            out.push_str(&super::smooth::body_table(s));
+        }
         let _ = writeln!(out, "  joints: {}", if b.joints_ok { "segments meet face to face" } else { "BROKEN" });
         if let Some(first) = b.springs.first() {
             let _ = writeln!(

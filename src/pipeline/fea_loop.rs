@@ -342,7 +342,7 @@ pub fn compile_loop(
     }
     staging.commit().map_err(|e| vec![e])?;
     // The report is built from the designs, with each segment's entry the loop's own.
-    let design = SolvedDesign { segments: designs, joints: vec![None; model.bodies.len()] };
+    let design = SolvedDesign { segments: designs, joints: vec![None; model.bodies.len()], smooth_bodies: Vec::new() };
     let mut report = crate::emit::build::report(model, &design, spec_name, options.timings);
     report.segments = segments;
     Ok((Compiled { design, report, seconds }, all))

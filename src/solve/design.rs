@@ -215,6 +215,9 @@ pub enum JointSolve {
 pub struct SolvedDesign {
     pub segments: Vec<SolvedSegment>,
     pub joints: Vec<Option<JointSolve>>,
+    /// Each body's smooth solid (its decimated mesh) at its segments' smooth designs, `None`
+    /// for a body none of whose segments is smooth (empty before the smooth stage).
+    pub smooth_bodies: Vec<Option<crate::geometry::smooth::SmoothSolid>>,
 }
 
 impl SolvedDesign {

@@ -3,8 +3,8 @@
 
 Usage: check_smooth.py OUTDIR
 
-OUTDIR holds one smooth compile's report.json, NAME.stl and NAME.glb. For every segment with
-a `smooth` entry: trimesh loads NAME.stl (mm) and NAME.glb (m) as watertight, consistently
+OUTDIR holds one smooth compile's report.json, NAME.stl and NAME.glb. For every segment and
+body with a `smooth` entry: trimesh loads NAME.stl (mm) and NAME.glb (m) as watertight, consistently
 wound meshes whose volume and centre of mass are the report's smooth ones (volume = smooth
 mass / density, centre of mass = the smooth com); admesh finds nothing to fix in NAME.stl and
 measures the same volume; with --cad, also NAME.scad (OpenSCAD renders the smooth solid within
@@ -77,6 +77,20 @@ def main():
         check.check_mesh(f"{name}.stl (smooth)", check.trimesh.load(str(stl), force="mesh"), volume, com, 1.0)
         check.check_mesh(f"{name}.glb (smooth)", check.load_glb(out / f"{name}.glb"), volume, com, 1e3)
         check.admesh(f"{name}.stl (smooth)", stl, volume, REL_ADMESH_SMOOTH)
+    # Every smooth body: its STL and GLB are the report's body smooth solid (the hard union of
+    # its segments' smooth solids, measured on its own mesh).
+    density = {s["name"]: s["material"]["density"] for s in report_json["segments"]}
+    for b in report_json.get("body", []):
+        sm = b.get("smooth")
+        if not sm:
+            continue
+        name = b["name"]
+        volume = sm["mass"] / density[b["segment"]] * 1e9  # mm^3
+        com = np.asarray(sm["com"]) * 1e3  # mm
+        stl = out / f"{name}.stl"
+        check.check_mesh(f"{name}.stl (smooth body)", check.trimesh.load(str(stl), force="mesh"), volume, com, 1.0)
+        check.check_mesh(f"{name}.glb (smooth body)", check.load_glb(out / f"{name}.glb"), volume, com, 1e3)
+        check.admesh(f"{name}.stl (smooth body)", stl, volume, REL_ADMESH_SMOOTH)
     if cad:
         # Every segment and body: the smooth mesh (its STL, checked above for the segments) is
         # the truth the scripts must rebuild.

@@ -48,7 +48,14 @@ for spec in specs/*.softbot; do
   "$bin" check --json "$spec" >"$out/$name.model.json"
   NODE_PATH="$TOOLS/node_modules" node tests/interop/validate_gltf.js "$out/$name"/*.glb "$out/$name.voids"/*.glb \
     | tee -a "$log" || true
-  "$VENV/bin/python" tests/interop/check.py "$out/$name" "$out/$name.model.json" | tee -a "$log" || true
+  if grep -q '"smooth": {' "$out/$name/report.json"; then
+    # A smooth spec (specs/caterpillar_smooth.softbot): its meshes are the smooth solids, so
+    # the smooth checks (issue 12), with the OpenSCAD and CadQuery/STEP routes of every
+    # segment and body against the smooth mesh (tests/interop/check_smooth.py --cad).
+    "$VENV/bin/python" tests/interop/check_smooth.py --cad "$out/$name" | tee -a "$log" || true
+  else
+    "$VENV/bin/python" tests/interop/check.py "$out/$name" "$out/$name.model.json" | tee -a "$log" || true
+  fi
   # The molds (issue 5): softbot mold, the glTF validator on every GLB, then trimesh,
   # manifold3d and OpenSCAD on the parts (tests/interop/check_mold.py).
   rc=0
@@ -73,17 +80,6 @@ if [ "$rc" = 0 ]; then
 else
   cat "$out/smooth.log"
   echo "FAIL tests/smooth/small.softbot: softbot compile --smooth 1mm exited $rc" | tee -a "$log"
-fi
-# The smooth caterpillar body fails the facet gate where two segments' hitches meet (23.2°,
-# docs/smoothing.md "Not done yet"): the compile must say so, exit 1, and write no mesh.
-rc=0
-"$bin" compile specs/caterpillar.softbot -o "$out/caterpillar.smooth" --smooth 1.5mm --format stl,glb,scad,py,json >"$out/caterpillar.smooth.log" 2>&1 || rc=$?
-if [ "$rc" = 1 ] && grep -q "the smooth solid of body .caterpillar. has facets meeting at" "$out/caterpillar.smooth.log" &&
-   ! ls "$out/caterpillar.smooth"/*.stl >/dev/null 2>&1; then
-  echo "ok   specs/caterpillar.softbot --smooth 1.5mm: the body's facet gate refuses it (exit 1, no mesh written)" | tee -a "$log"
-else
-  cat "$out/caterpillar.smooth.log"
-  echo "FAIL specs/caterpillar.softbot --smooth 1.5mm: expected the facet gate's exit 1 and no mesh (exit $rc)" | tee -a "$log"
 fi
 # The smooth solid in every CAD output (issue 12): flexible_hitch at 1.5 mm; the OpenSCAD
 # polyhedron and the CadQuery B-rep (STEP) against the smooth mesh.

@@ -238,15 +238,34 @@ pub fn field_cut(pieces: &[Piece], radius: f64, cut: &[[bool; 2]]) -> (sdf::Smoo
             kept.push(i);
         } else {
             let parent = p.parent.map_or(b, |i| boxes[i]);
-            if p.open_x || cut[i][0] || cut[i][1] {
-                // Past the parent's ends by more than any rounding, so the ends are cut through.
-                let beyond = 2.0 * radius + b.radius;
-                if p.open_x || cut[i][0] {
-                    b.lo[0] = b.lo[0].min(parent.lo[0]) - beyond;
-                }
-                if p.open_x || cut[i][1] {
-                    b.hi[0] = b.hi[0].max(parent.hi[0]) + beyond;
-                }
+            // Past the parent's ends by more than any rounding, so the ends are cut through;
+            // but not where the void's opening is covered by another box resting on that end
+            // (a ring on a tube's end, specs/simple_pyramidal.softbot): the void ends there,
+            // rounded, against that box's face, instead of boring into it with a sharp step.
+            let beyond = 2.0 * radius + b.radius;
+            // (The box's own voids at that face must be narrower than this one: then they run
+            // on into it; a wider one takes this one in.)
+            let covered = |hi: bool| {
+                let face = if hi { pieces[p.parent.unwrap_or(i)].hi[0] } else { pieces[p.parent.unwrap_or(i)].lo[0] };
+                let tol = 1e-9 * (p.size(1) + p.size(2));
+                let at_face = |q: &Piece| ((if hi { q.lo[0] } else { q.hi[0] }) - face).abs() <= tol;
+                let holds = |q: &Piece, v: &Piece| (1..3).all(|k| q.lo[k] <= v.lo[k] + tol && v.hi[k] <= q.hi[k] + tol);
+                pieces.iter().enumerate().any(|(j, q)| {
+                    q.positive
+                        && Some(j) != p.parent
+                        && at_face(q)
+                        && holds(q, p)
+                        && pieces
+                            .iter()
+                            .filter(|v| v.parent == Some(j) && (v.open_x || at_face(v)))
+                            .all(|v| holds(p, v))
+                })
+            };
+            if (p.open_x && !covered(false)) || cut[i][0] {
+                b.lo[0] = b.lo[0].min(parent.lo[0]) - beyond;
+            }
+            if (p.open_x && !covered(true)) || cut[i][1] {
+                b.hi[0] = b.hi[0].max(parent.hi[0]) + beyond;
             }
             voids.push(b);
         }
