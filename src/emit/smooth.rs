@@ -232,7 +232,7 @@ pub fn body_report(
     let inertia = m.inertia.map(|row| row.map(|v| v * density));
     let k_of = |s: usize| {
         let d = &designs[s];
-        d.smooth.as_ref().map_or(d.quantities.k_axial.clone(), |m| m.evaluation.quantities.k_axial.clone()).ok()
+        d.smooth.as_ref().map_or(d.quantities.k_axial, |m| m.evaluation.quantities.k_axial).ok()
     };
     let k_axial = order
         .iter()
@@ -244,8 +244,8 @@ pub fn body_report(
         mass: m.mass * density,
         com: m.com,
         inertia,
-        k_axial: k_axial.ok_or(undefined.clone()),
-        k_bend_y: Err(undefined.clone()),
+        k_axial: k_axial.ok_or(undefined),
+        k_bend_y: Err(undefined),
         k_bend_z: Err(undefined),
     };
     let rows = crate::solve::smooth::REPORTED

@@ -238,8 +238,8 @@ impl Recipe {
         let mut each = Vec::new();
         for (g, laid) in self.layout().into_iter().enumerate() {
             let (f, r) = field_cut(&laid.pieces, laid.radius, &laid.cut);
-            out.groups.extend(std::iter::repeat_n(g, f.positive.len()));
-            out.void_groups.extend(std::iter::repeat_n(g, f.voids.len()));
+            out.groups.extend(std::iter::repeat(g).take(f.positive.len()));
+            out.void_groups.extend(std::iter::repeat(g).take(f.voids.len()));
             out.positive.extend(&f.positive);
             out.fillets.extend(&f.fillets);
             out.voids.extend(&f.voids);

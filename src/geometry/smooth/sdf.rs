@@ -184,10 +184,16 @@ impl SmoothField {
         let rim = cut.map_or(self.rim, |c| c.rim);
         let mut void = f64::INFINITY;
         for (v, b) in self.voids.iter().enumerate() {
-            if self.void_groups.get(v).copied().unwrap_or(0) != g || b.lower_bound(p) >= void.min(rim.max(-material)) {
+            let far = b.lower_bound(p);
+            if self.void_groups.get(v).copied().unwrap_or(0) != g || (far >= void.min(rim.max(-material)) && far >= rim)
+            {
                 continue;
             }
-            void = void.min(b.distance(p));
+            // Voids meeting (a ring's bore opening into a wider tube's) are joined with the
+            // rims' rounding, so the material edge between their surfaces is rounded too; it
+            // removes material only within `rim` of both.
+            let d = b.distance(p);
+            void = if void.is_finite() { fillet_union(void, d, rim) } else { d };
         }
         let mut d = if void.is_finite() { round_intersection(material, -void, rim) } else { material };
         if let Some(c) = cut {
