@@ -4,6 +4,7 @@
 
 use super::report::{body_targets, BodyAnchorReport, BodyReport, CopyReport, SpringReport};
 use crate::geometry::anchors::Placed;
+use crate::geometry::smooth::SmoothSolid;
 use crate::model::{Body, Model, PrismValues, Quantity};
 use crate::physics;
 use crate::solve::design::{JointSolve, SolvedSegment};
@@ -33,14 +34,20 @@ pub fn body_prisms(model: &Model, body: &Body, designs: &[SolvedSegment]) -> (Ve
     (offsets, prisms)
 }
 
-/// The body reports of `model` (at the solved lengths) from its solved segments and each
-/// body's joint solve.
-pub fn bodies(model: &Model, designs: &[SolvedSegment], joints: &[Option<JointSolve>]) -> Vec<BodyReport> {
+/// The body reports of `model` (at the solved lengths) from its solved segments, each body's
+/// joint solve and its smooth solid (`smooth[i]`, when the segments are smooth).
+pub fn bodies(
+    model: &Model,
+    designs: &[SolvedSegment],
+    joints: &[Option<JointSolve>],
+    smooth: &[Option<SmoothSolid>],
+) -> Vec<BodyReport> {
     model
         .bodies
         .iter()
         .zip(joints.iter().chain(std::iter::repeat(&None)))
-        .map(|(b, joint)| {
+        .enumerate()
+        .map(|(i, (b, joint))| {
             let order = b.copy_segments();
             let seg = &model.segments[b.segment];
             let (offsets, prisms) = body_prisms(model, b, designs);
@@ -141,7 +148,11 @@ pub fn bodies(model: &Model, designs: &[SolvedSegment], joints: &[Option<JointSo
             };
             // What limits the body's targets matters only when they are not met.
             notes.extend(joint_note(joint.as_ref()).filter(|n| targets_met == Some(false) || !n.starts_with("body targets limited")));
+            let smooth = smooth.get(i).and_then(Option::as_ref).map(|solid| {
+                super::smooth::body_report(solid, &order, designs, seg.material.density, &quantities, &b.targets)
+            });
             BodyReport {
+                smooth,
                 name: b.name.clone(),
                 segment: seg.name.clone(),
                 count: b.count,

@@ -370,6 +370,6 @@ pub fn compile_loop(
     }
     staging.commit().map_err(|e| vec![e])?;
     // The report is rendered from the designs and the loop's FEA entries.
-    let design = SolvedDesign { segments: designs, joints: vec![None; model.bodies.len()] };
+    let design = SolvedDesign { segments: designs, joints: vec![None; model.bodies.len()], smooth_bodies: Vec::new() };
     Ok((Compiled { seconds, ..Compiled::with_fea(model, design, entries, spec_name, options.timings) }, all))
 }
