@@ -225,6 +225,8 @@ const EMIT_MAY_USE_OF_SOLVE: &[&str] = &[
     "tolerance::MODEL",
     "smooth::SmoothSolution",
     "smooth::SMOOTH_TOLERANCE",
+    "smooth::COARSENING",
+    "smooth::REPORTED",
     "check_target",
     "TargetCheck",
     "LowerError",

@@ -10,10 +10,14 @@ use std::fmt::Write;
 
 use serde::Serialize;
 
-use crate::emit::table::show;
 use crate::model::{Quantity, Segment, Target};
 use crate::physics::Quantities;
 use crate::solve::smooth::{SmoothSolution, COARSENING, SMOOTH_TOLERANCE};
+
+/// `v` of quantity `q` in its display unit.
+fn show(q: Quantity, v: f64) -> String {
+    crate::numbers::quantity(v, &q.info().display)
+}
 
 /// The radius one prism got.
 #[derive(Debug, Clone, PartialEq, Serialize)]

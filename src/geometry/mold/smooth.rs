@@ -283,13 +283,15 @@ pub fn smoothed(rough: &Mold, recipe: &Recipe, span: Span) -> Result<Mold, Vec<E
     // The bolts' holes run through the block: neither cavity nor part.
     let bolts: f64 = rough.bolt_holes.iter().map(|b| volume(&meet(b, &block))).sum();
     let cavity = volume(&block) - parts.iter().map(|p| p.volume).sum::<f64>() - gaps - bolts;
-    let expected = cast_volume + rough.channel_volume;
+    // The cores' seats (their clearance round each core in its socket, below the cavity) fill
+    // with silicone as flash: the same boxes as the rough mold's, away from the smooth surface.
+    let expected = cast_volume + rough.channel_volume + rough.seat_volume;
     let agreement = cavity / expected - 1.0;
     if agreement.abs() > AGREEMENT {
         return Err(vec![Error::bug(
             span,
             format_args!(
-                "the smooth mold of `{name}` leaves {} mm^3 of cavity for {} mm^3 of part and channels",
+                "the smooth mold of `{name}` leaves {} mm^3 of cavity for {} mm^3 of part, channels and seats' flash",
                 cavity * 1e9,
                 expected * 1e9
             ),
