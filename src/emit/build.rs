@@ -18,6 +18,11 @@ pub fn report(model: &Model, design: &SolvedDesign, fea: &[Option<FeaReport>], s
         .enumerate()
         .map(|(i, (seg, d))| segment(seg, d, fea.get(i).and_then(Option::as_ref), timings))
         .collect();
-    let body = super::body::bodies(&model.at_solution(&design.designs()), &design.segments, &design.joints, &design.smooth_bodies);
+    let body = super::body::bodies(
+        &model.at_solution(&design.designs()),
+        &design.segments,
+        &design.joints,
+        &design.smooth_bodies,
+    );
     Report { spec: spec.to_string(), segments, body, molds: Vec::new(), run: None }
 }
