@@ -60,6 +60,19 @@ for spec in specs/*.softbot; do
   # manifold3d and OpenSCAD on the parts (tests/interop/check_mold.py).
   rc=0
   "$bin" mold "$spec" -o "$out/$name.mold" >"$out/$name.mold.log" 2>&1 || rc=$?
+  if grep -q '"smooth": {' "$out/$name/report.json" && grep -Eq '"hole": ?\{' "$out/$name/report.json"; then
+    # A smooth body with SMA anchor pins (specs/caterpillar_smooth.softbot): its smooth mold is
+    # not built yet (docs/molds.md, "What is not done"), so `softbot mold` must refuse it with
+    # the diagnostic and write no mold file.
+    if [ "$rc" = 1 ] && grep -q "SMA anchor hole(s) with pins yet" "$out/$name.mold.log" &&
+      ! ls "$out/$name.mold"/*.stl >/dev/null 2>&1; then
+      echo "ok   $spec: softbot mold refuses the smooth body with anchor pins (exit 1, no mold file)" | tee -a "$log"
+    else
+      cat "$out/$name.mold.log"
+      echo "FAIL $spec: softbot mold of a smooth body with anchor pins exited $rc (expected the refusal)" | tee -a "$log"
+    fi
+    continue
+  fi
   if [ "$rc" != 0 ] && [ "$rc" != 3 ]; then
     cat "$out/$name.mold.log"
     echo "FAIL $spec: softbot mold exited $rc" | tee -a "$log"

@@ -77,6 +77,19 @@ pub fn smoothed(rough: &Mold, recipe: &Recipe, span: Span) -> Result<Mold, Vec<E
             "mold the rough body (without --smooth), or close the void",
         )]);
     }
+    if !rough.anchor_pins.is_empty() {
+        // Measured on specs/caterpillar_smooth.softbot (session 6): with its 4 pins the rebuilt
+        // parts leave 24 mm³ less cavity than the cast part, channels and seats' flash; the
+        // pins' shanks and grooves are not yet rebuilt round the smooth body.
+        return Err(vec![smooth_error(
+            span,
+            format!(
+                "the smooth mold of `{name}` cannot form its {} SMA anchor hole(s) with pins yet",
+                rough.anchor_pins.len()
+            ),
+            "mold the rough body (without --smooth or the `smooth` block), or give the anchors no hole (`hole` unset) and pierce them after demolding",
+        )]);
+    }
     let (field, radii) = smooth::field(&recipe.pieces, recipe.radius);
     let outline = SmoothField { voids: Vec::new(), ..field.clone() };
     let bond = rough.bond.as_ref().map(|b| (b.plane, b.turned));
