@@ -573,6 +573,23 @@ pub fn files(
     let mut out = Vec::new();
     let mut errors = Vec::new();
     for ((seg, x), r) in model.segments.iter().zip(designs).zip(&report.segments) {
+        if r.smooth.is_some() {
+            // The chain's minor elements are the boxes of the design; a smooth segment's mass
+            // properties are its smooth solid's, which the chain does not carry yet.
+            errors.push(
+                Error::new(
+                    ErrorKind::Geometry,
+                    seg.span,
+                    format!(
+                        "segment `{}` is smooth: its MuJoCo model is not built yet (the MJCF's minor elements are boxes, whose mass properties are not the smooth solid's)",
+                        seg.name
+                    ),
+                )
+                .label("this segment")
+                .hint("compile without `--format mjcf`, or without `--smooth` and the `smooth` block for its MuJoCo model".to_string()),
+            );
+            continue;
+        }
         let chain = Chain {
             name: &seg.name,
             seg,

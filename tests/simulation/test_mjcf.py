@@ -193,6 +193,15 @@ def main():
     # Every spec's every segment: loads without warnings, mass properties of report.json.
     for spec in sorted(f for f in os.listdir(os.path.join(ROOT, "specs")) if f.endswith(".softbot")):
         d = tempfile.mkdtemp(prefix="softbot-mjcf-")
+        if "smooth {" in open(os.path.join(ROOT, "specs", spec)).read():
+            # A smooth spec: its MuJoCo model is not built yet (docs/simulation.md); softbot must
+            # refuse it with the diagnostic and write no .xml.
+            r = subprocess.run([binary, "compile", os.path.join(ROOT, "specs", spec), "-o", d, "--format", "json,mjcf"],
+                               capture_output=True, text=True)
+            refused = r.returncode == 1 and "its MuJoCo model is not built yet" in r.stderr
+            check(refused and not any(f.endswith(".xml") for f in os.listdir(d)),
+                  f"{spec}: smooth, so --format mjcf is refused with the diagnostic and no .xml is written (exit {r.returncode})")
+            continue
         for s in compile_spec(binary, spec, d)["segments"]:
             sq = s["quantities"]
             mass_properties_check(f"{spec}: {s['name']}.xml", os.path.join(d, s["name"] + ".xml"), sq["mass"], sq["com"], sq["inertia_tensor"])
