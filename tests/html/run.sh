@@ -21,7 +21,12 @@ cargo build --release --locked --quiet
 for spec in specs/*.softbot; do
   name=$(basename "$spec" .softbot)
   code=0
-  ./target/release/softbot compile "$spec" -o "$out/$name" --mold >"$out/$name.log" 2>&1 || code=$?
+  # A smooth spec (specs/caterpillar_smooth.softbot) has anchor pins, whose smooth mold is
+  # refused (docs/molds.md, "What is not done"; tests/interop checks the refusal): drawn
+  # without molds.
+  mold=--mold
+  grep -q "smooth {" "$spec" && mold=
+  ./target/release/softbot compile "$spec" -o "$out/$name" $mold >"$out/$name.log" 2>&1 || code=$?
   # 3: a bundled layout that cannot meet every target (the pyramidal ones); still drawn.
   case $code in
     0 | 3) ;;
