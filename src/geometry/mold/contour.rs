@@ -291,13 +291,7 @@ fn project(f: &Expr, mut p: [f64; 3], lo: [f64; 3], hi: [f64; 3]) -> [f64; 3] {
         if d.abs() <= 1e-12 * size {
             break;
         }
-        let mut g = [0.0; 3];
-        for (a, ga) in g.iter_mut().enumerate() {
-            let (mut plus, mut minus) = (p, p);
-            plus[a] += e;
-            minus[a] -= e;
-            *ga = (f.eval(plus) - f.eval(minus)) / (2.0 * e);
-        }
+        let g = crate::geometry::smooth::nets::gradient(&|q| f.eval(q), p, e);
         let g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
         if g2 < 1e-12 {
             break;

@@ -218,6 +218,18 @@ fn sample(field: &SmoothField, grid: &Grid) -> (Vec<f64>, Blocks) {
     (values, Blocks { n: nb, fields })
 }
 
+/// The gradient of `f` at `p` by central differences of step `e`.
+pub(crate) fn gradient(f: &dyn Fn([f64; 3]) -> f64, p: [f64; 3], e: f64) -> [f64; 3] {
+    let mut g = [0.0; 3];
+    for (a, ga) in g.iter_mut().enumerate() {
+        let (mut plus, mut minus) = (p, p);
+        plus[a] += e;
+        minus[a] -= e;
+        *ga = (f(plus) - f(minus)) / (2.0 * e);
+    }
+    g
+}
+
 /// `p` moved onto the surface `f = 0` by Newton steps along the gradient (central
 /// differences of step `h`/1000).
 fn project(f: &dyn Fn([f64; 3]) -> f64, mut p: [f64; 3], h: f64) -> [f64; 3] {
@@ -227,13 +239,7 @@ fn project(f: &dyn Fn([f64; 3]) -> f64, mut p: [f64; 3], h: f64) -> [f64; 3] {
         if d.abs() <= 1e-12 * h {
             break;
         }
-        let mut g = [0.0; 3];
-        for (a, ga) in g.iter_mut().enumerate() {
-            let (mut plus, mut minus) = (p, p);
-            plus[a] += e;
-            minus[a] -= e;
-            *ga = (f(plus) - f(minus)) / (2.0 * e);
-        }
+        let g = gradient(f, p, e);
         let g2 = g[0] * g[0] + g[1] * g[1] + g[2] * g[2];
         if g2 < 1e-12 {
             break;
